@@ -1,0 +1,1 @@
+//! Formation control by two virtual leaders (paper §2).

@@ -1,0 +1,23 @@
+//! Vigil: formation control of nonholonomic ground robots by two virtual
+//! leaders, and cooperative surveillance of a moving target with the
+//! formation, simulated on the Rapier engine.
+//!
+//! Data flows one way through the layers:
+//!
+//! | module | holds |
+//! | --- | --- |
+//! | [`geometry`] | angle wrapping, the paper's ∠, 2-D helpers |
+//! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
+//! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
+//! | [`world`] | the TOML world file, validation, the typed scenario |
+//! | [`sim`] | the kinematic and Rapier plants, the step loop, metrics |
+//! | [`report`] | trajectory CSV, summary JSON, SVG figure |
+//!
+//! `formation` and `surveillance` are pure math: no engine types, no I/O.
+
+pub mod formation;
+pub mod geometry;
+pub mod report;
+pub mod sim;
+pub mod surveillance;
+pub mod world;

@@ -1,0 +1,1 @@
+//! Outputs: trajectory CSV, summary JSON and the SVG figure.

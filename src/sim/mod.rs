@@ -1,0 +1,1 @@
+//! The plants (exact kinematic RK4 and Rapier physics), the step loop and metrics.

@@ -1,0 +1,1 @@
+//! The world file: TOML schema, validation, and the typed scenario.

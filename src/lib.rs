@@ -18,6 +18,7 @@
 pub mod formation;
 pub mod geometry;
 pub mod report;
+pub mod rng;
 pub mod sim;
 pub mod surveillance;
 pub mod world;

@@ -1,0 +1,137 @@
+//! Formation errors Eᵢ (eq. 3), their rates, and the terms of their second
+//! derivatives (eq. 4), as derived here rather than as printed.
+//!
+//! With r̃ = rᵢ − r_v1, ṽ = ṙᵢ − ṙ_v1, R = ‖r̃‖², h = (cos θ, sin θ) and
+//! n = (−sin θ, cos θ):
+//!
+//! ```text
+//! e_l  = R − d²                          ė_l = 2 r̃·ṽ
+//! e_θ  = wrap(∠r̃ − ∠(r_v2 − r_v1) − α)    ė_θ = (r̃ × ṽ)/R − φ̇_B
+//! ë_l  = A  + B·u  + C·ω      ë_θ = AA + BB·u + CC·ω
+//! A  = 2‖ṽ‖² − 2 r̃·r̈_v1                 B  = 2 r̃·h      C  = 2v (r̃·n)
+//! AA = −(r̃ × r̈_v1)/R − (r̃ × ṽ)(2 r̃·ṽ)/R² − φ̈_B
+//! BB = (r̃ × h)/R = −(r̃·n)/R             CC = v (r̃·h)/R
+//! ```
+//!
+//! where φ_B = ∠(r_v2 − r_v1) is the frame angle and × the planar cross
+//! product. Corrections to the printed eq. (4):
+//!
+//! - BB is printed (x̃ cos θ − ỹ sin θ)/R; the derivative of
+//!   (x̃ỹ' − ỹx̃')/R with respect to u is (x̃ sin θ − ỹ cos θ)/R.
+//! - The VL2 term of AA is printed with absolute accelerations (ẍ_v2, ÿ_v2);
+//!   it is the second derivative of the frame angle, which takes VL2's
+//!   acceleration relative to VL1.
+//!
+//! A, B, C and CC are as printed. The determinant of eq. (5)'s matrix is
+//! C·BB − B·CC = −2v exactly, whatever the position: the system is singular
+//! only at zero speed, and ill-conditioned (terms ∝ 1/R) near VL1.
+
+use super::agent::AgentState;
+use super::leaders::LeaderState;
+use super::slot::Slot;
+use crate::geometry::{UndefinedAngle, Vec2, cross, wrap_angle};
+
+/// Eq. (3) and its time derivative for one agent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FormationError {
+    /// e_l = ‖r̃‖² − d², m².
+    pub distance_sq: f64,
+    /// e_θ, rad, wrapped to (−π, π].
+    pub angle: f64,
+    /// ė_l, m²/s.
+    pub distance_sq_rate: f64,
+    /// ė_θ, rad/s.
+    pub angle_rate: f64,
+    /// ‖r̃‖ − d, m: the distance error reported in metrics.
+    pub distance: f64,
+}
+
+/// The terms of eq. (4): ë_l = A + B·u + C·ω, ë_θ = AA + BB·u + CC·ω.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorTerms {
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub aa: f64,
+    pub bb: f64,
+    pub cc: f64,
+}
+
+/// What one law evaluation needs: the errors and the drift terms A, AA.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Relative {
+    /// r̃ = rᵢ − r_v1
+    pub position: Vec2,
+    /// ‖r̃‖²
+    pub range_sq: f64,
+    pub error: FormationError,
+    /// A of eq. (4)
+    pub a: f64,
+    /// AA of eq. (4)
+    pub aa: f64,
+}
+
+impl Relative {
+    /// Fails when the agent is exactly on VL1, where ∠r̃ is undefined.
+    /// `heading_sin_cos` is `agent.heading.sin_cos()`, computed once by the caller.
+    pub(crate) fn new(
+        slot: &Slot,
+        agent: &AgentState,
+        heading_sin_cos: (f64, f64),
+        leaders: &LeaderState,
+    ) -> Result<Self, UndefinedAngle> {
+        let (sin, cos) = heading_sin_cos;
+        let rel = Vec2::new(agent.x, agent.y) - leaders.first.position;
+        let rel_vel = agent.speed * Vec2::new(cos, sin) - leaders.first.velocity;
+        let range_sq = rel.norm_squared();
+        if range_sq == 0.0 {
+            return Err(UndefinedAngle);
+        }
+        let bearing = rel.y.atan2(rel.x);
+        let angular_momentum = cross(rel, rel_vel); // N = x̃ỹ' − ỹx̃'
+        let range_sq_rate = 2.0 * rel.dot(&rel_vel); // R' = ė_l
+        let accel1 = leaders.first.acceleration;
+        let d = slot.distance;
+        let error = FormationError {
+            distance_sq: range_sq - d * d,
+            angle: wrap_angle(bearing - leaders.frame_angle() - slot.alpha),
+            distance_sq_rate: range_sq_rate,
+            angle_rate: angular_momentum / range_sq - leaders.frame_rate(),
+            distance: range_sq.sqrt() - d,
+        };
+        // A = 2‖ṽ‖² − 2 r̃·r̈_v1
+        let a = 2.0 * rel_vel.norm_squared() - 2.0 * rel.dot(&accel1);
+        // AA = −(r̃ × r̈_v1)/R − N·R'/R² − φ̈_B
+        let aa = -cross(rel, accel1) / range_sq
+            - angular_momentum * range_sq_rate / (range_sq * range_sq)
+            - leaders.frame_accel();
+        Ok(Self { position: rel, range_sq, error, a, aa })
+    }
+}
+
+/// Eq. (3): agent i's formation error and its rate.
+pub fn formation_error(
+    slot: &Slot,
+    agent: &AgentState,
+    leaders: &LeaderState,
+) -> Result<FormationError, UndefinedAngle> {
+    Relative::new(slot, agent, agent.heading.sin_cos(), leaders).map(|r| r.error)
+}
+
+/// Eq. (4), corrected: the drift and control terms of ë_l and ë_θ.
+pub fn error_terms(agent: &AgentState, leaders: &LeaderState) -> Result<ErrorTerms, UndefinedAngle> {
+    // The terms do not depend on the slot; any slot gives the same drift.
+    let (sin, cos) = agent.heading.sin_cos();
+    let rel = Relative::new(&Slot::new(0.0, 0.0), agent, (sin, cos), leaders)?;
+    let along = rel.position.dot(&Vec2::new(cos, sin)); // r̃·h
+    let across = rel.position.dot(&Vec2::new(-sin, cos)); // r̃·n
+    let v = agent.speed;
+    Ok(ErrorTerms {
+        a: rel.a,
+        b: 2.0 * along,
+        c: 2.0 * v * across,
+        aa: rel.aa,
+        bb: -across / rel.range_sq,
+        cc: v * along / rel.range_sq,
+    })
+}

@@ -1,0 +1,142 @@
+//! The exact kinematic plant: the paper's model (eq. 1) integrated by RK4
+//! for any number of agents under the formation law.
+//!
+//! Each step evaluates every agent's law once, holds (ω, u) over the step,
+//! and advances all agents in one pass over flat arrays (structure of
+//! arrays). With controls held, θ and v are linear in time, so RK4's two
+//! middle stages coincide and the position update is Simpson's rule on
+//! v(t)·(cos θ(t), sin θ(t)):
+//!
+//! ```text
+//! x⁺ = x + h/6 · [v cos θ + 4 (v + uh/2) cos(θ + ωh/2) + (v + uh) cos(θ + ωh)]
+//! ```
+//!
+//! The three headings' sines and cosines come from one `sin_cos` of θ and
+//! one of ωh/2 by the angle-addition formulas.
+
+use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
+use crate::geometry::wrap_angle;
+
+/// N agents under the law, integrated exactly (RK4 of eq. 1).
+#[derive(Debug, Clone)]
+pub struct KinematicPlant {
+    leaders: Leaders,
+    law: Law,
+    limits: Limits,
+    slots: Vec<Slot>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    speed: Vec<f64>,
+    commands: Vec<Command>,
+    time: f64,
+}
+
+impl KinematicPlant {
+    /// An empty plant at t = 0 with the given leaders, law and limits.
+    #[must_use]
+    pub fn new(leaders: Leaders, law: Law, limits: Limits) -> Self {
+        Self {
+            leaders,
+            law,
+            limits,
+            slots: Vec::new(),
+            x: Vec::new(),
+            y: Vec::new(),
+            heading: Vec::new(),
+            speed: Vec::new(),
+            commands: Vec::new(),
+            time: 0.0,
+        }
+    }
+
+    /// Adds an agent holding `slot`, starting at `state`; returns its index.
+    pub fn add_agent(&mut self, slot: Slot, state: AgentState) -> usize {
+        self.slots.push(slot);
+        self.x.push(state.x);
+        self.y.push(state.y);
+        self.heading.push(state.heading);
+        self.speed.push(state.speed);
+        self.commands.push(Command {
+            turn_rate: 0.0,
+            accel: 0.0,
+            case: LawCase::Regular,
+            saturation: Saturation::NONE,
+        });
+        self.slots.len() - 1
+    }
+
+    /// Number of agents.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// Simulated time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Agent `i`'s state now.
+    #[must_use]
+    pub fn agent(&self, i: usize) -> AgentState {
+        AgentState::new(self.x[i], self.y[i], self.heading[i], self.speed[i])
+    }
+
+    /// The slots, by agent index.
+    #[must_use]
+    pub fn slots(&self) -> &[Slot] {
+        &self.slots
+    }
+
+    /// The commands applied over the last step (zero before the first).
+    #[must_use]
+    pub fn commands(&self) -> &[Command] {
+        &self.commands
+    }
+
+    /// The leaders' state now.
+    #[must_use]
+    pub fn leader_state(&self) -> LeaderState {
+        self.leaders.at(self.time)
+    }
+
+    /// The leaders' motion.
+    #[must_use]
+    pub fn leaders(&self) -> &Leaders {
+        &self.leaders
+    }
+
+    /// Advances every agent by `dt` (s): law, saturation, RK4, in one pass.
+    pub fn step(&mut self, dt: f64) {
+        let leaders = self.leaders.at(self.time);
+        let n = self.slots.len();
+        let (x, y, heading, speed) = (&mut self.x[..n], &mut self.y[..n], &mut self.heading[..n], &mut self.speed[..n]);
+        let (slots, commands) = (&self.slots[..n], &mut self.commands[..n]);
+        let half = 0.5 * dt;
+        for i in 0..n {
+            let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
+            let command = self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, dt);
+            commands[i] = command;
+            let (w, u) = (command.turn_rate, command.accel);
+            // Headings at the start, middle and end of the step.
+            let (s0, c0) = state.heading.sin_cos();
+            let (sh, ch) = (w * half).sin_cos();
+            let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+            let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
+            let (v0, v1, v2) = (state.speed, state.speed + u * half, state.speed + u * dt);
+            // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
+            x[i] += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
+            y[i] += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
+            heading[i] = wrap_angle(state.heading + w * dt);
+            speed[i] = v2;
+        }
+        self.time += dt;
+    }
+}

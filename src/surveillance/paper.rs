@@ -29,6 +29,7 @@
 
 use super::feasible::{Case, SpeedLimits};
 use super::sensor::Aperture;
+use super::sizing::Family;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Ratios within this of an integer round down: S is closed, so an exact
@@ -85,6 +86,8 @@ pub struct PaperCount {
     pub count: usize,
     /// α_{i+1} − α_i: 2π/N (full circle) or π/N (half circle), rad.
     pub spacing: f64,
+    /// The layout family the rule prescribes.
+    pub family: Family,
     /// The equation used.
     pub rule: &'static str,
 }
@@ -96,6 +99,7 @@ pub fn paper_case_i(aperture: &Aperture, limits: &SpeedLimits) -> PaperCount {
     PaperCount {
         count,
         spacing: TAU / count as f64,
+        family: Family::FullCircle,
         rule: "eq. (14)",
     }
 }
@@ -114,10 +118,12 @@ pub fn paper_case_ii(
     if (aperture.axis_rad - FRAC_PI_2).abs() > 1e-12 || spin_d <= v_t {
         return None;
     }
-    if 0.5 * aperture.fov_rad >= region_max_separation {
+    // Equality (to rounding) counts: the footprint's edges are inside.
+    if 0.5 * aperture.fov_rad >= region_max_separation - 1e-12 {
         return Some(PaperCount {
             count: 1,
             spacing: PI,
+            family: Family::HalfCircle,
             rule: "eq. (16), γ/2 ≥ max|β|",
         });
     }
@@ -130,6 +136,7 @@ pub fn paper_case_ii(
     Some(PaperCount {
         count,
         spacing: PI / count as f64,
+        family: Family::HalfCircle,
         rule: "eq. (16), ⌈π/Δ₂⌉",
     })
 }

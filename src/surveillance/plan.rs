@@ -143,6 +143,7 @@ pub struct Plan {
     pub paper: Option<usize>,
     pub paper_rule: Option<&'static str>,
     pub paper_spacing_deg: Option<f64>,
+    pub paper_family: Option<Family>,
     pub paper_sees_all: Option<bool>,
     /// The exact smallest N over the searched families.
     pub exact: usize,
@@ -199,11 +200,12 @@ impl Plan {
             naive_sees_all,
             paper: paper.map(|p| p.count),
             paper_rule: paper.map(|p| p.rule),
-            paper_spacing_deg: paper.map(|p| p.spacing.to_degrees()),
+            paper_spacing_deg: paper.map(|p| p.family.spacing_deg(p.count)),
+            paper_family: paper.map(|p| p.family),
             paper_sees_all,
             exact: exact.count,
             exact_family: exact.family,
-            spacing_deg: exact.spacing.to_degrees(),
+            spacing_deg: exact.family.spacing_deg(exact.count),
             lower_bound: exact.lower_bound,
             optimal_over_all_layouts: exact.optimal_over_all_layouts(),
             certificate: exact.certificate,
@@ -270,10 +272,6 @@ impl fmt::Display for Plan {
             Family::FullCircle.to_string(),
             fmt_yes(Some(self.naive_sees_all))
         )?;
-        let paper_layout = match self.case {
-            Case::I => Family::FullCircle.to_string(),
-            Case::II => Family::HalfCircle.to_string(),
-        };
         writeln!(
             f,
             "{:<6} {:>6} {:>9}  {:<11}  {:<8}  {}",
@@ -281,11 +279,8 @@ impl fmt::Display for Plan {
             fmt_count(self.paper),
             self.paper_spacing_deg
                 .map_or_else(|| "—".to_owned(), |s| format!("{s:.2}°")),
-            if self.paper.is_some() {
-                paper_layout.as_str()
-            } else {
-                "—"
-            },
+            self.paper_family
+                .map_or_else(|| "—".to_owned(), |f| f.to_string()),
             fmt_yes(self.paper_sees_all),
             self.paper_rule.unwrap_or("no rule (needs q = 90°, φ̇ > 0)")
         )?;

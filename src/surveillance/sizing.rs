@@ -65,6 +65,15 @@ impl Family {
         }
     }
 
+    /// The spacing in degrees, 360/N or 180/N (exact for whole divisors).
+    #[must_use]
+    pub fn spacing_deg(self, n: usize) -> f64 {
+        match self {
+            Family::FullCircle => 360.0 / n as f64,
+            Family::HalfCircle => 180.0 / n as f64,
+        }
+    }
+
     /// The offsets αᵢ − α₁, i = 1..N, rad.
     #[must_use]
     pub fn offsets(self, n: usize) -> Vec<f64> {

@@ -66,6 +66,9 @@ impl Visible {
     }
 }
 
+/// See the tangent note in [`visible_set`].
+const TANGENT_SNAP: f64 = 1e-12;
+
 fn asin_clamped(x: f64) -> f64 {
     x.clamp(-1.0, 1.0).asin()
 }
@@ -99,8 +102,20 @@ pub fn visible_set(motion: RingMotion, aperture: &Aperture) -> Visible {
     // Case II (and the boundary R = 1).
     let big_r = w.abs() / v;
     let mu = asin_clamped(1.0 / big_r);
-    let zeta_a = |d: f64| beta0 + d + asin_clamped(big_r * d.sin());
-    let zeta_b = |d: f64| beta0 + d + PI - asin_clamped(big_r * d.sin());
+    // arcsin(R sin δ) is ill-conditioned at the tangents δ = ±μ (an error ε
+    // in δ moves it by ~√ε), so δ within TANGENT_SNAP of ±μ is taken as ±μ,
+    // where the term is exactly ±π/2.
+    let branch = |d: f64| {
+        if d >= mu - TANGENT_SNAP {
+            FRAC_PI_2
+        } else if d <= -mu + TANGENT_SNAP {
+            -FRAC_PI_2
+        } else {
+            asin_clamped(big_r * d.sin())
+        }
+    };
+    let zeta_a = |d: f64| beta0 + d + branch(d);
+    let zeta_b = |d: f64| beta0 + d + PI - branch(d);
     let mut spans = Vec::new();
     for k in [-1.0, 0.0, 1.0] {
         let da = (centre - half + k * TAU).max(-mu);

@@ -52,13 +52,7 @@ impl Ring {
 
 fn rings() -> Vec<Ring> {
     let mut v = Vec::new();
-    for &(v_t, spin, d) in &[
-        (1.5, 0.1, 5.0),
-        (1.5, -0.1, 5.0),
-        (0.5, 0.3, 5.0),
-        (0.4, -0.25, 4.0),
-        (1.2, 0.0, 3.0),
-    ] {
+    for &(v_t, spin, d) in &[(1.5, 0.1, 5.0), (1.5, -0.1, 5.0), (0.5, 0.3, 5.0), (0.4, -0.25, 4.0), (1.2, 0.0, 3.0)] {
         for k in 0..12 {
             v.push(Ring {
                 v_t,
@@ -94,14 +88,8 @@ fn eq11_matches_pose_geometry_on_the_ring() {
                 let geometric = wrap(to_target.y.atan2(to_target.x) - heading - q);
                 let eq8 = separation_from_pose(heading, ring.phi0 + ring.spin * t + ring.alpha, q);
                 let eq11 = m.separation_for(kappa, &ap).unwrap();
-                assert!(
-                    wrap(eq8 - geometric).abs() < 1e-8,
-                    "eq. (8): {eq8} vs {geometric}"
-                );
-                assert!(
-                    wrap(eq11 - geometric).abs() < 1e-8,
-                    "eq. (11): {eq11} vs {geometric}"
-                );
+                assert!(wrap(eq8 - geometric).abs() < 1e-8, "eq. (8): {eq8} vs {geometric}");
+                assert!(wrap(eq11 - geometric).abs() < 1e-8, "eq. (11): {eq11} vs {geometric}");
                 if q == FRAC_PI_2 {
                     // The printed eq. (8), q − θ + φ + α, holds at q = π/2.
                     let printed = wrap(q - heading + ring.phi0 + ring.spin * t + ring.alpha);
@@ -133,14 +121,7 @@ fn printed_eq8_fails_off_the_paper_axis() {
 #[test]
 fn eq12_matches_finite_differences() {
     let h = 1e-6;
-    for &(v, w) in &[
-        (1.5, 0.5),
-        (1.5, -0.5),
-        (1.0, 0.0),
-        (0.5, 1.5),
-        (0.4, -1.2),
-        (2.0, 1.9),
-    ] {
+    for &(v, w) in &[(1.5, 0.5), (1.5, -0.5), (1.0, 0.0), (0.5, 1.5), (0.4, -1.2), (2.0, 1.9)] {
         let m = RingMotion::new(v, w);
         for k in 0..360 {
             let kappa = f64::from(k).to_radians() + 0.001;
@@ -149,10 +130,7 @@ fn eq12_matches_finite_differences() {
             };
             let fd = wrap(a - b) / (2.0 * h);
             let rate = m.separation_rate(kappa).unwrap();
-            assert!(
-                (fd - rate).abs() < 1e-5 * (1.0 + rate.abs()),
-                "({v}, {w}) κ = {kappa}: {fd} vs {rate}"
-            );
+            assert!((fd - rate).abs() < 1e-5 * (1.0 + rate.abs()), "({v}, {w}) κ = {kappa}: {fd} vs {rate}");
         }
     }
 }
@@ -161,15 +139,7 @@ fn eq12_matches_finite_differences() {
 fn eq12_matches_the_ring_as_the_target_turns() {
     // ∂β/∂κ along the real motion: a target turning at ω_t with φ̇ = 0 sweeps
     // κ at rate −ω_t, so dβ/dt = −ω_t ∂β/∂κ when V_t and φ̇ are fixed.
-    let ring = Ring {
-        v_t: 1.5,
-        omega_t: 0.2,
-        theta0: 0.3,
-        spin: 0.0,
-        phi0: 0.1,
-        d: 5.0,
-        alpha: 0.4,
-    };
+    let ring = Ring { v_t: 1.5, omega_t: 0.2, theta0: 0.3, spin: 0.0, phi0: 0.1, d: 5.0, alpha: 0.4 };
     let m = RingMotion::new(ring.v_t, 0.0);
     let beta = |t: f64| {
         let vel = ring.velocity(t);
@@ -190,13 +160,7 @@ fn sensor_sees_the_target_exactly_when_separation_is_within_half_fov() {
     let mut missed = 0;
     for ring in rings() {
         for fov_deg in [30.0, 90.0, 200.0] {
-            let sensor = Sensor::new(
-                f64::to_radians(fov_deg),
-                ring.d - 1.0,
-                ring.d + 1.0,
-                FRAC_PI_2,
-            )
-            .unwrap();
+            let sensor = Sensor::new(f64::to_radians(fov_deg), ring.d - 1.0, ring.d + 1.0, FRAC_PI_2).unwrap();
             let m = RingMotion::new(ring.v_t, ring.spin * ring.d);
             for step in 0..40 {
                 let t = 0.4 * f64::from(step);
@@ -215,11 +179,7 @@ fn sensor_sees_the_target_exactly_when_separation_is_within_half_fov() {
                     missed += 1
                 }
                 // Out of range: never seen.
-                let far = Sensor {
-                    range_min: ring.d + 0.5,
-                    range_max: ring.d + 1.0,
-                    ..sensor
-                };
+                let far = Sensor { range_min: ring.d + 0.5, range_max: ring.d + 1.0, ..sensor };
                 assert!(!far.contains(ring.agent(t), heading, rt));
             }
         }

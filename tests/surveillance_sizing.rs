@@ -5,13 +5,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use vigil::geometry::{Vec2, unit};
-use vigil::surveillance::paper::{
-    max_separation_case_ii, naive_count, paper_case_i, paper_case_ii,
-};
+use vigil::surveillance::paper::{max_separation_case_ii, naive_count, paper_case_i, paper_case_ii};
 use vigil::surveillance::sizing::envelope_gap;
-use vigil::surveillance::{
-    Aperture, Case, Certificate, Envelope, Family, Sensor, SpeedLimits, size_exact,
-};
+use vigil::surveillance::{Aperture, Case, Certificate, Envelope, Family, Sensor, SpeedLimits, size_exact};
 
 fn wrap(a: f64) -> f64 {
     let r = (a + PI).rem_euclid(TAU) - PI;
@@ -32,9 +28,7 @@ fn seen(offsets: &[f64], t: f64, v_t: f64, w: f64, fov: f64, q: f64) -> bool {
 
 /// Some heading on a grid of `n` leaves the target unseen.
 fn misses(offsets: &[f64], v_t: f64, w: f64, fov: f64, q: f64, n: usize) -> Option<f64> {
-    (0..n)
-        .map(|i| TAU * i as f64 / n as f64)
-        .find(|&t| !seen(offsets, t, v_t, w, fov, q))
+    (0..n).map(|i| TAU * i as f64 / n as f64).find(|&t| !seen(offsets, t, v_t, w, fov, q))
 }
 
 /// Dense samples of a region (boundary and apexes included).
@@ -64,11 +58,7 @@ fn region_points(l: &SpeedLimits, case: Case) -> Vec<(f64, f64)> {
         }
     }
     for &(v, w) in &pts {
-        assert_eq!(
-            l.classify(v, w),
-            Ok(case),
-            "sample ({v}, {w}) outside region {case}"
-        );
+        assert_eq!(l.classify(v, w), Ok(case), "sample ({v}, {w}) outside region {case}");
     }
     pts
 }
@@ -80,20 +70,12 @@ fn slots(count: usize, spacing: f64) -> Vec<f64> {
 const HEADINGS: usize = 1440;
 
 fn limits_grid() -> Vec<SpeedLimits> {
-    [(1.0, 2.0), (1.0, 1.5), (0.5, 2.0), (1.0, 3.0)]
-        .iter()
-        .map(|&(a, b)| SpeedLimits::new(a, b).unwrap())
-        .collect()
+    [(1.0, 2.0), (1.0, 1.5), (0.5, 2.0), (1.0, 3.0)].iter().map(|&(a, b)| SpeedLimits::new(a, b).unwrap()).collect()
 }
 
 /// Exact N covers every sample; N − 1 leaves a gap in each family (shown by
 /// a witness checked with the pose geometry). Returns (exact, family).
-fn check_exact(
-    ap: &Aperture,
-    l: &SpeedLimits,
-    env: &Envelope,
-    pts: &[(f64, f64)],
-) -> (usize, Family) {
+fn check_exact(ap: &Aperture, l: &SpeedLimits, env: &Envelope, pts: &[(f64, f64)]) -> (usize, Family) {
     let ex = size_exact(ap, l, env).unwrap();
     assert_eq!(ex.certificate, Certificate::Exact);
     let offsets = ex.offsets();
@@ -115,14 +97,7 @@ fn check_exact(
                 .unwrap_or_else(|| panic!("{} agents on the {family} cover", ex.count - 1));
             assert_eq!(l.classify(m.v_t, m.spin_d).ok(), Some(ex.case));
             assert!(
-                !seen(
-                    &fewer,
-                    gap.middle(),
-                    m.v_t,
-                    m.spin_d,
-                    ap.fov_rad,
-                    ap.axis_rad
-                ),
+                !seen(&fewer, gap.middle(), m.v_t, m.spin_d, ap.fov_rad, ap.axis_rad),
                 "{family} {} at {m:?}, γ = {:.1}°: {gap:?} {:?}",
                 ex.count - 1,
                 ap.fov_rad.to_degrees(),
@@ -247,28 +222,14 @@ fn case_ii_one_agent_suffices_when_half_fov_covers_max_separation() {
     let (v, w) = l.apex(Case::II);
     let wide = Aperture::paper(2.0 * mb + 1e-6).unwrap();
     assert_eq!(paper_case_ii(&wide, v, w, mb).unwrap().count, 1);
-    assert_eq!(
-        size_exact(&wide, &l, &Envelope::Region(Case::II))
-            .unwrap()
-            .count,
-        1
-    );
+    assert_eq!(size_exact(&wide, &l, &Envelope::Region(Case::II)).unwrap().count, 1);
     for &(v, w) in &pts {
-        assert_eq!(
-            misses(&[0.0], v, w, wide.fov_rad, FRAC_PI_2, 3600),
-            None,
-            "({v}, {w})"
-        );
+        assert_eq!(misses(&[0.0], v, w, wide.fov_rad, FRAC_PI_2, 3600), None, "({v}, {w})");
     }
     // A hair narrower and one agent loses the target at the apex.
     let narrow = Aperture::paper(2.0 * mb - 0.02).unwrap();
     assert!(paper_case_ii(&narrow, v, w, mb).unwrap().count > 1);
-    assert!(
-        size_exact(&narrow, &l, &Envelope::Region(Case::II))
-            .unwrap()
-            .count
-            > 1
-    );
+    assert!(size_exact(&narrow, &l, &Envelope::Region(Case::II)).unwrap().count > 1);
     assert!(misses(&[0.0], v, w, narrow.fov_rad, FRAC_PI_2, 3600).is_some());
 }
 
@@ -286,10 +247,7 @@ fn off_axis_sensor_is_sized_exactly_too() {
                 assert!(exact <= paper.count);
                 let paper_slots = slots(paper.count, paper.spacing);
                 for &(v, w) in &pts {
-                    assert_eq!(
-                        misses(&paper_slots, v, w, ap.fov_rad, ap.axis_rad, HEADINGS),
-                        None
-                    );
+                    assert_eq!(misses(&paper_slots, v, w, ap.fov_rad, ap.axis_rad, HEADINGS), None);
                 }
             }
         }
@@ -301,35 +259,20 @@ fn point_and_range_envelopes() {
     let l = SpeedLimits::new(1.0, 2.0).unwrap();
     let ap = Aperture::paper(60f64.to_radians()).unwrap();
     // A single case-I point with φ̇ > 0: the arc is wider than γ.
-    let env = Envelope::Point {
-        v_t: 1.5,
-        spin_d: 0.4,
-    };
+    let env = Envelope::Point { v_t: 1.5, spin_d: 0.4 };
     let (n, _) = check_exact(&ap, &l, &env, &[(1.5, 0.4)]);
     let len = ap.fov_rad + 2.0 * ((0.4f64 / 1.5) * (0.5 * ap.fov_rad).sin()).asin();
     assert!(len > ap.fov_rad);
     assert_eq!(n, (TAU / len).ceil() as usize);
     assert!(n <= naive_count(&ap));
     // A range: the binding point is its most negative φ̇d/V_t corner.
-    let env = Envelope::Range {
-        v_t: (1.3, 1.6),
-        spin_d: (-0.3, 0.2),
-    };
-    let corners = [
-        (1.3, -0.3),
-        (1.6, -0.3),
-        (1.3, 0.2),
-        (1.6, 0.2),
-        (1.45, 0.0),
-    ];
+    let env = Envelope::Range { v_t: (1.3, 1.6), spin_d: (-0.3, 0.2) };
+    let corners = [(1.3, -0.3), (1.6, -0.3), (1.3, 0.2), (1.6, 0.2), (1.45, 0.0)];
     let (n, _) = check_exact(&ap, &l, &env, &corners);
     let len = ap.fov_rad - 2.0 * ((0.3f64 / 1.3) * (0.5 * ap.fov_rad).sin()).asin();
     assert_eq!(n, (TAU / len).ceil() as usize);
     // Case II with φ̇ < 0 at q = 90° is unobservable unless the sensor is wide.
-    let env = Envelope::Point {
-        v_t: 0.5,
-        spin_d: -1.5,
-    };
+    let env = Envelope::Point { v_t: 0.5, spin_d: -1.5 };
     assert!(size_exact(&ap, &l, &env).is_err());
     let behind = Aperture::new(60f64.to_radians(), -FRAC_PI_2).unwrap();
     let (n, _) = check_exact(&behind, &l, &env, &[(0.5, -1.5)]);

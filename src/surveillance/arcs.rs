@@ -32,8 +32,7 @@ impl Span {
     /// Whether the angle lies in the arc, to [`GAP_TOL`].
     #[must_use]
     pub fn contains(&self, angle: f64) -> bool {
-        self.len >= TAU - GAP_TOL
-            || (angle - self.start + GAP_TOL).rem_euclid(TAU) <= self.len + 2.0 * GAP_TOL
+        self.len >= TAU - GAP_TOL || (angle - self.start + GAP_TOL).rem_euclid(TAU) <= self.len + 2.0 * GAP_TOL
     }
 }
 
@@ -63,23 +62,14 @@ pub fn widest_gap(spans: &[Span]) -> Option<Gap> {
     if spans.iter().any(|s| s.len >= TAU - GAP_TOL) {
         return None;
     }
-    let mut v: Vec<(f64, f64)> = spans
-        .iter()
-        .filter(|s| s.len >= 0.0)
-        .map(|s| (s.start.rem_euclid(TAU), s.len))
-        .collect();
+    let mut v: Vec<(f64, f64)> =
+        spans.iter().filter(|s| s.len >= 0.0).map(|s| (s.start.rem_euclid(TAU), s.len)).collect();
     if v.is_empty() {
-        return Some(Gap {
-            start: 0.0,
-            len: TAU,
-        });
+        return Some(Gap { start: 0.0, len: TAU });
     }
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
     let s0 = v[0].0;
-    let mut reach = v
-        .iter()
-        .map(|&(s, l)| s + l - TAU)
-        .fold(s0 + v[0].1, f64::max);
+    let mut reach = v.iter().map(|&(s, l)| s + l - TAU).fold(s0 + v[0].1, f64::max);
     let mut best: Option<Gap> = None;
     let note = |from: f64, to: f64, best: &mut Option<Gap>| {
         let len = to - from;
@@ -107,10 +97,7 @@ mod tests {
             let l = TAU / n as f64;
             let exact: Vec<Span> = (0..n).map(|i| Span::new(0.3 + l * i as f64, l)).collect();
             assert_eq!(widest_gap(&exact), None, "n = {n}");
-            let short: Vec<Span> = exact
-                .iter()
-                .map(|s| Span::new(s.start, s.len - 1e-6))
-                .collect();
+            let short: Vec<Span> = exact.iter().map(|s| Span::new(s.start, s.len - 1e-6)).collect();
             let g = widest_gap(&short).expect("a gap");
             assert!((g.len - 1e-6).abs() < 1e-12);
             assert!(short.iter().all(|s| !s.contains(g.middle())));
@@ -119,22 +106,12 @@ mod tests {
 
     #[test]
     fn wrapping_span_closes_early_gaps() {
-        let spans = [
-            Span::new(0.1, 0.1),
-            Span::new(6.0, 1.0),
-            Span::new(3.0, 3.0),
-        ];
+        let spans = [Span::new(0.1, 0.1), Span::new(6.0, 1.0), Span::new(3.0, 3.0)];
         // 6.0 + 1.0 − 2π ≈ 0.717 reaches past the first span.
         let g = widest_gap(&spans).unwrap();
         assert!((g.start - (7.0 - TAU)).abs() < 1e-12);
         assert!((g.len - (3.0 - (7.0 - TAU))).abs() < 1e-12);
-        assert_eq!(
-            widest_gap(&[]),
-            Some(Gap {
-                start: 0.0,
-                len: TAU
-            })
-        );
+        assert_eq!(widest_gap(&[]), Some(Gap { start: 0.0, len: TAU }));
         assert_eq!(widest_gap(&[Span::new(-1.0, TAU)]), None);
         let g = widest_gap(&[Span::new(-1.0, 1.0)]).unwrap();
         assert!((g.len - (TAU - 1.0)).abs() < 1e-12);

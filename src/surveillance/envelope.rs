@@ -28,11 +28,9 @@ impl fmt::Display for Envelope {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Point { v_t, spin_d } => write!(f, "V_t = {v_t} m/s, φ̇d = {spin_d} m/s"),
-            Self::Range { v_t, spin_d } => write!(
-                f,
-                "V_t ∈ [{}, {}] m/s, φ̇d ∈ [{}, {}] m/s",
-                v_t.0, v_t.1, spin_d.0, spin_d.1
-            ),
+            Self::Range { v_t, spin_d } => {
+                write!(f, "V_t ∈ [{}, {}] m/s, φ̇d ∈ [{}, {}] m/s", v_t.0, v_t.1, spin_d.0, spin_d.1)
+            }
             Self::Region(Case::I) => f.write_str("all of region I (φ̇ either sign)"),
             Self::Region(Case::II) => f.write_str("all of region II (φ̇ > 0)"),
         }
@@ -45,11 +43,7 @@ pub enum EnvelopeError {
     /// A range with lo > hi, or a NaN bound.
     BadRange,
     /// A point of the envelope is outside both regions of eq. (10).
-    Infeasible {
-        v_t: f64,
-        spin_d: f64,
-        reason: Infeasible,
-    },
+    Infeasible { v_t: f64, spin_d: f64, reason: Infeasible },
     /// The envelope reaches into both regions, or both signs of φ̇ in region
     /// II: the ring speeds would have to pass through an infeasible band.
     Straddles,
@@ -109,14 +103,9 @@ impl Envelope {
                 if !ok(v_t) || !ok(spin_d) {
                     return Err(EnvelopeError::BadRange);
                 }
-                [
-                    (v_t.0, spin_d.0),
-                    (v_t.1, spin_d.0),
-                    (v_t.0, spin_d.1),
-                    (v_t.1, spin_d.1),
-                ]
-                .map(|(v, w)| RingMotion::new(v, w))
-                .to_vec()
+                [(v_t.0, spin_d.0), (v_t.1, spin_d.0), (v_t.0, spin_d.1), (v_t.1, spin_d.1)]
+                    .map(|(v, w)| RingMotion::new(v, w))
+                    .to_vec()
             }
             Self::Region(Case::I) => {
                 let (v, w) = limits.apex(Case::I);
@@ -132,14 +121,11 @@ impl Envelope {
         let mut case = None;
         let mut sign = 0.0;
         for m in &corners {
-            let c =
-                limits
-                    .classify(m.v_t, m.spin_d)
-                    .map_err(|reason| EnvelopeError::Infeasible {
-                        v_t: m.v_t,
-                        spin_d: m.spin_d,
-                        reason,
-                    })?;
+            let c = limits.classify(m.v_t, m.spin_d).map_err(|reason| EnvelopeError::Infeasible {
+                v_t: m.v_t,
+                spin_d: m.spin_d,
+                reason,
+            })?;
             if case.is_some_and(|k| k != c) {
                 return Err(EnvelopeError::Straddles);
             }
@@ -154,11 +140,7 @@ impl Envelope {
         let by_eta = |a: &&RingMotion, b: &&RingMotion| eta(a).total_cmp(&eta(b));
         let low = *corners.iter().min_by(by_eta).expect("at least one corner");
         let high = *corners.iter().max_by(by_eta).expect("at least one corner");
-        Ok(Resolved {
-            case: case.expect("at least one corner"),
-            low,
-            high,
-        })
+        Ok(Resolved { case: case.expect("at least one corner"), low, high })
     }
 }
 
@@ -186,48 +168,16 @@ mod tests {
     #[test]
     fn ranges_must_stay_in_one_region() {
         let l = SpeedLimits::new(1.0, 2.0).unwrap();
-        let r = Envelope::Range {
-            v_t: (1.4, 1.6),
-            spin_d: (-0.2, 0.3),
-        }
-        .resolve(&l)
-        .unwrap();
+        let r = Envelope::Range { v_t: (1.4, 1.6), spin_d: (-0.2, 0.3) }.resolve(&l).unwrap();
         assert_eq!((r.low.v_t, r.low.spin_d), (1.4, -0.2));
         assert_eq!((r.high.v_t, r.high.spin_d), (1.4, 0.3));
         assert!(matches!(
-            Envelope::Range {
-                v_t: (1.5, 1.6),
-                spin_d: (0.0, 0.45)
-            }
-            .resolve(&l),
-            Err(EnvelopeError::Infeasible {
-                v_t: 1.6,
-                spin_d: 0.45,
-                reason: Infeasible::TooFast { .. }
-            })
+            Envelope::Range { v_t: (1.5, 1.6), spin_d: (0.0, 0.45) }.resolve(&l),
+            Err(EnvelopeError::Infeasible { v_t: 1.6, spin_d: 0.45, reason: Infeasible::TooFast { .. } })
         ));
-        assert_eq!(
-            Envelope::Range {
-                v_t: (0.1, 0.2),
-                spin_d: (-1.5, 1.5)
-            }
-            .resolve(&l),
-            Err(EnvelopeError::Straddles)
-        );
-        assert_eq!(
-            Envelope::Range {
-                v_t: (0.2, 0.1),
-                spin_d: (1.5, 1.5)
-            }
-            .resolve(&l),
-            Err(EnvelopeError::BadRange)
-        );
-        let e = Envelope::Point {
-            v_t: 1.0,
-            spin_d: 1.0,
-        }
-        .resolve(&l)
-        .unwrap_err();
+        assert_eq!(Envelope::Range { v_t: (0.1, 0.2), spin_d: (-1.5, 1.5) }.resolve(&l), Err(EnvelopeError::Straddles));
+        assert_eq!(Envelope::Range { v_t: (0.2, 0.1), spin_d: (1.5, 1.5) }.resolve(&l), Err(EnvelopeError::BadRange));
+        let e = Envelope::Point { v_t: 1.0, spin_d: 1.0 }.resolve(&l).unwrap_err();
         assert!(e.to_string().contains("below speed_min"), "{e}");
     }
 }

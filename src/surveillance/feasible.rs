@@ -55,10 +55,7 @@ impl fmt::Display for LimitsError {
         match self {
             Self::NotFinite => f.write_str("speed limits must be finite numbers"),
             Self::MinNotPositive { v_min } => {
-                write!(
-                    f,
-                    "speed_min must be positive (agents never stop), got {v_min}"
-                )
+                write!(f, "speed_min must be positive (agents never stop), got {v_min}")
             }
             Self::MinNotBelowMax { v_min, v_max } => {
                 write!(f, "speed_min ({v_min}) must be below speed_max ({v_max})")
@@ -81,12 +78,7 @@ pub enum Infeasible {
     /// Eq. (10), second line: the fastest agent, V_t + |φ̇d|, is above V_max.
     TooFast { fastest: f64, v_max: f64 },
     /// Both lines of eq. (10) fail.
-    TooSlowAndTooFast {
-        slowest: f64,
-        v_min: f64,
-        fastest: f64,
-        v_max: f64,
-    },
+    TooSlowAndTooFast { slowest: f64, v_min: f64, fastest: f64, v_max: f64 },
 }
 
 impl fmt::Display for Infeasible {
@@ -96,20 +88,13 @@ impl fmt::Display for Infeasible {
             Self::NegativeTargetSpeed { v_t } => {
                 write!(f, "target speed must not be negative, got {v_t}")
             }
-            Self::TooSlow { slowest, v_min } => write!(
-                f,
-                "the slowest ring agent would move at {slowest:.4} m/s, below speed_min {v_min}"
-            ),
-            Self::TooFast { fastest, v_max } => write!(
-                f,
-                "the fastest ring agent would move at {fastest:.4} m/s, above speed_max {v_max}"
-            ),
-            Self::TooSlowAndTooFast {
-                slowest,
-                v_min,
-                fastest,
-                v_max,
-            } => write!(
+            Self::TooSlow { slowest, v_min } => {
+                write!(f, "the slowest ring agent would move at {slowest:.4} m/s, below speed_min {v_min}")
+            }
+            Self::TooFast { fastest, v_max } => {
+                write!(f, "the fastest ring agent would move at {fastest:.4} m/s, above speed_max {v_max}")
+            }
+            Self::TooSlowAndTooFast { slowest, v_min, fastest, v_max } => write!(
                 f,
                 "ring agents would move between {slowest:.4} and {fastest:.4} m/s, \
                  outside [{v_min}, {v_max}]"
@@ -185,20 +170,11 @@ impl SpeedLimits {
         match (slowest >= self.v_min, fastest <= self.v_max) {
             (true, true) if v_t >= spin_d.abs() => Ok(Case::I),
             (true, true) => Ok(Case::II),
-            (false, true) => Err(Infeasible::TooSlow {
-                slowest,
-                v_min: self.v_min,
-            }),
-            (true, false) => Err(Infeasible::TooFast {
-                fastest,
-                v_max: self.v_max,
-            }),
-            (false, false) => Err(Infeasible::TooSlowAndTooFast {
-                slowest,
-                v_min: self.v_min,
-                fastest,
-                v_max: self.v_max,
-            }),
+            (false, true) => Err(Infeasible::TooSlow { slowest, v_min: self.v_min }),
+            (true, false) => Err(Infeasible::TooFast { fastest, v_max: self.v_max }),
+            (false, false) => {
+                Err(Infeasible::TooSlowAndTooFast { slowest, v_min: self.v_min, fastest, v_max: self.v_max })
+            }
         }
     }
 }
@@ -221,17 +197,8 @@ mod tests {
 
     #[test]
     fn rejects_bad_limits() {
-        assert_eq!(
-            SpeedLimits::new(2.0, 2.0),
-            Err(LimitsError::MinNotBelowMax {
-                v_min: 2.0,
-                v_max: 2.0
-            })
-        );
-        assert_eq!(
-            SpeedLimits::new(0.0, 2.0),
-            Err(LimitsError::MinNotPositive { v_min: 0.0 })
-        );
+        assert_eq!(SpeedLimits::new(2.0, 2.0), Err(LimitsError::MinNotBelowMax { v_min: 2.0, v_max: 2.0 }));
+        assert_eq!(SpeedLimits::new(0.0, 2.0), Err(LimitsError::MinNotPositive { v_min: 0.0 }));
         assert_eq!(SpeedLimits::new(f64::NAN, 2.0), Err(LimitsError::NotFinite));
     }
 
@@ -242,22 +209,10 @@ mod tests {
         assert_eq!(l.classify(1.5, -0.5), Ok(Case::I)); // apex, on the boundary
         assert_eq!(l.classify(0.5, 1.5), Ok(Case::II)); // apex
         assert_eq!(l.classify(0.0, 1.2), Ok(Case::II));
-        assert!(matches!(
-            l.classify(1.0, 0.2),
-            Err(Infeasible::TooSlow { .. })
-        ));
-        assert!(matches!(
-            l.classify(1.9, 0.2),
-            Err(Infeasible::TooFast { .. })
-        ));
-        assert!(matches!(
-            l.classify(0.5, 0.5),
-            Err(Infeasible::TooSlow { .. })
-        ));
-        assert!(matches!(
-            l.classify(-0.1, 1.5),
-            Err(Infeasible::NegativeTargetSpeed { .. })
-        ));
+        assert!(matches!(l.classify(1.0, 0.2), Err(Infeasible::TooSlow { .. })));
+        assert!(matches!(l.classify(1.9, 0.2), Err(Infeasible::TooFast { .. })));
+        assert!(matches!(l.classify(0.5, 0.5), Err(Infeasible::TooSlow { .. })));
+        assert!(matches!(l.classify(-0.1, 1.5), Err(Infeasible::NegativeTargetSpeed { .. })));
         let both = SpeedLimits::new(1.0, 1.1).unwrap().classify(1.0, 0.5);
         assert!(matches!(both, Err(Infeasible::TooSlowAndTooFast { .. })));
         assert!(both.unwrap_err().to_string().contains("outside [1, 1.1]"));

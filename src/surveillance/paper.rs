@@ -75,8 +75,7 @@ pub fn max_separation_case_ii(limits: &SpeedLimits) -> f64 {
 #[must_use]
 pub fn delta_two(aperture: &Aperture, v_t: f64, spin_d: f64) -> Option<f64> {
     let x = spin_d / v_t * (0.5 * aperture.fov_rad).sin();
-    (v_t > 0.0 && spin_d > v_t && x < 1.0 && aperture.fov_rad < PI)
-        .then(|| 2.0 * x.asin() - aperture.fov_rad)
+    (v_t > 0.0 && spin_d > v_t && x < 1.0 && aperture.fov_rad < PI).then(|| 2.0 * x.asin() - aperture.fov_rad)
 }
 
 /// A count from one of the paper's rules and its ring spacing.
@@ -96,12 +95,7 @@ pub struct PaperCount {
 #[must_use]
 pub fn paper_case_i(aperture: &Aperture, limits: &SpeedLimits) -> PaperCount {
     let count = count_case_i(aperture, limits);
-    PaperCount {
-        count,
-        spacing: TAU / count as f64,
-        family: Family::FullCircle,
-        rule: "eq. (14)",
-    }
+    PaperCount { count, spacing: TAU / count as f64, family: Family::FullCircle, rule: "eq. (14)" }
 }
 
 /// Eq. (16) with its half-circle layout, for a case-II point (V_t, φ̇d).
@@ -109,22 +103,14 @@ pub fn paper_case_i(aperture: &Aperture, limits: &SpeedLimits) -> PaperCount {
 /// point's own arcsin(V_t/φ̇d), or eq. (15) over region II. `None` where the
 /// paper's rule does not apply: q ≠ π/2 or φ̇ ≤ 0 (the paper requires φ̇ > 0).
 #[must_use]
-pub fn paper_case_ii(
-    aperture: &Aperture,
-    v_t: f64,
-    spin_d: f64,
-    region_max_separation: f64,
-) -> Option<PaperCount> {
+pub fn paper_case_ii(aperture: &Aperture, v_t: f64, spin_d: f64, region_max_separation: f64) -> Option<PaperCount> {
     if (aperture.axis_rad - FRAC_PI_2).abs() > 1e-12 || spin_d <= v_t {
         return None;
     }
     // Equality (to rounding) counts: the footprint's edges are inside.
     if 0.5 * aperture.fov_rad >= region_max_separation - 1e-12 {
         return Some(PaperCount {
-            count: 1,
-            spacing: PI,
-            family: Family::HalfCircle,
-            rule: "eq. (16), γ/2 ≥ max|β|",
+            count: 1, spacing: PI, family: Family::HalfCircle, rule: "eq. (16), γ/2 ≥ max|β|"
         });
     }
     // The point's own max|β| may be below γ/2 while the region's is not;
@@ -133,33 +119,18 @@ pub fn paper_case_ii(
         Some(d2) => ceil_count(PI / d2)?,
         None => 1,
     };
-    Some(PaperCount {
-        count,
-        spacing: PI / count as f64,
-        family: Family::HalfCircle,
-        rule: "eq. (16), ⌈π/Δ₂⌉",
-    })
+    Some(PaperCount { count, spacing: PI / count as f64, family: Family::HalfCircle, rule: "eq. (16), ⌈π/Δ₂⌉" })
 }
 
 /// The paper's count for a case and a worst point of the envelope: eq. (14)
 /// in case I (it depends on the limits alone), eq. (16) in case II at
 /// (V_t, φ̇d) compared with that point's max|β|.
 #[must_use]
-pub fn paper_count(
-    aperture: &Aperture,
-    limits: &SpeedLimits,
-    case: Case,
-    v_t: f64,
-    spin_d: f64,
-) -> Option<PaperCount> {
+pub fn paper_count(aperture: &Aperture, limits: &SpeedLimits, case: Case, v_t: f64, spin_d: f64) -> Option<PaperCount> {
     match case {
         Case::I => Some(paper_case_i(aperture, limits)),
         Case::II => {
-            let own = if spin_d > 0.0 {
-                (v_t / spin_d).clamp(0.0, 1.0).asin()
-            } else {
-                PI
-            };
+            let own = if spin_d > 0.0 { (v_t / spin_d).clamp(0.0, 1.0).asin() } else { PI };
             paper_case_ii(aperture, v_t, spin_d, own)
         }
     }
@@ -208,10 +179,7 @@ mod tests {
         let mb = max_separation_case_ii(&l); // 19.47°
         assert_eq!(paper_case_ii(&ap(40.0), v, w, mb).unwrap().count, 1);
         let d2 = delta_two(&ap(20.0), v, w).unwrap();
-        assert!(
-            (d2 - (2.0 * (3.0 * 10f64.to_radians().sin()).asin() - 20f64.to_radians())).abs()
-                < 1e-15
-        );
+        assert!((d2 - (2.0 * (3.0 * 10f64.to_radians().sin()).asin() - 20f64.to_radians())).abs() < 1e-15);
         let p = paper_case_ii(&ap(20.0), v, w, mb).unwrap();
         assert_eq!(p.count, ceil_count(PI / d2).unwrap());
         assert!((p.spacing - PI / p.count as f64).abs() < 1e-15);

@@ -86,13 +86,7 @@ impl PlanRequest {
     /// envelope to all of region I.
     #[must_use]
     pub fn new(fov_rad: f64, v_min: f64, v_max: f64) -> Self {
-        Self {
-            fov_rad,
-            axis_rad: FRAC_PI_2,
-            v_min,
-            v_max,
-            envelope: Envelope::Region(Case::I),
-        }
+        Self { fov_rad, axis_rad: FRAC_PI_2, v_min, v_max, envelope: Envelope::Region(Case::I) }
     }
 
     /// Sensor axis q, rad.
@@ -104,10 +98,7 @@ impl PlanRequest {
     /// One operating point: ring radius d, spin φ̇ (rad/s), target speed V_t.
     #[must_use]
     pub fn ring(self, radius: f64, spin: f64, v_t: f64) -> Self {
-        self.envelope(Envelope::Point {
-            v_t,
-            spin_d: spin * radius,
-        })
+        self.envelope(Envelope::Point { v_t, spin_d: spin * radius })
     }
 
     /// Any envelope.
@@ -164,16 +155,11 @@ pub struct Plan {
 
 impl Plan {
     /// Sizes the ring for validated inputs.
-    pub fn new(
-        ap: &Aperture,
-        limits: &SpeedLimits,
-        envelope: &Envelope,
-    ) -> Result<Plan, PlanError> {
+    pub fn new(ap: &Aperture, limits: &SpeedLimits, envelope: &Envelope) -> Result<Plan, PlanError> {
         let exact = size_exact(ap, limits, envelope)?;
         let r = envelope.resolve(limits).map_err(SizingError::from)?;
-        let sees = |offsets: &[f64]| -> Result<bool, PlanError> {
-            Ok(envelope_gap(ap, limits, envelope, offsets)?.is_none())
-        };
+        let sees =
+            |offsets: &[f64]| -> Result<bool, PlanError> { Ok(envelope_gap(ap, limits, envelope, offsets)?.is_none()) };
         let naive = naive_count(ap);
         let naive_sees_all = sees(&Family::FullCircle.offsets(naive))?;
         let paper = paper_for(ap, limits, envelope, r.case, r.low.v_t, r.low.spin_d);
@@ -228,9 +214,7 @@ fn paper_for(
     spin_d: f64,
 ) -> Option<PaperCount> {
     match envelope {
-        Envelope::Region(Case::II) => {
-            paper_case_ii(ap, v_t, spin_d, max_separation_case_ii(limits))
-        }
+        Envelope::Region(Case::II) => paper_case_ii(ap, v_t, spin_d, max_separation_case_ii(limits)),
         _ => paper_count(ap, limits, case, v_t, spin_d),
     }
 }
@@ -258,11 +242,7 @@ impl fmt::Display for Plan {
             "sensor fov {:.1}°, axis {:.1}°; speeds [{}, {}] m/s; {}",
             self.fov_deg, self.axis_deg, self.speed_min, self.speed_max, self.envelope
         )?;
-        writeln!(
-            f,
-            "{:<6} {:>6} {:>9}  {:<11}  {:<8}  note",
-            "rule", "agents", "spacing", "layout", "covers"
-        )?;
+        writeln!(f, "{:<6} {:>6} {:>9}  {:<11}  {:<8}  note", "rule", "agents", "spacing", "layout", "covers")?;
         writeln!(
             f,
             "{:<6} {:>6} {:>8.2}°  {:<11}  {:<8}  ⌈2π/γ⌉",
@@ -277,10 +257,8 @@ impl fmt::Display for Plan {
             "{:<6} {:>6} {:>9}  {:<11}  {:<8}  {}",
             "paper",
             fmt_count(self.paper),
-            self.paper_spacing_deg
-                .map_or_else(|| "—".to_owned(), |s| format!("{s:.2}°")),
-            self.paper_family
-                .map_or_else(|| "—".to_owned(), |f| f.to_string()),
+            self.paper_spacing_deg.map_or_else(|| "—".to_owned(), |s| format!("{s:.2}°")),
+            self.paper_family.map_or_else(|| "—".to_owned(), |f| f.to_string()),
             fmt_yes(self.paper_sees_all),
             self.paper_rule.unwrap_or("no rule (needs q = 90°, φ̇ > 0)")
         )?;
@@ -302,11 +280,7 @@ impl fmt::Display for Plan {
             self.exact_family.to_string(),
             "yes"
         )?;
-        write!(
-            f,
-            "case {}; binding point V_t = {:.4} m/s, φ̇d = {:.4} m/s",
-            self.case, self.target_speed, self.spin_d
-        )?;
+        write!(f, "case {}; binding point V_t = {:.4} m/s, φ̇d = {:.4} m/s", self.case, self.target_speed, self.spin_d)?;
         if let Some(m) = self.max_separation_deg {
             write!(f, "; max|β| = {m:.2}°")?;
         }
@@ -329,11 +303,7 @@ pub struct BadAgentRule(pub String);
 
 impl fmt::Display for BadAgentRule {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "agents must be \"paper\", \"exact\", \"naive\" or a positive integer, got {:?}",
-            self.0
-        )
+        write!(f, "agents must be \"paper\", \"exact\", \"naive\" or a positive integer, got {:?}", self.0)
     }
 }
 
@@ -378,14 +348,9 @@ pub fn ring_slots(
     ring: &RingSpec,
 ) -> Result<Vec<f64>, PlanError> {
     if !(ring.radius.is_finite() && ring.radius > 0.0) {
-        return Err(PlanError::BadRadius {
-            radius: ring.radius,
-        });
+        return Err(PlanError::BadRadius { radius: ring.radius });
     }
-    let point = Envelope::Point {
-        v_t: ring.target_speed,
-        spin_d: ring.spin * ring.radius,
-    };
+    let point = Envelope::Point { v_t: ring.target_speed, spin_d: ring.spin * ring.radius };
     let (count, spacing) = match rule {
         AgentRule::Count(0) => return Err(PlanError::ZeroAgents),
         AgentRule::Count(n) => (n, TAU / n as f64),
@@ -395,8 +360,7 @@ pub fn ring_slots(
         }
         AgentRule::Paper => {
             let r = point.resolve(limits).map_err(SizingError::from)?;
-            let p = paper_for(ap, limits, &point, r.case, r.low.v_t, r.low.spin_d)
-                .ok_or(PlanError::NoPaperRule)?;
+            let p = paper_for(ap, limits, &point, r.case, r.low.v_t, r.low.spin_d).ok_or(PlanError::NoPaperRule)?;
             (p.count, p.spacing)
         }
         AgentRule::Exact => {
@@ -404,9 +368,7 @@ pub fn ring_slots(
             (s.count, s.spacing)
         }
     };
-    Ok((0..count)
-        .map(|i| wrap_angle(ring.first_alpha + spacing * i as f64))
-        .collect())
+    Ok((0..count).map(|i| wrap_angle(ring.first_alpha + spacing * i as f64)).collect())
 }
 
 #[cfg(test)]

@@ -37,32 +37,23 @@ impl fmt::Display for SensorError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NotFinite(what) => write!(f, "sensor {what} must be a finite number"),
-            Self::FovNotPositive { fov_rad } => write!(
-                f,
-                "sensor fov must be positive, got {:.4}°",
-                fov_rad.to_degrees()
-            ),
-            Self::FovAboveFullTurn { fov_rad } => write!(
-                f,
-                "sensor fov must be at most 360°, got {:.4}°",
-                fov_rad.to_degrees()
-            ),
-            Self::BadRange {
-                range_min,
-                range_max,
-            } => write!(
+            Self::FovNotPositive { fov_rad } => {
+                write!(f, "sensor fov must be positive, got {:.4}°", fov_rad.to_degrees())
+            }
+            Self::FovAboveFullTurn { fov_rad } => {
+                write!(f, "sensor fov must be at most 360°, got {:.4}°", fov_rad.to_degrees())
+            }
+            Self::BadRange { range_min, range_max } => write!(
                 f,
                 "sensor range must satisfy 0 ≤ range_min ≤ range_max, range_max > 0; \
                  got [{range_min}, {range_max}]"
             ),
-            Self::BadPieceCount { k } => write!(
-                f,
-                "cannot split the footprint into {k} convex pieces: need k ≥ 1 and fov/k < 180°"
-            ),
-            Self::TooCoarseForInnerFit { k } => write!(
-                f,
-                "{k} pieces are too coarse for an inner fit of this annulus; use more pieces"
-            ),
+            Self::BadPieceCount { k } => {
+                write!(f, "cannot split the footprint into {k} convex pieces: need k ≥ 1 and fov/k < 180°")
+            }
+            Self::TooCoarseForInnerFit { k } => {
+                write!(f, "{k} pieces are too coarse for an inner fit of this annulus; use more pieces")
+            }
         }
     }
 }
@@ -147,18 +138,8 @@ pub struct Sensor {
 
 impl Sensor {
     /// Validates the parameters (see [`SensorError`]).
-    pub fn new(
-        fov_rad: f64,
-        range_min: f64,
-        range_max: f64,
-        axis_rad: f64,
-    ) -> Result<Self, SensorError> {
-        let s = Self {
-            fov_rad,
-            range_min,
-            range_max,
-            axis_rad,
-        };
+    pub fn new(fov_rad: f64, range_min: f64, range_max: f64, axis_rad: f64) -> Result<Self, SensorError> {
+        let s = Self { fov_rad, range_min, range_max, axis_rad };
         s.validate()?;
         Ok(s)
     }
@@ -173,20 +154,14 @@ impl Sensor {
             return Err(SensorError::NotFinite("range_max"));
         }
         if self.range_min < 0.0 || self.range_min > self.range_max || self.range_max <= 0.0 {
-            return Err(SensorError::BadRange {
-                range_min: self.range_min,
-                range_max: self.range_max,
-            });
+            return Err(SensorError::BadRange { range_min: self.range_min, range_max: self.range_max });
         }
         Ok(())
     }
 
     #[must_use]
     pub fn aperture(&self) -> Aperture {
-        Aperture {
-            fov_rad: self.fov_rad,
-            axis_rad: self.axis_rad,
-        }
+        Aperture { fov_rad: self.fov_rad, axis_rad: self.axis_rad }
     }
 
     fn is_full_turn(&self) -> bool {
@@ -276,10 +251,7 @@ impl Sensor {
             min = min.inf(&p);
             max = max.sup(&p);
         }
-        Aabb {
-            min: agent_position + min,
-            max: agent_position + max,
-        }
+        Aabb { min: agent_position + min, max: agent_position + max }
     }
 }
 
@@ -295,26 +267,11 @@ mod tests {
 
     #[test]
     fn rejects_bad_parameters() {
-        assert!(matches!(
-            Sensor::new(0.0, 1.0, 2.0, 0.0),
-            Err(SensorError::FovNotPositive { .. })
-        ));
-        assert!(matches!(
-            Sensor::new(7.0, 1.0, 2.0, 0.0),
-            Err(SensorError::FovAboveFullTurn { .. })
-        ));
-        assert!(matches!(
-            Sensor::new(1.0, 3.0, 2.0, 0.0),
-            Err(SensorError::BadRange { .. })
-        ));
-        assert!(matches!(
-            Sensor::new(1.0, -1.0, 2.0, 0.0),
-            Err(SensorError::BadRange { .. })
-        ));
-        assert!(matches!(
-            Sensor::new(1.0, 0.0, f64::NAN, 0.0),
-            Err(SensorError::NotFinite("range_max"))
-        ));
+        assert!(matches!(Sensor::new(0.0, 1.0, 2.0, 0.0), Err(SensorError::FovNotPositive { .. })));
+        assert!(matches!(Sensor::new(7.0, 1.0, 2.0, 0.0), Err(SensorError::FovAboveFullTurn { .. })));
+        assert!(matches!(Sensor::new(1.0, 3.0, 2.0, 0.0), Err(SensorError::BadRange { .. })));
+        assert!(matches!(Sensor::new(1.0, -1.0, 2.0, 0.0), Err(SensorError::BadRange { .. })));
+        assert!(matches!(Sensor::new(1.0, 0.0, f64::NAN, 0.0), Err(SensorError::NotFinite("range_max"))));
         assert!(Sensor::new(TAU, 0.0, 1.0, 0.0).is_ok());
     }
 
@@ -368,10 +325,7 @@ mod tests {
                 let n = poly.len();
                 for i in 0..n {
                     let (a, b, c) = (poly[i], poly[(i + 1) % n], poly[(i + 2) % n]);
-                    assert!(
-                        cross(b - a, c - b) > 0.0,
-                        "{fov_deg}°: not strictly convex CCW"
-                    );
+                    assert!(cross(b - a, c - b) > 0.0, "{fov_deg}°: not strictly convex CCW");
                 }
             }
             // Grid of body-frame points: inside an inner piece ⇒ in the
@@ -386,48 +340,27 @@ mod tests {
                     }
                     if inside {
                         seen += 1;
-                        assert!(
-                            outer.iter().any(|poly| in_poly(poly, p)),
-                            "{fov_deg}°: {p:?} uncovered"
-                        );
+                        assert!(outer.iter().any(|poly| in_poly(poly, p)), "{fov_deg}°: {p:?} uncovered");
                     }
                 }
             }
             assert!(seen > 100);
         }
         let s = sensor(90.0);
-        assert_eq!(
-            s.footprint_pieces(0, PieceFit::Outer),
-            Err(SensorError::BadPieceCount { k: 0 })
-        );
+        assert_eq!(s.footprint_pieces(0, PieceFit::Outer), Err(SensorError::BadPieceCount { k: 0 }));
         let wide = Sensor::new(TAU, 2.0, 8.0, 0.0).unwrap();
-        assert_eq!(
-            wide.footprint_pieces(2, PieceFit::Outer),
-            Err(SensorError::BadPieceCount { k: 2 })
-        );
+        assert_eq!(wide.footprint_pieces(2, PieceFit::Outer), Err(SensorError::BadPieceCount { k: 2 }));
         let thin = Sensor::new(3.0, 7.9, 8.0, 0.0).unwrap();
-        assert_eq!(
-            thin.footprint_pieces(1, PieceFit::Inner),
-            Err(SensorError::TooCoarseForInnerFit { k: 1 })
-        );
+        assert_eq!(thin.footprint_pieces(1, PieceFit::Inner), Err(SensorError::TooCoarseForInnerFit { k: 1 }));
     }
 
     #[test]
     fn aabb_is_tight() {
         let p = Vec2::new(3.0, -2.0);
-        for (fov_deg, axis_deg, heading) in [
-            (90.0, 90.0, 0.0),
-            (360.0, 0.0, 1.0),
-            (60.0, 0.0, 2.5),
-            (270.0, 45.0, -0.4),
-        ] {
-            let s = Sensor::new(
-                f64::to_radians(fov_deg),
-                2.0,
-                8.0,
-                f64::to_radians(axis_deg),
-            )
-            .unwrap();
+        for (fov_deg, axis_deg, heading) in
+            [(90.0, 90.0, 0.0), (360.0, 0.0, 1.0), (60.0, 0.0, 2.5), (270.0, 45.0, -0.4)]
+        {
+            let s = Sensor::new(f64::to_radians(fov_deg), 2.0, 8.0, f64::to_radians(axis_deg)).unwrap();
             let b = s.aabb(p, heading);
             // Every sampled footprint point is in the box, and the samples
             // reach every side of it.
@@ -444,10 +377,7 @@ mod tests {
                     hi = hi.sup(&q);
                 }
             }
-            assert!(
-                (lo - b.min).norm() < 1e-4 && (hi - b.max).norm() < 1e-4,
-                "{fov_deg}°: {b:?}"
-            );
+            assert!((lo - b.min).norm() < 1e-4 && (hi - b.max).norm() < 1e-4, "{fov_deg}°: {b:?}");
         }
     }
 }

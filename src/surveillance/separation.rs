@@ -46,18 +46,13 @@ impl RingMotion {
     /// q = π/2. Undefined where the agent would stand still.
     pub fn separation(&self, kappa: f64) -> Result<f64, UndefinedAngle> {
         let (s, c) = kappa.sin_cos();
-        angle_of(crate::geometry::Vec2::new(
-            self.spin_d - self.v_t * s,
-            self.v_t * c,
-        ))
+        angle_of(crate::geometry::Vec2::new(self.spin_d - self.v_t * s, self.v_t * c))
     }
 
     /// β for a sensor axis q: eq. (11) shifted by π/2 − q (see
     /// [`separation_from_pose`]).
     pub fn separation_for(&self, kappa: f64, aperture: &Aperture) -> Result<f64, UndefinedAngle> {
-        Ok(wrap_angle(
-            self.separation(kappa)? + FRAC_PI_2 - aperture.axis_rad,
-        ))
+        Ok(wrap_angle(self.separation(kappa)? + FRAC_PI_2 - aperture.axis_rad))
     }
 
     /// Eq. (12): ∂β/∂κ = (V_t² − V_t φ̇d sin κ)/((φ̇d)² + V_t² − 2V_t φ̇d sin κ).

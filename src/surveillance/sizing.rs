@@ -184,10 +184,7 @@ impl ExactSizing {
 #[must_use]
 pub fn layout_gap(aperture: &Aperture, offsets: &[f64], motion: RingMotion) -> Option<Gap> {
     let seen = visible_set(motion, aperture).spans();
-    let spans: Vec<_> = offsets
-        .iter()
-        .flat_map(|&o| seen.iter().map(move |s| s.shifted_back(o)))
-        .collect();
+    let spans: Vec<_> = offsets.iter().flat_map(|&o| seen.iter().map(move |s| s.shifted_back(o))).collect();
     widest_gap(&spans)
 }
 
@@ -202,15 +199,8 @@ fn check_points(aperture: &Aperture, r: &Resolved) -> (Vec<RingMotion>, Certific
     if centre.abs() <= 0.5 * aperture.fov_rad {
         return (ends(), Certificate::Exact);
     }
-    let pts = (0..=ENVELOPE_SAMPLES)
-        .map(|i| r.along(i as f64 / ENVELOPE_SAMPLES as f64))
-        .collect();
-    (
-        pts,
-        Certificate::Sampled {
-            points: ENVELOPE_SAMPLES + 1,
-        },
-    )
+    let pts = (0..=ENVELOPE_SAMPLES).map(|i| r.along(i as f64 / ENVELOPE_SAMPLES as f64)).collect();
+    (pts, Certificate::Sampled { points: ENVELOPE_SAMPLES + 1 })
 }
 
 /// Whether the layout `offsets` sees the target for every heading and every
@@ -223,39 +213,26 @@ pub fn envelope_gap(
 ) -> Result<Option<(RingMotion, Gap)>, SizingError> {
     let r = envelope.resolve(limits)?;
     let (pts, _) = check_points(aperture, &r);
-    Ok(pts
-        .into_iter()
-        .find_map(|m| layout_gap(aperture, offsets, m).map(|g| (m, g))))
+    Ok(pts.into_iter().find_map(|m| layout_gap(aperture, offsets, m).map(|g| (m, g))))
 }
 
 /// The smallest N, over the full- and half-circle families, that sees the
 /// target for every heading and envelope point.
-pub fn size_exact(
-    aperture: &Aperture,
-    limits: &SpeedLimits,
-    envelope: &Envelope,
-) -> Result<ExactSizing, SizingError> {
+pub fn size_exact(aperture: &Aperture, limits: &SpeedLimits, envelope: &Envelope) -> Result<ExactSizing, SizingError> {
     let r = envelope.resolve(limits)?;
     let (pts, certificate) = check_points(aperture, &r);
-    let sets: Vec<(RingMotion, Visible)> =
-        pts.iter().map(|&m| (m, visible_set(m, aperture))).collect();
-    let (worst, worst_set) = sets
-        .iter()
-        .min_by(|a, b| a.1.measure().total_cmp(&b.1.measure()))
-        .expect("at least one point");
+    let sets: Vec<(RingMotion, Visible)> = pts.iter().map(|&m| (m, visible_set(m, aperture))).collect();
+    let (worst, worst_set) =
+        sets.iter().min_by(|a, b| a.1.measure().total_cmp(&b.1.measure())).expect("at least one point");
     let min_measure = worst_set.measure();
     if min_measure <= 0.0 {
-        return Err(SizingError::Unobservable {
-            v_t: worst.v_t,
-            spin_d: worst.spin_d,
-        });
+        return Err(SizingError::Unobservable { v_t: worst.v_t, spin_d: worst.spin_d });
     }
     // Measure bound: N translates of S cover the circle only if N·|S| ≥ 2π.
     let lower_bound = ceil_count(TAU / min_measure).ok_or(SizingError::TooManyAgents)?;
     let fails = |family: Family, n: usize| -> Option<(RingMotion, Gap)> {
         let offsets = family.offsets(n);
-        pts.iter()
-            .find_map(|&m| layout_gap(aperture, &offsets, m).map(|g| (m, g)))
+        pts.iter().find_map(|&m| layout_gap(aperture, &offsets, m).map(|g| (m, g)))
     };
     for n in lower_bound..=MAX_AGENTS {
         let Some(family) = Family::ALL.into_iter().find(|&f| fails(f, n).is_none()) else {
@@ -266,12 +243,7 @@ pub fn size_exact(
                 .into_iter()
                 .map(|f| {
                     let (motion, gap) = fails(f, n - 1).expect("searched and failed");
-                    Shortfall {
-                        family: f,
-                        count: n - 1,
-                        motion,
-                        gap,
-                    }
+                    Shortfall { family: f, count: n - 1, motion, gap }
                 })
                 .collect()
         } else {
@@ -316,14 +288,8 @@ mod tests {
     fn unobservable_and_full_turn() {
         let l = SpeedLimits::new(1.0, 2.0).unwrap();
         let ap = Aperture::paper(1.0).unwrap();
-        let neg = Envelope::Point {
-            v_t: 0.5,
-            spin_d: -1.5,
-        };
-        assert!(matches!(
-            size_exact(&ap, &l, &neg),
-            Err(SizingError::Unobservable { .. })
-        ));
+        let neg = Envelope::Point { v_t: 0.5, spin_d: -1.5 };
+        assert!(matches!(size_exact(&ap, &l, &neg), Err(SizingError::Unobservable { .. })));
         let full = Aperture::paper(TAU).unwrap();
         assert_eq!(size_exact(&full, &l, &neg).unwrap().count, 1);
     }
@@ -333,10 +299,7 @@ mod tests {
         let l = SpeedLimits::new(1.0, 2.0).unwrap();
         // Axis 60° off the centre direction, γ/2 = 20°: β₀ outside the sensor.
         let ap = Aperture::new(40f64.to_radians(), 150f64.to_radians()).unwrap();
-        let env = Envelope::Range {
-            v_t: (0.3, 0.5),
-            spin_d: (1.5, 1.5),
-        };
+        let env = Envelope::Range { v_t: (0.3, 0.5), spin_d: (1.5, 1.5) };
         let s = size_exact(&ap, &l, &env);
         // |β| ≤ arcsin(1/3) < 40°: the sensor never reaches the target.
         assert!(matches!(s, Err(SizingError::Unobservable { .. })), "{s:?}");

@@ -93,11 +93,7 @@ pub fn visible_set(motion: RingMotion, aperture: &Aperture) -> Visible {
     let centre = wrap_angle(c - beta0);
     if v == 0.0 {
         // β ≡ β₀: seen everywhere or nowhere.
-        return if centre.abs() <= half + GAP_TOL {
-            Visible::Everywhere
-        } else {
-            Visible::Arcs(Vec::new())
-        };
+        return if centre.abs() <= half + GAP_TOL { Visible::Everywhere } else { Visible::Arcs(Vec::new()) };
     }
     // Case II (and the boundary R = 1).
     let big_r = w.abs() / v;
@@ -155,28 +151,15 @@ mod tests {
             hits += usize::from(seen);
         }
         let frac = hits as f64 / f64::from(n) * TAU;
-        assert!(
-            (frac - s.measure()).abs() < 1e-3,
-            "{motion:?}: {frac} vs {}",
-            s.measure()
-        );
+        assert!((frac - s.measure()).abs() < 1e-3, "{motion:?}: {frac} vs {}", s.measure());
     }
 
     #[test]
     fn matches_sampled_separation() {
-        for (v, w) in [
-            (1.5, 0.5),
-            (1.5, -0.5),
-            (1.2, 0.0),
-            (0.5, 1.5),
-            (0.5, -1.5),
-            (0.2, 1.1),
-            (0.3, -1.4),
-        ] {
+        for (v, w) in [(1.5, 0.5), (1.5, -0.5), (1.2, 0.0), (0.5, 1.5), (0.5, -1.5), (0.2, 1.1), (0.3, -1.4)] {
             for fov_deg in [30.0, 90.0, 170.0, 300.0] {
                 for axis_deg in [90.0, 60.0, -90.0, 180.0, 10.0] {
-                    let ap =
-                        Aperture::new(f64::to_radians(fov_deg), f64::to_radians(axis_deg)).unwrap();
+                    let ap = Aperture::new(f64::to_radians(fov_deg), f64::to_radians(axis_deg)).unwrap();
                     check(RingMotion::new(v, w), ap);
                 }
             }
@@ -186,8 +169,7 @@ mod tests {
     #[test]
     fn paper_widths_in_case_ii() {
         let (v, w, g) = (0.5, 1.5, 20f64.to_radians());
-        let Visible::Arcs(a) = visible_set(RingMotion::new(v, w), &Aperture::paper(g).unwrap())
-        else {
+        let Visible::Arcs(a) = visible_set(RingMotion::new(v, w), &Aperture::paper(g).unwrap()) else {
             panic!("partial visibility expected")
         };
         let x = (w / v * (0.5 * g).sin()).asin();
@@ -198,11 +180,7 @@ mod tests {
         // Δ₁ centred on κ = −π/2, Δ₂ on κ = π/2.
         for s in &a {
             let mid = wrap_angle(s.start + 0.5 * s.len);
-            let want = if s.len > 2.0 * x - g + 1e-9 {
-                -FRAC_PI_2
-            } else {
-                FRAC_PI_2
-            };
+            let want = if s.len > 2.0 * x - g + 1e-9 { -FRAC_PI_2 } else { FRAC_PI_2 };
             assert!((mid - want).abs() < 1e-12);
         }
     }
@@ -210,13 +188,7 @@ mod tests {
     #[test]
     fn standing_target() {
         let ap = Aperture::paper(0.5).unwrap();
-        assert_eq!(
-            visible_set(RingMotion::new(0.0, 1.0), &ap),
-            Visible::Everywhere
-        );
-        assert_eq!(
-            visible_set(RingMotion::new(0.0, -1.0), &ap),
-            Visible::Arcs(vec![])
-        );
+        assert_eq!(visible_set(RingMotion::new(0.0, 1.0), &ap), Visible::Everywhere);
+        assert_eq!(visible_set(RingMotion::new(0.0, -1.0), &ap), Visible::Arcs(vec![]));
     }
 }

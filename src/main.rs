@@ -1,17 +1,112 @@
-//! The `vigil` command line.
+//! The `vigil` command line: parses flags and calls the library.
+//!
+//! Exit status: 0 success; 1 the run failed or an `[expect]` was not met;
+//! 2 bad input (usage, an unreadable or invalid world).
 
-use clap::Parser;
+mod cli;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
 
 /// Formation control and cooperative surveillance of a moving target by
 /// nonholonomic ground robots, simulated on Rapier.
 #[derive(Parser, Debug)]
 #[command(name = "vigil", version, about)]
-struct Cli {}
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
 
-fn main() {
-    let _cli = Cli::parse();
-    println!(
-        "vigil {}: the run, check and plan commands arrive with the world-file release",
-        env!("CARGO_PKG_VERSION")
-    );
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a world and report its metrics.
+    Run {
+        /// The world file (TOML).
+        world: PathBuf,
+        /// Write trajectory.csv, summary.json and plot.svg here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Which plant integrates the agents.
+        #[arg(long, value_enum, default_value_t = PlantArg::Physics)]
+        plant: PlantArg,
+        /// Replaces the world's seed.
+        #[arg(long, value_name = "N")]
+        seed: Option<u64>,
+        /// Replaces the world's duration, s.
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
+        /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a world and print the resolved scenario.
+    Check {
+        world: PathBuf,
+        /// Print the resolved scenario as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Size the sensor ring: naive, the paper's N and the exact N.
+    Plan {
+        /// Take sensor, speeds and ring from this world.
+        world: Option<PathBuf>,
+        #[arg(long, value_name = "G", required_unless_present = "world", conflicts_with = "world")]
+        fov_deg: Option<f64>,
+        #[arg(long, value_name = "A", required_unless_present = "world", conflicts_with = "world")]
+        speed_min: Option<f64>,
+        #[arg(long, value_name = "B", required_unless_present = "world", conflicts_with = "world")]
+        speed_max: Option<f64>,
+        /// Sensor axis from the heading [90].
+        #[arg(long, value_name = "Q", conflicts_with = "world")]
+        axis_deg: Option<f64>,
+        /// Size for one operating point: ring radius d (with --spin-deg-s and --target-speed).
+        #[arg(long, value_name = "D", requires_all = ["spin_deg_s", "target_speed"], conflicts_with = "world")]
+        radius: Option<f64>,
+        #[arg(long, value_name = "W", allow_hyphen_values = true, requires = "radius", conflicts_with = "world")]
+        spin_deg_s: Option<f64>,
+        #[arg(long, value_name = "V", requires = "radius", conflicts_with = "world")]
+        target_speed: Option<f64>,
+        /// Print the plan as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum PlantArg {
+    Physics,
+    Kinematic,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = match args.command {
+        Command::Run { world, out, plant, seed, duration, json, quiet } => cli::run::run(&cli::run::RunArgs {
+            world,
+            out,
+            kinematic: plant == PlantArg::Kinematic,
+            seed,
+            duration,
+            json,
+            quiet,
+        }),
+        Command::Check { world, json } => cli::check::check(&world, json),
+        Command::Plan { world, fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed, json } => {
+            let flags =
+                cli::plan::PlanFlags { fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed };
+            cli::plan::plan(world.as_deref(), &flags, json)
+        }
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("vigil: {e}");
+            ExitCode::from(e.status())
+        }
+    }
 }

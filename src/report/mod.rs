@@ -1,1 +1,6 @@
-//! Outputs: trajectory CSV, summary JSON and the SVG figure.
+//! Outputs of a run: `trajectory.csv`, `summary.json` and `plot.svg`, each
+//! written whole or not at all.
+
+pub mod atomic;
+pub mod figure;
+pub mod scenario;

@@ -1,1 +1,186 @@
-//! The world file: TOML schema, validation, and the typed scenario.
+//! The world file: TOML in, a checked [`Scenario`] out.
+//!
+//! Loading goes in three stages, each with errors that name the file, the
+//! line and column, the key and what was expected:
+//!
+//! 1. **Bytes**: at most [`MAX_WORLD_BYTES`], UTF-8, nesting at most
+//!    [`MAX_NESTING`] deep (so no input can exhaust the parser's stack).
+//! 2. **Shape**: `toml` and serde against [`schema`]: TOML syntax,
+//!    duplicate keys, value types, missing and unknown keys.
+//! 3. **Values**: [`validate`]: finite numbers, positive where physical,
+//!    ordered ranges, a slot layout, feasibility by eq. (10) when agents ring
+//!    a target, initial poses drawn from the seed.
+//!
+//! Keys, units and defaults are listed in the README's "World format".
+
+pub mod error;
+mod ring;
+pub mod scenario;
+pub mod schema;
+pub mod validate;
+
+pub use error::{Source, WorldError};
+pub use scenario::{AgentSpec, Bound, Expectation, NoSlip, Obstacle, RingChoice, Scenario, TargetSpec};
+
+/// Largest world file accepted, bytes.
+pub const MAX_WORLD_BYTES: usize = 16 * 1024 * 1024;
+/// Deepest nesting of arrays and inline tables accepted.
+pub const MAX_NESTING: usize = 32;
+
+/// Values from the command line that replace the world file's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Overrides {
+    /// Replaces `world.seed`.
+    pub seed: Option<u64>,
+    /// Replaces `world.duration`, s.
+    pub duration: Option<f64>,
+}
+
+/// Reads and resolves a world file.
+pub fn load(path: &std::path::Path) -> Result<Scenario, WorldError> {
+    load_with(path, Overrides::default())
+}
+
+/// Reads and resolves a world file, with command-line overrides.
+pub fn load_with(path: &std::path::Path, overrides: Overrides) -> Result<Scenario, WorldError> {
+    let file = path.display().to_string();
+    let fail = |message: String| WorldError { file: file.clone(), line: 0, column: 0, key: String::new(), message };
+    let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+    if meta.len() > MAX_WORLD_BYTES as u64 {
+        return Err(fail(format!(
+            "the file is {} bytes; world files are limited to {MAX_WORLD_BYTES} bytes",
+            meta.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+    parse_bytes(&bytes, &file, overrides)
+}
+
+/// Resolves a world file's bytes; `file` names it in errors.
+pub fn parse_bytes(bytes: &[u8], file: &str, overrides: Overrides) -> Result<Scenario, WorldError> {
+    if bytes.len() > MAX_WORLD_BYTES {
+        let message = format!("the file is {} bytes; world files are limited to {MAX_WORLD_BYTES} bytes", bytes.len());
+        return Err(WorldError { file: file.to_owned(), line: 0, column: 0, key: String::new(), message });
+    }
+    let text = match std::str::from_utf8(bytes) {
+        Ok(text) => text,
+        Err(e) => {
+            let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or("");
+            let src = Source { file, text: valid };
+            let (line, column) = src.line_column(valid.len());
+            return Err(WorldError {
+                file: file.to_owned(),
+                line,
+                column,
+                key: String::new(),
+                message: "expected UTF-8 text (a TOML world file), found invalid bytes".to_owned(),
+            });
+        }
+    };
+    parse(text, file, overrides)
+}
+
+/// Resolves a world file's text; `file` names it in errors.
+pub fn parse(text: &str, file: &str, overrides: Overrides) -> Result<Scenario, WorldError> {
+    let src = Source { file, text };
+    if text.trim().is_empty() {
+        return Err(src.error(
+            Some(0..0),
+            "",
+            "the file is empty; expected a world with [world] and [formation] tables",
+        ));
+    }
+    if let Some(offset) = too_deep(text) {
+        return Err(src.error(
+            Some(offset..offset + 1),
+            &src.key_at(offset),
+            format!("arrays and inline tables nest deeper than {MAX_NESTING} levels"),
+        ));
+    }
+    let mut raw: schema::WorldFile = toml::from_str(text).map_err(|e| shape_error(&src, &e))?;
+    if let Some(seed) = overrides.seed {
+        let span = raw.world.seed.as_ref().map_or(0..0, toml::Spanned::span);
+        raw.world.seed = Some(toml::Spanned::new(span, i64::try_from(seed).unwrap_or(i64::MAX)));
+    }
+    if let Some(duration) = overrides.duration {
+        raw.world.duration = toml::Spanned::new(raw.world.duration.span(), duration);
+    }
+    validate::resolve(&raw, src)
+}
+
+/// A TOML or serde error, with the key it concerns. serde names a missing or
+/// unknown field without its table; the table is read off the text at the
+/// error's position.
+fn shape_error(src: &Source<'_>, e: &toml::de::Error) -> WorldError {
+    let span = e.span();
+    let message = e.message().trim();
+    // A span over the whole document means the top level, not its first table.
+    let whole = span.as_ref().is_some_and(|s| s.start == 0 && (s.end == 0 || s.end >= src.text.trim_end().len()));
+    let here = if whole { String::new() } else { span.as_ref().map(|s| src.key_at(s.start)).unwrap_or_default() };
+    let field = |prefix: &str| {
+        message.strip_prefix(prefix).and_then(|rest| rest.strip_prefix('`')).and_then(|rest| rest.split('`').next())
+    };
+    if let Some(name) = field("missing field ") {
+        // The span covers the table that lacks the field.
+        let key = if here.is_empty() { name.to_owned() } else { format!("{here}.{name}") };
+        return src.error(span, &key, format!("missing key `{key}`"));
+    }
+    if let Some(name) = field("unknown field ") {
+        let expected = message.split_once(", expected ").map_or(String::new(), |(_, e)| format!("; expected {e}"));
+        let key = if here.ends_with(name) {
+            here
+        } else if here.is_empty() {
+            name.to_owned()
+        } else {
+            format!("{here}.{name}")
+        };
+        return src.error(span, &key, format!("unknown key `{name}`{expected}"));
+    }
+    src.error(span, &here, message.to_owned())
+}
+
+/// The offset where brackets or braces first nest deeper than
+/// [`MAX_NESTING`], outside strings and comments (table headers count as one).
+fn too_deep(text: &str) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'#' => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            quote @ (b'"' | b'\'') => {
+                let triple = bytes.get(i..i + 3) == Some(&[quote, quote, quote]);
+                i += if triple { 3 } else { 1 };
+                while i < bytes.len() {
+                    if quote == b'"' && bytes[i] == b'\\' {
+                        i += 2;
+                        continue;
+                    }
+                    if triple {
+                        if bytes.get(i..i + 3) == Some(&[quote, quote, quote]) {
+                            i += 2;
+                            break;
+                        }
+                    } else if bytes[i] == quote || bytes[i] == b'\n' {
+                        break;
+                    }
+                    i += 1;
+                }
+            }
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some(i);
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}

@@ -1,0 +1,81 @@
+//! `vigil check WORLD`: validate and print the resolved scenario.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use super::CliError;
+use vigil::report::scenario::scenario_json;
+use vigil::world;
+
+pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
+    let s = world::load(path)?;
+    if json {
+        let text = serde_json::to_string_pretty(&scenario_json(&s)).map_err(|e| CliError::Failed(e.to_string()))?;
+        println!("{text}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("{}: ok — {}", path.display(), s.name);
+    println!(
+        "  {} s at dt = {} s ({} steps), seed {}, settled from {} s",
+        s.duration,
+        s.dt,
+        (s.duration / s.dt).round(),
+        s.seed,
+        s.settle_time
+    );
+    let l = &s.agent.limits;
+    println!(
+        "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, no-slip {:?})",
+        s.slots.len(),
+        s.agent.radius,
+        s.agent.mass,
+        l.speed_min,
+        l.speed_max,
+        l.accel_max,
+        l.turn_rate_max.to_degrees(),
+        s.agent.no_slip
+    );
+    if let Some(sensor) = &s.agent.sensor {
+        println!(
+            "  sensor: fov {:.1}°, range [{}, {}] m, axis {:.1}°",
+            sensor.fov_rad.to_degrees(),
+            sensor.range_min,
+            sensor.range_max,
+            sensor.axis_rad.to_degrees()
+        );
+    }
+    if let Some(t) = &s.target {
+        println!(
+            "  target: from ({}, {}) heading {:.1}° at {} m/s, turning {:.2}°/s, {} maneuvers",
+            t.position.x,
+            t.position.y,
+            t.heading.to_degrees(),
+            t.speed,
+            t.turn_rate.to_degrees(),
+            t.maneuvers.len()
+        );
+    }
+    if let Some(r) = &s.ring {
+        println!(
+            "  ring: {} agents by rule `{}`, spacing {:.2}°{}",
+            r.agents,
+            r.rule,
+            r.spacing.to_degrees(),
+            r.case.as_ref().map_or(String::new(), |c| format!(", case {c}"))
+        );
+    }
+    println!(
+        "  slots (d m, α°): {}",
+        s.slots
+            .iter()
+            .take(12)
+            .map(|sl| format!("({}, {:.1})", sl.distance, sl.alpha.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    if s.slots.len() > 12 {
+        println!("  … and {} more", s.slots.len() - 12);
+    }
+    println!("  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
+    Ok(ExitCode::SUCCESS)
+}

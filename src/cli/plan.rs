@@ -1,0 +1,68 @@
+//! `vigil plan`: naive, paper and exact ring sizes, from a world or flags.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use super::CliError;
+use vigil::surveillance::{Plan, PlanRequest};
+use vigil::world;
+
+/// The sizing flags of `vigil plan` (degrees and m/s, as typed).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanFlags {
+    pub fov_deg: Option<f64>,
+    pub speed_min: Option<f64>,
+    pub speed_max: Option<f64>,
+    pub axis_deg: Option<f64>,
+    pub radius: Option<f64>,
+    pub spin_deg_s: Option<f64>,
+    pub target_speed: Option<f64>,
+}
+
+fn request_from_world(path: &Path) -> Result<PlanRequest, CliError> {
+    let s = world::load(path)?;
+    let sensor = s.agent.sensor.ok_or_else(|| {
+        CliError::Input(format!(
+            "{}: `agent.sensor`: plan sizes a sensor ring; the world has no sensor",
+            path.display()
+        ))
+    })?;
+    let l = &s.agent.limits;
+    let mut request = PlanRequest::new(sensor.fov_rad, l.speed_min, l.speed_max).axis(sensor.axis_rad);
+    if let (Some(target), Some(slot)) = (&s.target, s.slots.first()) {
+        request = request.ring(slot.distance, s.leaders.spin, target.speed);
+    }
+    Ok(request)
+}
+
+fn request_from_flags(f: &PlanFlags) -> Result<PlanRequest, CliError> {
+    let need =
+        |v: Option<f64>, flag: &str| v.ok_or_else(|| CliError::Input(format!("plan needs --{flag} (or a world file)")));
+    let mut request = PlanRequest::new(
+        need(f.fov_deg, "fov-deg")?.to_radians(),
+        need(f.speed_min, "speed-min")?,
+        need(f.speed_max, "speed-max")?,
+    );
+    if let Some(axis) = f.axis_deg {
+        request = request.axis(axis.to_radians());
+    }
+    if let (Some(d), Some(spin), Some(v_t)) = (f.radius, f.spin_deg_s, f.target_speed) {
+        request = request.ring(d, spin.to_radians(), v_t);
+    }
+    Ok(request)
+}
+
+pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitCode, CliError> {
+    let request = match world {
+        Some(path) => request_from_world(path)?,
+        None => request_from_flags(flags)?,
+    };
+    let plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
+    if json {
+        let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
+        println!("{text}");
+    } else {
+        print!("{plan}");
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,56 @@
+//! Laying out a ring of slots from `formation.agents`: a whole number, or a
+//! sizing rule of [`crate::surveillance`] (`naive`, `paper`, `exact`).
+
+use std::f64::consts::TAU;
+
+use toml::Spanned;
+
+use super::error::{Source, WorldError};
+use super::scenario::{AgentSpec, RingChoice, TargetSpec};
+use crate::geometry::wrap_angle;
+use crate::surveillance::plan::BadAgentRule;
+use crate::surveillance::{AgentRule, RingSpec, SpeedLimits, ring_slots};
+
+/// Ring slot angles αᵢ (rad) and how their number was chosen.
+pub fn layout(
+    src: Source<'_>,
+    rule: Option<&Spanned<toml::Value>>,
+    agent: &AgentSpec,
+    target: Option<&TargetSpec>,
+    spin: f64,
+    radius: f64,
+    first_alpha: f64,
+) -> Result<(Vec<f64>, RingChoice), WorldError> {
+    let key = "formation.agents";
+    let Some(rule) = rule else {
+        return Err(src.error(None, key, "a ring needs `agents`: \"paper\", \"exact\", \"naive\" or a whole number"));
+    };
+    let fail = |message: String| src.error(Some(rule.span()), key, message);
+    let evenly = |n: usize, spacing: f64| (0..n).map(|i| first_alpha + spacing * i as f64).collect::<Vec<_>>();
+    match rule.get_ref() {
+        toml::Value::Integer(n) if (1..=100_000).contains(n) => {
+            let n = *n as usize;
+            let spacing = TAU / n as f64;
+            Ok((evenly(n, spacing), RingChoice { rule: "fixed".into(), agents: n, spacing, case: None }))
+        }
+        toml::Value::Integer(n) => Err(fail(format!("expected a whole number of agents from 1 to 100000, got {n}"))),
+        toml::Value::String(name) if matches!(name.as_str(), "paper" | "exact" | "naive") => {
+            let rule: AgentRule = name.parse().map_err(|e: BadAgentRule| fail(e.to_string()))?;
+            let sensor = agent.sensor.ok_or_else(|| {
+                fail(format!(
+                    "agents = \"{name}\" sizes the ring for a sensor: add agent.sensor = {{ fov_deg = …, range_max = … }}"
+                ))
+            })?;
+            let target = target.ok_or_else(|| fail(format!("agents = \"{name}\" sizes the ring around a [target]")))?;
+            let limits =
+                SpeedLimits::new(agent.limits.speed_min, agent.limits.speed_max).map_err(|e| fail(e.to_string()))?;
+            let ring = RingSpec { radius, spin, target_speed: target.speed, first_alpha };
+            let alphas = ring_slots(rule, &sensor.aperture(), &limits, &ring).map_err(|e| fail(e.to_string()))?;
+            let case = limits.classify(target.speed, spin * radius).ok().map(|c| c.to_string());
+            let n = alphas.len();
+            let spacing = if n > 1 { wrap_angle(alphas[1] - alphas[0]).rem_euclid(TAU) } else { TAU };
+            Ok((alphas, RingChoice { rule: name.clone(), agents: n, spacing, case }))
+        }
+        other => Err(fail(format!("expected \"paper\", \"exact\", \"naive\" or a whole number, got {other}"))),
+    }
+}

@@ -1,0 +1,162 @@
+//! The world file as written: serde types mirroring DESIGN.md's keys one
+//! to one, every table closed to unknown keys, every value that validation
+//! checks wrapped in [`Spanned`] so an error can point at it.
+//!
+//! Nothing here is checked beyond TOML types; [`super::validate`] turns a
+//! [`WorldFile`] into a [`super::Scenario`].
+
+use serde::Deserialize;
+use toml::Spanned;
+
+pub type Number = Spanned<f64>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldFile {
+    pub world: WorldSection,
+    #[serde(default)]
+    pub agent: AgentSection,
+    #[serde(default)]
+    pub controller: ControllerSection,
+    pub target: Option<TargetSection>,
+    pub formation: Spanned<FormationSection>,
+    pub initial: Option<InitialSection>,
+    #[serde(default)]
+    pub obstacle: Vec<Spanned<ObstacleSection>>,
+    pub expect: Option<Spanned<toml::Table>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSection {
+    pub name: Option<String>,
+    pub duration: Number,
+    pub dt: Number,
+    pub seed: Option<Spanned<i64>>,
+    pub settle_time: Option<Number>,
+    /// Record every k-th step in trajectory.csv (default: about 10 rows per second).
+    pub record_every: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentSection {
+    pub radius: Option<Number>,
+    pub mass: Option<Number>,
+    pub speed_min: Option<Number>,
+    pub speed_max: Option<Number>,
+    pub accel_max: Option<Number>,
+    pub turn_rate_max_deg_s: Option<Number>,
+    pub turn_accel_max_deg_s2: Option<Number>,
+    pub safety_distance: Option<Number>,
+    /// `"ideal"` or `{ friction = μ }`.
+    pub no_slip: Option<Spanned<toml::Value>>,
+    pub sensor: Option<Spanned<SensorSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSection {
+    pub fov_deg: Number,
+    pub range_min: Option<Number>,
+    pub range_max: Number,
+    pub axis_deg: Option<Number>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSection {
+    pub lambda: Option<Spanned<[f64; 2]>>,
+    pub gamma: Option<Spanned<[f64; 2]>>,
+    pub speed_floor: Option<Number>,
+    pub leader_clearance: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSection {
+    pub x: Option<Number>,
+    pub y: Option<Number>,
+    pub heading_deg: Option<Number>,
+    pub speed: Number,
+    pub turn_rate_deg_s: Option<Number>,
+    pub radius: Option<Number>,
+    #[serde(default)]
+    pub maneuvers: Vec<Spanned<ManeuverSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManeuverSection {
+    pub at: Number,
+    pub speed: Option<Number>,
+    pub turn_rate_deg_s: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FormationSection {
+    pub leader: Spanned<String>,
+    pub b1: Option<Number>,
+    pub phase_deg: Option<Number>,
+    pub spin_deg_s: Option<Number>,
+    pub radius: Option<Number>,
+    /// `"paper"`, `"exact"`, `"naive"` or a whole number.
+    pub agents: Option<Spanned<toml::Value>>,
+    pub first_alpha_deg: Option<Number>,
+    pub slots: Option<Spanned<Vec<Spanned<SlotSection>>>>,
+    pub path: Option<Spanned<PathSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlotSection {
+    pub d: Number,
+    pub alpha_deg: Number,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathSection {
+    pub kind: Spanned<String>,
+    pub start: Option<Spanned<[f64; 2]>>,
+    pub velocity: Option<Spanned<[f64; 2]>>,
+    pub center: Option<Spanned<[f64; 2]>>,
+    pub radius: Option<Number>,
+    pub speed: Option<Number>,
+    pub phase_deg: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSection {
+    pub region: Option<Spanned<RegionSection>>,
+    pub speed: Option<Number>,
+    pub poses: Option<Spanned<Vec<Spanned<PoseSection>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSection {
+    pub x: Spanned<[f64; 2]>,
+    pub y: Spanned<[f64; 2]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSection {
+    pub x: Number,
+    pub y: Number,
+    pub heading_deg: Option<Number>,
+    pub speed: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSection {
+    pub shape: Spanned<String>,
+    pub center: Spanned<[f64; 2]>,
+    pub size: Option<Spanned<[f64; 2]>>,
+    pub radius: Option<Number>,
+    pub angle_deg: Option<Number>,
+}

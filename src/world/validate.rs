@@ -1,0 +1,577 @@
+//! From the world file as written to a [`Scenario`]: every value checked
+//! (finite, positive where physical, ordered where it is a range), units
+//! converted (degrees to radians), defaults filled in, the ring laid out and
+//! the initial poses drawn from the seed.
+
+use std::f64::consts::{PI, TAU};
+use std::ops::Range;
+
+use toml::Spanned;
+
+use super::error::{Source, WorldError};
+use super::ring;
+use super::scenario::{AgentSpec, Bound, EXPECTABLE_KEYS, Expectation, NoSlip, Obstacle, Scenario, TargetSpec};
+use super::schema::{self, Number, WorldFile};
+use crate::formation::{AgentState, Gains, Law, Leaders, Limits, Maneuver, Path, Slot, UnicycleTrack};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::rng::Rng;
+use crate::surveillance::{Sensor, SpeedLimits};
+
+type Result<T> = std::result::Result<T, WorldError>;
+
+/// Checks values against the source they came from.
+struct Checker<'a> {
+    src: Source<'a>,
+}
+
+impl Checker<'_> {
+    fn fail(&self, span: Range<usize>, key: &str, message: impl Into<String>) -> WorldError {
+        self.src.error(Some(span), key, message)
+    }
+
+    /// A finite number.
+    fn finite(&self, value: &Number, key: &str) -> Result<f64> {
+        let v = *value.get_ref();
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(value.span(), key, format!("expected a finite number, got {v}")))
+        }
+    }
+
+    /// A finite number satisfying `ok`, else `expected`.
+    fn check(&self, value: &Number, key: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64> {
+        let v = self.finite(value, key)?;
+        if ok(v) { Ok(v) } else { Err(self.fail(value.span(), key, format!("expected {expected}, got {v}"))) }
+    }
+
+    fn positive(&self, value: &Number, key: &str) -> Result<f64> {
+        self.check(value, key, |v| v > 0.0, "a number > 0")
+    }
+
+    fn non_negative(&self, value: &Number, key: &str) -> Result<f64> {
+        self.check(value, key, |v| v >= 0.0, "a number ≥ 0")
+    }
+
+    fn or(&self, value: Option<&Number>, default: f64, f: impl Fn(&Number) -> Result<f64>) -> Result<f64> {
+        value.map_or(Ok(default), f)
+    }
+
+    fn pair(&self, value: &Spanned<[f64; 2]>, key: &str) -> Result<Vec2> {
+        let [a, b] = *value.get_ref();
+        if a.is_finite() && b.is_finite() {
+            Ok(Vec2::new(a, b))
+        } else {
+            Err(self.fail(value.span(), key, format!("expected two finite numbers, got [{a}, {b}]")))
+        }
+    }
+
+    fn required<'v, T>(&self, value: Option<&'v T>, span: Range<usize>, key: &str, why: &str) -> Result<&'v T> {
+        value.ok_or_else(|| self.fail(span, key, format!("missing key `{key}`: {why}")))
+    }
+}
+
+fn deg(value: f64) -> f64 {
+    value.to_radians()
+}
+
+/// Resolves a parsed world file into a scenario.
+pub fn resolve(file: &WorldFile, src: Source<'_>) -> Result<Scenario> {
+    let c = Checker { src };
+    let w = &file.world;
+    let duration = c.positive(&w.duration, "world.duration")?;
+    let dt = c.positive(&w.dt, "world.dt")?;
+    if dt > duration {
+        return Err(c.fail(w.dt.span(), "world.dt", format!("expected 0 < dt ≤ duration ({duration} s), got {dt}")));
+    }
+    if duration / dt > 1e8 {
+        return Err(c.fail(w.dt.span(), "world.dt", format!("expected at most 10⁸ steps, got {:.3e}", duration / dt)));
+    }
+    let seed = match &w.seed {
+        Some(s) if *s.get_ref() < 0 => {
+            return Err(c.fail(s.span(), "world.seed", format!("expected a whole number ≥ 0, got {}", s.get_ref())));
+        }
+        Some(s) => *s.get_ref() as u64,
+        None => 0,
+    };
+    let settle_time = c.or(w.settle_time.as_ref(), 0.0, |v| {
+        c.check(v, "world.settle_time", |x| (0.0..=duration).contains(&x), "0 ≤ settle_time ≤ duration")
+    })?;
+    let record_every = match &w.record_every {
+        Some(k) if *k.get_ref() < 1 => {
+            return Err(c.fail(
+                k.span(),
+                "world.record_every",
+                format!("expected a whole number ≥ 1, got {}", k.get_ref()),
+            ));
+        }
+        Some(k) => *k.get_ref() as usize,
+        None => ((0.1 / dt).round() as usize).max(1),
+    };
+
+    let agent = resolve_agent(&c, &file.agent)?;
+    let law = resolve_controller(&c, &file.controller)?;
+    let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
+    let formation = file.formation.get_ref();
+    let (leaders, slots, ring) = resolve_formation(&c, &file.formation, target.as_ref(), &agent)?;
+    if let (Some(target), "target") = (&target, formation.leader.get_ref().as_str()) {
+        check_feasible(&c, file, target, &leaders, &slots, &agent)?;
+    }
+    let initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
+    let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
+    let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
+    Ok(Scenario {
+        name: w.name.clone().unwrap_or_else(|| src.file.to_owned()),
+        duration,
+        dt,
+        seed,
+        settle_time,
+        record_every,
+        agent,
+        law,
+        target,
+        leaders,
+        slots,
+        ring,
+        initial,
+        obstacles,
+        expect,
+    })
+}
+
+fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec> {
+    let radius = c.or(a.radius.as_ref(), 0.25, |v| c.positive(v, "agent.radius"))?;
+    let mass = c.or(a.mass.as_ref(), 1.0, |v| c.positive(v, "agent.mass"))?;
+    let speed_min = c.or(a.speed_min.as_ref(), 1.0, |v| c.non_negative(v, "agent.speed_min"))?;
+    let speed_max = c.or(a.speed_max.as_ref(), 2.0, |v| c.positive(v, "agent.speed_max"))?;
+    if speed_min >= speed_max {
+        let span = a.speed_min.as_ref().or(a.speed_max.as_ref()).map_or(0..0, Spanned::span);
+        return Err(c.fail(
+            span,
+            "agent.speed_min",
+            format!("expected speed_min < speed_max ({speed_max}), got {speed_min}"),
+        ));
+    }
+    let accel_max = c.or(a.accel_max.as_ref(), 3.0, |v| c.positive(v, "agent.accel_max"))?;
+    let turn_rate_max =
+        deg(c.or(a.turn_rate_max_deg_s.as_ref(), 180.0, |v| c.positive(v, "agent.turn_rate_max_deg_s"))?);
+    let turn_accel_max =
+        deg(c.or(a.turn_accel_max_deg_s2.as_ref(), 3600.0, |v| c.positive(v, "agent.turn_accel_max_deg_s2"))?);
+    let safety_distance = c.or(a.safety_distance.as_ref(), 0.3, |v| c.non_negative(v, "agent.safety_distance"))?;
+    let no_slip = match &a.no_slip {
+        None => NoSlip::Ideal,
+        Some(v) => resolve_no_slip(c, v)?,
+    };
+    let sensor = a.sensor.as_ref().map(|s| resolve_sensor(c, s)).transpose()?;
+    Ok(AgentSpec {
+        radius,
+        mass,
+        limits: Limits { turn_rate_max, accel_max, speed_min, speed_max },
+        turn_accel_max,
+        safety_distance,
+        no_slip,
+        sensor,
+    })
+}
+
+fn resolve_no_slip(c: &Checker<'_>, value: &Spanned<toml::Value>) -> Result<NoSlip> {
+    let expected = "expected \"ideal\" or { friction = μ } with μ > 0";
+    match value.get_ref() {
+        toml::Value::String(s) if s == "ideal" => Ok(NoSlip::Ideal),
+        toml::Value::Table(t) if t.len() == 1 => match t.get("friction") {
+            Some(toml::Value::Float(mu)) if mu.is_finite() && *mu > 0.0 => Ok(NoSlip::Friction { mu: *mu }),
+            Some(toml::Value::Integer(mu)) if *mu > 0 => Ok(NoSlip::Friction { mu: *mu as f64 }),
+            Some(other) => Err(c.fail(value.span(), "agent.no_slip.friction", format!("{expected}, got {other}"))),
+            None => Err(c.fail(value.span(), "agent.no_slip", format!("{expected}, got {}", value.get_ref()))),
+        },
+        other => Err(c.fail(value.span(), "agent.no_slip", format!("{expected}, got {other}"))),
+    }
+}
+
+fn resolve_sensor(c: &Checker<'_>, s: &Spanned<schema::SensorSection>) -> Result<Sensor> {
+    let s = s.get_ref();
+    let fov = c.check(&s.fov_deg, "agent.sensor.fov_deg", |v| v > 0.0 && v <= 360.0, "0 < fov_deg ≤ 360")?;
+    let range_min = c.or(s.range_min.as_ref(), 0.0, |v| c.non_negative(v, "agent.sensor.range_min"))?;
+    let range_max = c.check(&s.range_max, "agent.sensor.range_max", |v| v > range_min, "range_max > range_min")?;
+    let axis = c.or(s.axis_deg.as_ref(), 90.0, |v| c.finite(v, "agent.sensor.axis_deg"))?;
+    Sensor::new(deg(fov), range_min, range_max, wrap_angle(deg(axis)))
+        .map_err(|e| c.fail(s.fov_deg.span(), "agent.sensor", e.to_string()))
+}
+
+fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection) -> Result<Law> {
+    let positive_pair = |v: &Spanned<[f64; 2]>, key: &str| -> Result<[f64; 2]> {
+        let p = c.pair(v, key)?;
+        if p.x > 0.0 && p.y > 0.0 {
+            Ok([p.x, p.y])
+        } else {
+            Err(c.fail(v.span(), key, format!("expected two gains > 0, got [{}, {}]", p.x, p.y)))
+        }
+    };
+    let [lambda_distance, lambda_angle] =
+        s.lambda.as_ref().map_or(Ok([1.0, 1.0]), |v| positive_pair(v, "controller.lambda"))?;
+    let [gamma_distance, gamma_angle] =
+        s.gamma.as_ref().map_or(Ok([2.0, 2.0]), |v| positive_pair(v, "controller.gamma"))?;
+    let mut law = Law::new(Gains { lambda_distance, lambda_angle, gamma_distance, gamma_angle });
+    law.speed_floor = c.or(s.speed_floor.as_ref(), law.speed_floor, |v| c.positive(v, "controller.speed_floor"))?;
+    law.leader_clearance = c.or(s.leader_clearance.as_ref(), law.leader_clearance, |v| {
+        c.check(v, "controller.leader_clearance", |x| x > 0.0 && x < 1.0, "0 < leader_clearance < 1")
+    })?;
+    Ok(law)
+}
+
+fn resolve_target(c: &Checker<'_>, t: &schema::TargetSection) -> Result<TargetSpec> {
+    let x = c.or(t.x.as_ref(), 0.0, |v| c.finite(v, "target.x"))?;
+    let y = c.or(t.y.as_ref(), 0.0, |v| c.finite(v, "target.y"))?;
+    let heading = deg(c.or(t.heading_deg.as_ref(), 0.0, |v| c.finite(v, "target.heading_deg"))?);
+    let speed = c.positive(&t.speed, "target.speed")?;
+    let turn_rate = deg(c.or(t.turn_rate_deg_s.as_ref(), 0.0, |v| c.finite(v, "target.turn_rate_deg_s"))?);
+    let radius = c.or(t.radius.as_ref(), 0.3, |v| c.positive(v, "target.radius"))?;
+    let mut maneuvers = Vec::with_capacity(t.maneuvers.len());
+    let (mut last_at, mut last_speed, mut last_turn) = (0.0, speed, turn_rate);
+    for (i, m) in t.maneuvers.iter().enumerate() {
+        let key = |k: &str| format!("target.maneuvers[{i}].{k}");
+        let m = m.get_ref();
+        let at =
+            c.check(&m.at, &key("at"), |v| v > last_at, &format!("a time > {last_at} s (maneuvers in time order)"))?;
+        last_speed = c.or(m.speed.as_ref(), last_speed, |v| c.positive(v, &key("speed")))?;
+        if let Some(v) = &m.turn_rate_deg_s {
+            last_turn = deg(c.finite(v, &key("turn_rate_deg_s"))?);
+        }
+        maneuvers.push(Maneuver { at, speed: last_speed, turn_rate: last_turn });
+        last_at = at;
+    }
+    let position = Vec2::new(x, y);
+    let track = UnicycleTrack::new(position, heading, speed, turn_rate, &maneuvers);
+    Ok(TargetSpec { position, heading, speed, turn_rate, maneuvers, radius, track })
+}
+
+type FormationParts = (Leaders, Vec<Slot>, Option<super::scenario::RingChoice>);
+
+fn resolve_formation(
+    c: &Checker<'_>,
+    spanned: &Spanned<schema::FormationSection>,
+    target: Option<&TargetSpec>,
+    agent: &AgentSpec,
+) -> Result<FormationParts> {
+    let f = spanned.get_ref();
+    let b1 = c.or(f.b1.as_ref(), 1.0, |v| c.positive(v, "formation.b1"))?;
+    let phase = deg(c.or(f.phase_deg.as_ref(), 0.0, |v| c.finite(v, "formation.phase_deg"))?);
+    let spin = deg(c.or(f.spin_deg_s.as_ref(), 0.0, |v| c.finite(v, "formation.spin_deg_s"))?);
+    let path = match f.leader.get_ref().as_str() {
+        "target" => {
+            let t = c.required(target, f.leader.span(), "target", "leader = \"target\" needs a [target] table")?;
+            if f.path.is_some() {
+                return Err(c.fail(f.leader.span(), "formation.path", "leader = \"target\" takes no [formation.path]"));
+            }
+            Path::Unicycle(t.track.clone())
+        }
+        "path" => {
+            let p = c.required(
+                f.path.as_ref(),
+                f.leader.span(),
+                "formation.path",
+                "leader = \"path\" needs [formation.path]",
+            )?;
+            resolve_path(c, p)?
+        }
+        other => {
+            return Err(c.fail(
+                f.leader.span(),
+                "formation.leader",
+                format!("expected \"target\" or \"path\", got \"{other}\""),
+            ));
+        }
+    };
+    let leaders = Leaders { path, b1, phase, spin };
+    let (slots, ring) = match (&f.slots, &f.radius) {
+        (Some(_), Some(r)) => {
+            return Err(c.fail(
+                r.span(),
+                "formation.radius",
+                "give either `slots` or a ring (`radius`, `agents`), not both",
+            ));
+        }
+        (Some(slots), None) => {
+            if f.agents.is_some() || f.first_alpha_deg.is_some() {
+                return Err(c.fail(
+                    slots.span(),
+                    "formation.slots",
+                    "explicit slots take no `agents` or `first_alpha_deg`",
+                ));
+            }
+            if slots.get_ref().is_empty() {
+                return Err(c.fail(slots.span(), "formation.slots", "expected at least one slot"));
+            }
+            let slots = slots
+                .get_ref()
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    let s = s.get_ref();
+                    let d = c.positive(&s.d, &format!("formation.slots[{i}].d"))?;
+                    let alpha = deg(c.finite(&s.alpha_deg, &format!("formation.slots[{i}].alpha_deg"))?);
+                    Ok(Slot::new(d, wrap_angle(alpha)))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            (slots, None)
+        }
+        (None, Some(radius)) => {
+            let d = c.positive(radius, "formation.radius")?;
+            if let (Some(sensor), Some(_)) = (&agent.sensor, target)
+                && !(sensor.range_min..=sensor.range_max).contains(&d)
+            {
+                return Err(c.fail(
+                    radius.span(),
+                    "formation.radius",
+                    format!(
+                        "expected a ring radius within the sensor's range [{}, {}] m so the target can be seen, got {d}",
+                        sensor.range_min, sensor.range_max
+                    ),
+                ));
+            }
+            let first_alpha = deg(c.or(f.first_alpha_deg.as_ref(), 0.0, |v| c.finite(v, "formation.first_alpha_deg"))?);
+            let rule = f.agents.as_ref();
+            let (alphas, choice) = ring::layout(c.src, rule, agent, target, spin, d, first_alpha)?;
+            (alphas.into_iter().map(|a| Slot::new(d, wrap_angle(a))).collect(), Some(choice))
+        }
+        (None, None) => {
+            return Err(c.fail(
+                spanned.span(),
+                "formation",
+                "expected `slots = [...]` or a ring (`radius` with `agents`)",
+            ));
+        }
+    };
+    Ok((leaders, slots, ring))
+}
+
+fn resolve_path(c: &Checker<'_>, spanned: &Spanned<schema::PathSection>) -> Result<Path> {
+    let p = spanned.get_ref();
+    let need = |v: Option<&Spanned<[f64; 2]>>, key: &str| -> Result<Vec2> {
+        let v = c.required(v, p.kind.span(), key, "this path kind needs it")?;
+        c.pair(v, key)
+    };
+    let extra = |present: bool, key: &str| -> Result<()> {
+        if present {
+            Err(c.fail(p.kind.span(), key, format!("`{key}` does not apply to kind = \"{}\"", p.kind.get_ref())))
+        } else {
+            Ok(())
+        }
+    };
+    match p.kind.get_ref().as_str() {
+        "line" => {
+            extra(p.center.is_some(), "formation.path.center")?;
+            extra(p.radius.is_some(), "formation.path.radius")?;
+            extra(p.speed.is_some(), "formation.path.speed")?;
+            extra(p.phase_deg.is_some(), "formation.path.phase_deg")?;
+            Ok(Path::Line {
+                start: need(p.start.as_ref(), "formation.path.start")?,
+                velocity: need(p.velocity.as_ref(), "formation.path.velocity")?,
+            })
+        }
+        "circle" => {
+            extra(p.start.is_some(), "formation.path.start")?;
+            extra(p.velocity.is_some(), "formation.path.velocity")?;
+            let radius = c.required(p.radius.as_ref(), p.kind.span(), "formation.path.radius", "a circle needs it")?;
+            let speed = c.required(p.speed.as_ref(), p.kind.span(), "formation.path.speed", "a circle needs it")?;
+            Ok(Path::Circle {
+                center: need(p.center.as_ref(), "formation.path.center")?,
+                radius: c.positive(radius, "formation.path.radius")?,
+                speed: c.finite(speed, "formation.path.speed")?,
+                phase: deg(c.or(p.phase_deg.as_ref(), 0.0, |v| c.finite(v, "formation.path.phase_deg"))?),
+            })
+        }
+        other => Err(c.fail(
+            p.kind.span(),
+            "formation.path.kind",
+            format!("expected \"line\" or \"circle\", got \"{other}\""),
+        )),
+    }
+}
+
+/// Eq. (10): every agent's ring speed must stay within [V_min, V_max] at
+/// the target's speed before and after each maneuver.
+fn check_feasible(
+    c: &Checker<'_>,
+    file: &WorldFile,
+    target: &TargetSpec,
+    leaders: &Leaders,
+    slots: &[Slot],
+    agent: &AgentSpec,
+) -> Result<()> {
+    let limits = SpeedLimits::new(agent.limits.speed_min, agent.limits.speed_max).map_err(|e| {
+        let span = file.agent.speed_min.as_ref().map_or(0..0, Spanned::span);
+        c.fail(span, "agent.speed_min", e.to_string())
+    })?;
+    let target_section = file.target.as_ref().map(|t| &t.speed);
+    let speeds = std::iter::once((target.speed, "target.speed".to_owned(), target_section.map(Spanned::span))).chain(
+        target.maneuvers.iter().enumerate().map(|(i, m)| {
+            let span = file.target.as_ref().and_then(|t| t.maneuvers.get(i)).map(Spanned::span);
+            (m.speed, format!("target.maneuvers[{i}].speed"), span)
+        }),
+    );
+    let mut case = None;
+    for (v_t, key, span) in speeds {
+        for slot in slots {
+            let spin_d = leaders.spin * slot.distance;
+            match limits.classify(v_t, spin_d) {
+                Ok(this) if case.is_none_or(|c| c == this) => case = Some(this),
+                Ok(this) => {
+                    return Err(c.fail(
+                        span.unwrap_or(0..0),
+                        &key,
+                        format!(
+                            "(V_t, φ̇d) = ({v_t}, {spin_d:.3}) is in region {this}, the run started in region {}; \
+                             eq. (10)'s regions are disconnected and the paper's scheme stays in one",
+                            case.map_or(String::new(), |c| c.to_string())
+                        ),
+                    ));
+                }
+                Err(why) => {
+                    return Err(c.fail(
+                        span.unwrap_or(0..0),
+                        &key,
+                        format!("(V_t, φ̇d) = ({v_t}, {spin_d:.3}) is infeasible by eq. (10): {why}"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn resolve_initial(
+    c: &Checker<'_>,
+    initial: Option<&schema::InitialSection>,
+    leaders: &Leaders,
+    agent: &AgentSpec,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<AgentState>> {
+    let default_speed = agent.limits.speed_min.max(0.0);
+    let speed = match initial.and_then(|i| i.speed.as_ref()) {
+        Some(v) => c.check(v, "initial.speed", |s| s >= 0.0, "a speed ≥ 0")?,
+        None => default_speed,
+    };
+    if let Some(poses) = initial.and_then(|i| i.poses.as_ref()) {
+        if initial.is_some_and(|i| i.region.is_some()) {
+            return Err(c.fail(poses.span(), "initial.poses", "give either `poses` or `region`, not both"));
+        }
+        if poses.get_ref().len() != count {
+            return Err(c.fail(
+                poses.span(),
+                "initial.poses",
+                format!("expected one pose per agent ({count}), got {}", poses.get_ref().len()),
+            ));
+        }
+        return poses
+            .get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let p = p.get_ref();
+                let key = |k: &str| format!("initial.poses[{i}].{k}");
+                Ok(AgentState::new(
+                    c.finite(&p.x, &key("x"))?,
+                    c.finite(&p.y, &key("y"))?,
+                    wrap_angle(deg(c.or(p.heading_deg.as_ref(), 0.0, |v| c.finite(v, &key("heading_deg")))?)),
+                    c.or(p.speed.as_ref(), speed, |v| c.check(v, &key("speed"), |s| s >= 0.0, "a speed ≥ 0"))?,
+                ))
+            })
+            .collect();
+    }
+    let start = leaders.path.at(0.0).position;
+    let (xs, ys) = match initial.and_then(|i| i.region.as_ref()) {
+        Some(r) => {
+            let r = r.get_ref();
+            let ordered = |v: &Spanned<[f64; 2]>, key: &str| -> Result<(f64, f64)> {
+                let p = c.pair(v, key)?;
+                if p.x < p.y {
+                    Ok((p.x, p.y))
+                } else {
+                    Err(c.fail(v.span(), key, format!("expected [low, high] with low < high, got [{}, {}]", p.x, p.y)))
+                }
+            };
+            (ordered(&r.x, "initial.region.x")?, ordered(&r.y, "initial.region.y")?)
+        }
+        None => ((start.x - 20.0, start.x + 20.0), (start.y - 20.0, start.y + 20.0)),
+    };
+    let mut rng = Rng::new(seed);
+    Ok((0..count)
+        .map(|_| {
+            let x = rng.uniform(xs.0, xs.1);
+            let y = rng.uniform(ys.0, ys.1);
+            let heading = wrap_angle(rng.uniform(-PI, PI));
+            AgentState::new(x, y, heading, speed)
+        })
+        .collect())
+}
+
+fn resolve_obstacle(c: &Checker<'_>, spanned: &Spanned<schema::ObstacleSection>, i: usize) -> Result<Obstacle> {
+    let o = spanned.get_ref();
+    let key = |k: &str| format!("obstacle[{i}].{k}");
+    let center = c.pair(&o.center, &key("center"))?;
+    match o.shape.get_ref().as_str() {
+        "box" => {
+            let size = c.required(o.size.as_ref(), o.shape.span(), &key("size"), "a box needs [width, height]")?;
+            let s = c.pair(size, &key("size"))?;
+            if s.x <= 0.0 || s.y <= 0.0 {
+                return Err(c.fail(
+                    size.span(),
+                    &key("size"),
+                    format!("expected a width and height > 0, got [{}, {}]", s.x, s.y),
+                ));
+            }
+            if let Some(r) = &o.radius {
+                return Err(c.fail(r.span(), &key("radius"), "a box takes `size`, not `radius`"));
+            }
+            let angle = deg(c.or(o.angle_deg.as_ref(), 0.0, |v| c.finite(v, &key("angle_deg")))?);
+            Ok(Obstacle::Box { center, half_extents: s / 2.0, angle: angle % TAU })
+        }
+        "circle" => {
+            let r = c.required(o.radius.as_ref(), o.shape.span(), &key("radius"), "a circle needs it")?;
+            if let Some(s) = &o.size {
+                return Err(c.fail(s.span(), &key("size"), "a circle takes `radius`, not `size`"));
+            }
+            Ok(Obstacle::Circle { center, radius: c.positive(r, &key("radius"))? })
+        }
+        other => Err(c.fail(o.shape.span(), &key("shape"), format!("expected \"box\" or \"circle\", got \"{other}\""))),
+    }
+}
+
+fn resolve_expect(c: &Checker<'_>, table: &Spanned<toml::Table>) -> Result<Vec<Expectation>> {
+    let mut out = Vec::new();
+    for (name, value) in table.get_ref() {
+        let key = format!("expect.{name}");
+        // The table keeps no span per key: find the key's text inside the table.
+        let within = table.span();
+        let span = c
+            .src
+            .text
+            .get(within.clone())
+            .and_then(|t| t.find(name.as_str()))
+            .map_or(within.clone(), |at| within.start + at..within.start + at + name.len());
+        let table = Spanned::new(span, ());
+        let (metric, bound) = if let Some(m) = name.strip_suffix("_min") {
+            (m, Bound::Min)
+        } else if let Some(m) = name.strip_suffix("_max") {
+            (m, Bound::Max)
+        } else {
+            return Err(c.fail(table.span(), &key, "expected a summary key ending in _min or _max"));
+        };
+        if !EXPECTABLE_KEYS.contains(&metric) {
+            return Err(c.fail(
+                table.span(),
+                &key,
+                format!("`{metric}` is not a summary key; expected one of {}", EXPECTABLE_KEYS.join(", ")),
+            ));
+        }
+        let v = match value {
+            toml::Value::Float(f) if f.is_finite() => *f,
+            toml::Value::Integer(i) => *i as f64,
+            other => return Err(c.fail(table.span(), &key, format!("expected a finite number, got {other}"))),
+        };
+        out.push(Expectation { key: metric.to_owned(), bound, value: v });
+    }
+    Ok(out)
+}

@@ -1,0 +1,436 @@
+//! Run metrics (DESIGN.md, "Metrics"), computed while the run goes.
+//!
+//! A plant hands the recorder one [`StepView`] per step: per-agent slices of
+//! formation errors, footprint hits, saturation, slip and speed, and the
+//! step's proximity and contact counts. The recorder keeps running sums,
+//! extrema and a few counters, so its memory does not grow with the number
+//! of steps (only the set of distinct near pairs grows, with the pairs; the
+//! optional trajectory buffer grows with the steps, and only when asked).
+//!
+//! | metric | kept as |
+//! | --- | --- |
+//! | `coverage`, `coverage_settled` | steps with any footprint holding the target / steps (settled: t ≥ settle_time) |
+//! | `longest_gap_s` | longest run of settled steps with no footprint holding it, × dt |
+//! | `converged_at_s` | time of the first step of the current run of steps with every agent within 1 % of dᵢ and 0.5° |
+//! | `distance_error_*`, `angle_error_*` | max and root-mean-square over settled agent-steps |
+//! | `min_separation`, `contacts`, `near_pairs` | minimum, sum of contacts started, distinct pairs closer than the safety distance |
+//! | `saturation`, `max_slip`, `reversed` | saturated agent-steps / agent-steps, max \|V·n\|, agents with v < 0 in the last view |
+//!
+//! [`KinematicProbe`] feeds the recorder from the [`KinematicPlant`].
+
+use super::KinematicPlant;
+use super::physics::footprint::{SectorSpec, SectorTest};
+use super::physics::proximity::Proximity;
+use crate::formation::{AgentState, Path, PointState, formation_error};
+use crate::geometry::Vec2;
+use serde::Serialize;
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+/// An agent is within tolerance when |‖r̃‖ − dᵢ| < this × dᵢ …
+pub const DISTANCE_TOLERANCE: f64 = 0.01;
+/// … and |e_θ| < this (rad, 0.5°).
+pub const ANGLE_TOLERANCE: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// One step of a run as the recorder sees it; every slice is by agent index.
+#[derive(Debug, Clone, Copy)]
+pub struct StepView<'a> {
+    /// s, after the step.
+    pub time: f64,
+    /// dᵢ, m.
+    pub slot_distance: &'a [f64],
+    /// ‖rᵢ − r_v1‖ − dᵢ, m.
+    pub distance_error: &'a [f64],
+    /// e_θ, rad.
+    pub angle_error: &'a [f64],
+    /// Footprint holds the target point; None without a target.
+    pub sees_target: Option<&'a [bool]>,
+    /// Any control at its bound this step.
+    pub saturated: &'a [bool],
+    /// Lateral speed, m/s.
+    pub slip: &'a [f64],
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    /// rad
+    pub heading: &'a [f64],
+    /// v, m/s.
+    pub speed: &'a [f64],
+    /// ω, rad/s.
+    pub turn_rate: &'a [f64],
+    /// u, m/s².
+    pub accel: &'a [f64],
+    pub target: Option<PointState>,
+    /// Smallest surface distance between agents, m (+∞ for one agent).
+    pub min_separation: f64,
+    /// Agent pairs closer than the safety distance this step.
+    pub near_pairs: &'a [(u32, u32)],
+    /// Contact pairs that started this step.
+    pub contacts_started: u64,
+}
+
+/// One trajectory row; `agent` is None for the target.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrajectoryRow {
+    pub t: f64,
+    pub agent: Option<u32>,
+    pub x: f64,
+    pub y: f64,
+    /// rad
+    pub heading: f64,
+    pub speed: f64,
+    /// rad/s
+    pub turn_rate: f64,
+    pub accel: f64,
+    pub e_dist: f64,
+    /// rad
+    pub e_angle: f64,
+    pub sees_target: bool,
+}
+
+/// The summary keys of DESIGN.md; `None` serialises as null.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub coverage: Option<f64>,
+    pub coverage_settled: Option<f64>,
+    pub longest_gap_s: Option<f64>,
+    pub converged_at_s: Option<f64>,
+    pub distance_error_max: Option<f64>,
+    pub distance_error_rms: Option<f64>,
+    pub angle_error_max_deg: Option<f64>,
+    pub angle_error_rms_deg: Option<f64>,
+    pub min_separation: Option<f64>,
+    pub contacts: u64,
+    pub near_pairs: u64,
+    pub saturation: f64,
+    pub max_slip: f64,
+    pub reversed: u64,
+    pub steps: u64,
+    pub agents: u64,
+    pub wall_s: f64,
+    pub agent_steps_per_s: f64,
+}
+
+/// Running metrics over a run (see the module docs).
+#[derive(Debug, Clone)]
+pub struct MetricsRecorder {
+    dt: f64,
+    settle_time: f64,
+    started: Instant,
+    steps: u64,
+    agents: usize,
+    has_target: bool,
+    covered: u64,
+    settled_steps: u64,
+    covered_settled: u64,
+    gap: u64,
+    longest_gap: u64,
+    converged_since: Option<f64>,
+    settled_samples: u64,
+    distance_max: f64,
+    distance_sq_sum: f64,
+    angle_max: f64,
+    angle_sq_sum: f64,
+    min_separation: f64,
+    contacts: u64,
+    near_pairs: BTreeSet<(u32, u32)>,
+    agent_steps: u64,
+    saturated: u64,
+    max_slip: f64,
+    reversed: u64,
+    trajectory: Option<(usize, Vec<TrajectoryRow>)>,
+}
+
+impl MetricsRecorder {
+    /// A recorder for steps of `dt` (s), settled from `settle_time` (s). The
+    /// wall clock for `wall_s` starts now.
+    #[must_use]
+    pub fn new(dt: f64, settle_time: f64) -> Self {
+        Self {
+            dt,
+            settle_time,
+            started: Instant::now(),
+            steps: 0,
+            agents: 0,
+            has_target: false,
+            covered: 0,
+            settled_steps: 0,
+            covered_settled: 0,
+            gap: 0,
+            longest_gap: 0,
+            converged_since: None,
+            settled_samples: 0,
+            distance_max: 0.0,
+            distance_sq_sum: 0.0,
+            angle_max: 0.0,
+            angle_sq_sum: 0.0,
+            min_separation: f64::INFINITY,
+            contacts: 0,
+            near_pairs: BTreeSet::new(),
+            agent_steps: 0,
+            saturated: 0,
+            max_slip: 0.0,
+            reversed: 0,
+            trajectory: None,
+        }
+    }
+
+    /// Also keep a trajectory row per agent (and the target) every `every` steps.
+    #[must_use]
+    pub fn with_trajectory(mut self, every: usize) -> Self {
+        self.trajectory = Some((every.max(1), Vec::new()));
+        self
+    }
+
+    /// Takes one step's view into the running metrics.
+    pub fn record(&mut self, view: &StepView<'_>) {
+        let n = view.distance_error.len();
+        self.steps += 1;
+        self.agents = n;
+        let settled = view.time >= self.settle_time - 1e-9 * self.dt;
+        if let Some(sees) = view.sees_target {
+            self.has_target = true;
+            let covered = sees.iter().any(|&s| s);
+            self.covered += u64::from(covered);
+            if settled {
+                self.settled_steps += 1;
+                self.covered_settled += u64::from(covered);
+                self.gap = if covered { 0 } else { self.gap + 1 };
+                self.longest_gap = self.longest_gap.max(self.gap);
+            }
+        } else if settled {
+            self.settled_steps += 1;
+        }
+        let mut all_within = true;
+        let mut reversed = 0;
+        for i in 0..n {
+            let (d, e) = (view.distance_error[i].abs(), view.angle_error[i].abs());
+            all_within &= d < DISTANCE_TOLERANCE * view.slot_distance[i] && e < ANGLE_TOLERANCE;
+            if settled {
+                self.distance_max = self.distance_max.max(d);
+                self.distance_sq_sum += d * d;
+                self.angle_max = self.angle_max.max(e);
+                self.angle_sq_sum += e * e;
+            }
+            self.saturated += u64::from(view.saturated[i]);
+            self.max_slip = self.max_slip.max(view.slip[i].abs());
+            reversed += u64::from(view.speed[i] < 0.0);
+        }
+        if settled {
+            self.settled_samples += n as u64;
+        }
+        self.reversed = reversed;
+        self.agent_steps += n as u64;
+        self.converged_since = match (all_within, self.converged_since) {
+            (true, None) => Some(view.time),
+            (true, since) => since,
+            (false, _) => None,
+        };
+        self.min_separation = self.min_separation.min(view.min_separation);
+        self.contacts += view.contacts_started;
+        self.near_pairs.extend(view.near_pairs.iter().copied());
+        let steps = self.steps;
+        if let Some((_, rows)) = self.trajectory.as_mut().filter(|(every, _)| (steps - 1) % *every as u64 == 0) {
+            for i in 0..n {
+                rows.push(TrajectoryRow {
+                    t: view.time,
+                    agent: Some(i as u32),
+                    x: view.x[i],
+                    y: view.y[i],
+                    heading: view.heading[i],
+                    speed: view.speed[i],
+                    turn_rate: view.turn_rate[i],
+                    accel: view.accel[i],
+                    e_dist: view.distance_error[i],
+                    e_angle: view.angle_error[i],
+                    sees_target: view.sees_target.is_some_and(|s| s[i]),
+                });
+            }
+            if let Some(t) = view.target {
+                rows.push(TrajectoryRow {
+                    t: view.time,
+                    agent: None,
+                    x: t.position.x,
+                    y: t.position.y,
+                    heading: t.heading,
+                    speed: t.velocity.norm(),
+                    turn_rate: crate::geometry::cross(t.velocity, t.acceleration)
+                        / t.velocity.norm_squared().max(1e-300),
+                    accel: t.acceleration.dot(&t.velocity) / t.velocity.norm().max(1e-300),
+                    e_dist: 0.0,
+                    e_angle: 0.0,
+                    sees_target: false,
+                });
+            }
+        }
+    }
+
+    /// The metrics so far (`wall_s` up to now).
+    #[must_use]
+    pub fn summary(&self) -> Summary {
+        let ratio = |a: u64, b: u64| (b > 0).then(|| a as f64 / b as f64);
+        let target = |v: Option<f64>| if self.has_target { v } else { None };
+        let samples = self.settled_samples;
+        let wall_s = self.started.elapsed().as_secs_f64();
+        Summary {
+            coverage: target(ratio(self.covered, self.steps)),
+            coverage_settled: target(ratio(self.covered_settled, self.settled_steps)),
+            longest_gap_s: target((self.settled_steps > 0).then(|| self.longest_gap as f64 * self.dt)),
+            converged_at_s: self.converged_since,
+            distance_error_max: (samples > 0).then_some(self.distance_max),
+            distance_error_rms: (samples > 0).then(|| (self.distance_sq_sum / samples as f64).sqrt()),
+            angle_error_max_deg: (samples > 0).then(|| self.angle_max.to_degrees()),
+            angle_error_rms_deg: (samples > 0).then(|| (self.angle_sq_sum / samples as f64).sqrt().to_degrees()),
+            min_separation: self.min_separation.is_finite().then_some(self.min_separation),
+            contacts: self.contacts,
+            near_pairs: self.near_pairs.len() as u64,
+            saturation: ratio(self.saturated, self.agent_steps).unwrap_or(0.0),
+            max_slip: self.max_slip,
+            reversed: self.reversed,
+            steps: self.steps,
+            agents: self.agents as u64,
+            wall_s,
+            agent_steps_per_s: if wall_s > 0.0 { self.agent_steps as f64 / wall_s } else { 0.0 },
+        }
+    }
+
+    /// The trajectory rows, if asked for.
+    #[must_use]
+    pub fn trajectory(&self) -> Option<&[TrajectoryRow]> {
+        self.trajectory.as_ref().map(|(_, rows)| &rows[..])
+    }
+
+    /// The summary and the trajectory rows.
+    #[must_use]
+    pub fn finish(self) -> (Summary, Option<Vec<TrajectoryRow>>) {
+        (self.summary(), self.trajectory.map(|(_, rows)| rows))
+    }
+}
+
+/// Feeds a [`MetricsRecorder`] from the [`KinematicPlant`]: the exact sector
+/// test against the target's track, proximity by the same grid as the
+/// physics plant, no contacts and no slip.
+#[derive(Debug, Clone)]
+pub struct KinematicProbe {
+    radius: f64,
+    safety_distance: f64,
+    sensor: Option<SectorTest>,
+    target: Option<Path>,
+    proximity: Proximity,
+    slot_distance: Vec<f64>,
+    distance_error: Vec<f64>,
+    angle_error: Vec<f64>,
+    sees_target: Vec<bool>,
+    saturated: Vec<bool>,
+    slip: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    speed: Vec<f64>,
+    turn_rate: Vec<f64>,
+    accel: Vec<f64>,
+}
+
+impl KinematicProbe {
+    /// Agents are discs of `radius` (m); near pairs are closer than `safety_distance`.
+    #[must_use]
+    pub fn new(radius: f64, safety_distance: f64) -> Self {
+        Self {
+            radius,
+            safety_distance,
+            sensor: None,
+            target: None,
+            proximity: Proximity::new(),
+            slot_distance: Vec::new(),
+            distance_error: Vec::new(),
+            angle_error: Vec::new(),
+            sees_target: Vec::new(),
+            saturated: Vec::new(),
+            slip: Vec::new(),
+            x: Vec::new(),
+            y: Vec::new(),
+            heading: Vec::new(),
+            speed: Vec::new(),
+            turn_rate: Vec::new(),
+            accel: Vec::new(),
+        }
+    }
+
+    #[must_use]
+    pub fn sensor(mut self, sensor: SectorSpec) -> Self {
+        self.sensor = Some(SectorTest::new(&sensor));
+        self
+    }
+
+    #[must_use]
+    pub fn target(mut self, path: Path) -> Self {
+        self.target = Some(path);
+        self
+    }
+
+    /// Feeds the plant's state now (after its last step) to `recorder`.
+    pub fn record(&mut self, plant: &KinematicPlant, recorder: &mut MetricsRecorder) {
+        let n = plant.len();
+        for v in [
+            &mut self.slot_distance,
+            &mut self.distance_error,
+            &mut self.angle_error,
+            &mut self.slip,
+            &mut self.x,
+            &mut self.y,
+            &mut self.heading,
+            &mut self.speed,
+            &mut self.turn_rate,
+            &mut self.accel,
+        ] {
+            v.resize(n, 0.0);
+        }
+        self.sees_target.resize(n, false);
+        self.saturated.resize(n, false);
+        let leaders = plant.leader_state();
+        let target = self.target.as_ref().map(|p| p.at(plant.time()));
+        for i in 0..n {
+            let z: AgentState = plant.agent(i);
+            let slot = plant.slots()[i];
+            let command = plant.commands()[i];
+            let (d, e) = match formation_error(&slot, &z, &leaders) {
+                Ok(e) => (e.distance, e.angle),
+                Err(_) => (-slot.distance, std::f64::consts::PI),
+            };
+            self.slot_distance[i] = slot.distance;
+            self.distance_error[i] = d;
+            self.angle_error[i] = e;
+            self.x[i] = z.x;
+            self.y[i] = z.y;
+            self.heading[i] = z.heading;
+            self.speed[i] = z.speed;
+            self.turn_rate[i] = command.turn_rate;
+            self.accel[i] = command.accel;
+            self.saturated[i] = command.saturation.any();
+            self.sees_target[i] = match (&self.sensor, &target) {
+                (Some(s), Some(t)) => s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos()),
+                _ => false,
+            };
+        }
+        self.proximity.update(&self.x, &self.y, self.radius, self.safety_distance);
+        let has_target = self.sensor.is_some() && target.is_some();
+        recorder.record(&StepView {
+            time: plant.time(),
+            slot_distance: &self.slot_distance,
+            distance_error: &self.distance_error,
+            angle_error: &self.angle_error,
+            sees_target: has_target.then_some(&self.sees_target[..]),
+            saturated: &self.saturated,
+            slip: &self.slip,
+            x: &self.x,
+            y: &self.y,
+            heading: &self.heading,
+            speed: &self.speed,
+            turn_rate: &self.turn_rate,
+            accel: &self.accel,
+            target,
+            min_separation: self.proximity.min_separation(),
+            near_pairs: self.proximity.near_pairs(),
+            contacts_started: 0,
+        });
+    }
+}

@@ -1,0 +1,206 @@
+//! Building a [`PhysicsPlant`]: the scenario's bodies, in one consuming builder.
+
+use super::PhysicsPlant;
+use super::footprint::SectorSpec;
+use super::no_slip::NoSlip;
+use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use crate::geometry::Vec2;
+use std::fmt;
+
+/// Every agent's body and actuator bounds (the world file's `[agent]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgentBody {
+    /// Ball collider radius, m.
+    pub radius: f64,
+    /// kg; the force limit is mass · `Limits::accel_max`.
+    pub mass: f64,
+    /// α_max, rad/s²; the torque limit is I · α_max, I from the collider.
+    pub turn_accel_max: f64,
+    /// Surfaces closer than this (m) make a near pair.
+    pub safety_distance: f64,
+}
+
+impl Default for AgentBody {
+    fn default() -> Self {
+        Self { radius: 0.25, mass: 1.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 }
+    }
+}
+
+/// A static collider.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Obstacle {
+    /// A rectangle of half-size `half_extents` (m), turned by `angle` (rad).
+    Box {
+        center: Vec2,
+        half_extents: Vec2,
+        angle: f64,
+    },
+    Circle {
+        center: Vec2,
+        radius: f64,
+    },
+}
+
+/// Why a plant could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BuildError {
+    /// A non-positive or non-finite parameter, named.
+    Parameter { name: &'static str, value: f64 },
+    /// The sensor's γ, range or axis make no sector.
+    Sensor(SectorSpec),
+    /// Obstacle `index` has a non-positive size.
+    Obstacle { index: usize },
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Parameter { name, value } => write!(f, "{name} must be positive and finite, got {value}"),
+            Self::Sensor(s) => write!(
+                f,
+                "sensor: need 0 < fov ≤ 360°, 0 ≤ range_min < range_max < ∞ (fov {}°, range [{}, {}] m)",
+                s.fov.to_degrees(),
+                s.range_min,
+                s.range_max
+            ),
+            Self::Obstacle { index } => write!(f, "obstacle {index}: sizes must be positive"),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+/// The scenario for a [`PhysicsPlant`], assembled call by call.
+///
+/// ```
+/// use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+/// use vigil::geometry::Vec2;
+/// use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+/// let leaders = Leaders { path: Path::Line { start: Vec2::zeros(), velocity: Vec2::new(1.0, 0.0) },
+///                         b1: 1.0, phase: 0.0, spin: 0.0 };
+/// let mut plant = PhysicsPlant::builder(leaders, Law::default(), Limits::NONE)
+///     .body(AgentBody { radius: 0.2, ..AgentBody::default() })
+///     .no_slip(NoSlip::Friction { mu: 0.8 })
+///     .agent(Slot::new(3.0, 1.5), AgentState::new(0.0, 3.0, 0.0, 1.0))
+///     .dt(0.01)
+///     .build()
+///     .unwrap();
+/// plant.step();
+/// assert!((plant.time() - 0.01).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone)]
+#[must_use]
+pub struct PhysicsPlantBuilder {
+    pub(super) leaders: Leaders,
+    pub(super) law: Law,
+    pub(super) limits: Limits,
+    pub(super) body: AgentBody,
+    pub(super) no_slip: NoSlip,
+    pub(super) sensor: Option<SectorSpec>,
+    pub(super) target: Option<(Path, f64)>,
+    pub(super) obstacles: Vec<Obstacle>,
+    pub(super) agents: Vec<(Slot, AgentState)>,
+    pub(super) dt: f64,
+    pub(super) substeps: usize,
+}
+
+impl PhysicsPlantBuilder {
+    pub(super) fn new(leaders: Leaders, law: Law, limits: Limits) -> Self {
+        Self {
+            leaders,
+            law,
+            limits,
+            body: AgentBody::default(),
+            no_slip: NoSlip::Ideal,
+            sensor: None,
+            target: None,
+            obstacles: Vec::new(),
+            agents: Vec::new(),
+            dt: 0.01,
+            substeps: 4,
+        }
+    }
+
+    /// Every agent's body (default: [`AgentBody::default`]).
+    pub fn body(mut self, body: AgentBody) -> Self {
+        self.body = body;
+        self
+    }
+
+    /// The lateral constraint (default: ideal).
+    pub fn no_slip(mut self, no_slip: NoSlip) -> Self {
+        self.no_slip = no_slip;
+        self
+    }
+
+    /// Every agent's sensor footprint (default: none).
+    pub fn sensor(mut self, sensor: SectorSpec) -> Self {
+        self.sensor = Some(sensor);
+        self
+    }
+
+    /// The target: a kinematic body moving along `path`, with a ball
+    /// collider of `radius` m (none when 0).
+    pub fn target(mut self, path: Path, radius: f64) -> Self {
+        self.target = Some((path, radius));
+        self
+    }
+
+    pub fn obstacle(mut self, obstacle: Obstacle) -> Self {
+        self.obstacles.push(obstacle);
+        self
+    }
+
+    /// An agent holding `slot`, starting at `state` (rolling, not turning).
+    pub fn agent(mut self, slot: Slot, state: AgentState) -> Self {
+        self.agents.push((slot, state));
+        self
+    }
+
+    /// Physics and control step, s (default 0.01).
+    pub fn dt(mut self, dt: f64) -> Self {
+        self.dt = dt;
+        self
+    }
+
+    /// Rapier's substeps per step (`num_solver_iterations`, default 4).
+    pub fn substeps(mut self, substeps: usize) -> Self {
+        self.substeps = substeps.max(1);
+        self
+    }
+
+    /// Checks the parameters and creates the Rapier world.
+    pub fn build(self) -> Result<PhysicsPlant, BuildError> {
+        let positive = |name, value: f64| {
+            if value > 0.0 && value.is_finite() { Ok(()) } else { Err(BuildError::Parameter { name, value }) }
+        };
+        positive("dt", self.dt)?;
+        positive("agent radius", self.body.radius)?;
+        positive("agent mass", self.body.mass)?;
+        if !(self.body.turn_accel_max > 0.0) {
+            return Err(BuildError::Parameter { name: "turn_accel_max", value: self.body.turn_accel_max });
+        }
+        if !(self.body.safety_distance >= 0.0) {
+            return Err(BuildError::Parameter { name: "safety_distance", value: self.body.safety_distance });
+        }
+        if let NoSlip::Friction { mu } = self.no_slip {
+            positive("friction mu", mu)?;
+        }
+        if let Some(s) = self.sensor.filter(|s| !s.is_valid()) {
+            return Err(BuildError::Sensor(s));
+        }
+        if let Some(&(_, radius)) = self.target.as_ref().filter(|(_, r)| !(*r >= 0.0 && r.is_finite())) {
+            return Err(BuildError::Parameter { name: "target radius", value: radius });
+        }
+        for (index, o) in self.obstacles.iter().enumerate() {
+            let ok = match *o {
+                Obstacle::Box { half_extents, .. } => half_extents.x > 0.0 && half_extents.y > 0.0,
+                Obstacle::Circle { radius, .. } => radius > 0.0,
+            };
+            if !ok {
+                return Err(BuildError::Obstacle { index });
+            }
+        }
+        Ok(PhysicsPlant::from_builder(self))
+    }
+}

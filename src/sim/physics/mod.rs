@@ -1,0 +1,539 @@
+//! The physics plant: the formation law driving Rapier rigid bodies.
+//!
+//! Agents are dynamic bodies with ball colliders; the target is a
+//! kinematic body following its analytic track; obstacles are fixed
+//! colliders; gravity is zero (the plane is seen from above).
+//!
+//! # One step, in order
+//!
+//! 1. **Control** (one pass over the agents, flat arrays): read agent i's
+//!    state z = (x, y, θ, v) with v = V·h the velocity along the heading,
+//!    evaluate the law (eq. 5) against the leaders at t, clamp it with
+//!    [`Limits::saturate`], and turn (ω, u) into actuator effort
+//!    ([`actuators`]): a rate-loop impulse setting the body's turn rate, and
+//!    one force, the drive m·u·h plus the no-slip constraint force
+//!    ([`no_slip`]).
+//! 2. **Target**: its next pose from the track, for the kinematic body.
+//! 3. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
+//!    the forces above); collision events are counted as they come.
+//! 4. **State** (second pass): read each body back; in ideal mode project
+//!    its velocity onto the heading; measure slip (the lateral speed);
+//!    test the footprint against the target point.
+//! 5. **Proximity**: minimum surface separation and near pairs
+//!    ([`proximity`]).
+//!
+//! Nothing in the loop allocates once the plant is built. Results are
+//! deterministic: the same inputs give bit-identical trajectories.
+//!
+//! # Agreement with the kinematic plant
+//!
+//! Without contacts and limits, the step reproduces eq. (1) held over dt
+//! except for the engine's integrator: Rapier's substeps are symplectic
+//! Euler (velocity first, then position), so a body's position runs ahead
+//! of the held-control solution by a·dt²/(2K) per step (a the step's
+//! acceleration). The error does not accumulate: it is a time shift of the
+//! velocity by dt/(2K), and the closed loop absorbs it; it shrinks linearly
+//! with dt (see `tests/physics_tracking.rs` for the measured bound).
+
+pub mod actuators;
+pub mod builder;
+pub mod footprint;
+pub mod no_slip;
+pub mod proximity;
+
+pub use actuators::{ActuatorLimits, ActuatorSaturation, Drive};
+pub use builder::{AgentBody, BuildError, Obstacle, PhysicsPlantBuilder};
+pub use footprint::{EDGE_TOLERANCE, ParrySector, SectorSpec};
+pub use no_slip::{GRAVITY, NoSlip};
+pub use proximity::Proximity;
+
+use super::metrics::{MetricsRecorder, StepView};
+use crate::formation::{
+    AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
+    formation_error,
+};
+use crate::geometry::Vec2;
+use footprint::SectorTest;
+use rapier2d_f64::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// N agents under the formation law on Rapier bodies (see the module docs).
+pub struct PhysicsPlant {
+    world: PhysicsWorld,
+    events: ContactCounter,
+    leaders: Leaders,
+    law: Law,
+    limits: Limits,
+    actuator_limits: ActuatorLimits,
+    body: AgentBody,
+    no_slip: NoSlip,
+    sensor: Option<SectorTest>,
+    target: Option<Target>,
+    dt: f64,
+    steps: u64,
+    time: f64,
+    mass: f64,
+    inertia: f64,
+    agents: Agents,
+    proximity: Proximity,
+    contacts_started: u64,
+    contacts_total: u64,
+}
+
+struct Target {
+    path: Path,
+    handle: RigidBodyHandle,
+    radius: f64,
+}
+
+/// Structure of arrays, by agent index.
+#[derive(Default)]
+struct Agents {
+    handle: Vec<RigidBodyHandle>,
+    slot: Vec<Slot>,
+    slot_distance: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    /// (sin θ, cos θ) of `heading`, from the body's rotation.
+    trig: Vec<(f64, f64)>,
+    /// v = V·h, m/s.
+    speed: Vec<f64>,
+    /// World velocity V, m/s.
+    velocity: Vec<Vec2>,
+    turn_rate: Vec<f64>,
+    /// Lateral speed V·n, m/s (signed, left positive).
+    slip: Vec<f64>,
+    /// The drive's u over the last step, m/s².
+    accel: Vec<f64>,
+    command: Vec<Command>,
+    actuator: Vec<ActuatorSaturation>,
+    skidding: Vec<bool>,
+    sees_target: Vec<bool>,
+    // Filled when recording.
+    distance_error: Vec<f64>,
+    angle_error: Vec<f64>,
+    saturated: Vec<bool>,
+}
+
+/// Counts collision-start events as the engine reports them.
+struct ContactCounter {
+    started: AtomicU64,
+}
+
+impl EventHandler for ContactCounter {
+    fn handle_collision_event(
+        &self,
+        _: &RigidBodySet,
+        _: &ColliderSet,
+        event: CollisionEvent,
+        _: Option<&ContactPair>,
+    ) {
+        if event.started() {
+            self.started.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, _: &ContactPair, _: Real) {}
+
+    fn handle_soft_body_tear_event(&self, _: &SoftBodySet, _: &SoftBodyTearEvent) {}
+}
+
+fn vector(v: Vec2) -> Vector {
+    Vector::new(v.x, v.y)
+}
+
+fn vec2(v: Vector) -> Vec2 {
+    Vec2::new(v.x, v.y)
+}
+
+impl PhysicsPlant {
+    /// Starts a scenario with the leaders, the law and the agents' limits.
+    pub fn builder(leaders: Leaders, law: Law, limits: Limits) -> PhysicsPlantBuilder {
+        PhysicsPlantBuilder::new(leaders, law, limits)
+    }
+
+    fn from_builder(b: PhysicsPlantBuilder) -> Self {
+        let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
+        world.integration_parameters.dt = b.dt;
+        world.integration_parameters.num_solver_iterations = b.substeps;
+        for o in &b.obstacles {
+            let (body, collider) = match *o {
+                Obstacle::Box { center, half_extents, angle } => (
+                    RigidBodyBuilder::fixed().translation(vector(center)).rotation(angle),
+                    ColliderBuilder::cuboid(half_extents.x, half_extents.y),
+                ),
+                Obstacle::Circle { center, radius } => {
+                    (RigidBodyBuilder::fixed().translation(vector(center)), ColliderBuilder::ball(radius))
+                }
+            };
+            world.insert(body, collider);
+        }
+        let target = b.target.map(|(path, radius)| {
+            let start = path.at(0.0);
+            let body = RigidBodyBuilder::kinematic_position_based()
+                .translation(vector(start.position))
+                .rotation(start.heading)
+                .can_sleep(false);
+            let handle = if radius > 0.0 {
+                world.insert(body, ColliderBuilder::ball(radius)).0
+            } else {
+                world.insert_body(body)
+            };
+            Target { path, handle, radius }
+        });
+        let mut agents = Agents::default();
+        let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
+        for &(slot, state) in &b.agents {
+            let velocity = state.velocity();
+            let body = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(state.x, state.y))
+                .rotation(state.heading)
+                .linvel(vector(velocity))
+                .can_sleep(false)
+                // ω is the controller's, bounded by its limits, not the engine's 45°/step cap.
+                .allow_fast_rotation(true);
+            let collider =
+                ColliderBuilder::ball(b.body.radius).mass(b.body.mass).active_events(ActiveEvents::COLLISION_EVENTS);
+            let (handle, _) = world.insert(body, collider);
+            let props = world.bodies[handle].mass_properties().local_mprops;
+            (mass, inertia) = (props.mass(), props.principal_inertia());
+            agents.handle.push(handle);
+            agents.slot.push(slot);
+            agents.slot_distance.push(slot.distance);
+            agents.x.push(state.x);
+            agents.y.push(state.y);
+            let rot = *world.bodies[handle].rotation();
+            agents.heading.push(rot.angle());
+            agents.trig.push((rot.sin(), rot.cos()));
+            agents.speed.push(state.speed);
+            agents.velocity.push(velocity);
+            agents.turn_rate.push(0.0);
+            agents.slip.push(0.0);
+            agents.accel.push(0.0);
+            agents.command.push(Command {
+                turn_rate: 0.0,
+                accel: 0.0,
+                case: LawCase::Regular,
+                saturation: Saturation::NONE,
+            });
+            agents.actuator.push(ActuatorSaturation::default());
+            agents.skidding.push(false);
+            agents.sees_target.push(false);
+            agents.distance_error.push(0.0);
+            agents.angle_error.push(0.0);
+            agents.saturated.push(false);
+        }
+        let mut plant = Self {
+            world,
+            events: ContactCounter { started: AtomicU64::new(0) },
+            leaders: b.leaders,
+            law: b.law,
+            limits: b.limits,
+            actuator_limits: ActuatorLimits { accel_max: b.limits.accel_max, turn_accel_max: b.body.turn_accel_max },
+            body: b.body,
+            no_slip: b.no_slip,
+            sensor: b.sensor.as_ref().map(SectorTest::new),
+            target,
+            dt: b.dt,
+            steps: 0,
+            time: 0.0,
+            mass,
+            inertia,
+            agents,
+            proximity: Proximity::new(),
+            contacts_started: 0,
+            contacts_total: 0,
+        };
+        plant.observe();
+        plant
+    }
+
+    /// Advances one step of `dt` under the formation law (see the module docs).
+    pub fn step(&mut self) {
+        self.advance(None);
+    }
+
+    /// Advances one step with given controls instead of the law, agent by
+    /// agent (still clamped by the limits and the actuators).
+    ///
+    /// # Panics
+    /// If `controls` has fewer entries than there are agents.
+    pub fn step_with_controls(&mut self, controls: &[Controls]) {
+        assert!(controls.len() >= self.len(), "one control per agent");
+        self.advance(Some(controls));
+    }
+
+    fn advance(&mut self, open_loop: Option<&[Controls]>) {
+        let dt = self.dt;
+        let leaders = self.leaders.at(self.time);
+        let a = &mut self.agents;
+        let n = a.handle.len();
+        // 1. Control: law, limits, actuators, no-slip force.
+        for i in 0..n {
+            let state = AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i]);
+            let wanted = match open_loop {
+                None => self.law.command(&a.slot[i], &state, &leaders),
+                Some(c) => Command {
+                    turn_rate: c[i].turn_rate,
+                    accel: c[i].accel,
+                    case: LawCase::Regular,
+                    saturation: Saturation::NONE,
+                },
+            };
+            let command = self.limits.saturate(wanted, state.speed, dt);
+            let drive = self.actuator_limits.drive(&command, a.turn_rate[i], dt);
+            // h₀ now and h₁ = h₀ rotated by ω·dt.
+            let (sin, cos) = a.trig[i];
+            let (sin_w, cos_w) = (drive.turn_rate * dt).sin_cos();
+            let h0 = Vec2::new(cos, sin);
+            let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
+            let (impulse, skidding) =
+                no_slip::constraint_impulse(self.no_slip, self.mass, a.velocity[i], (h0, h1), drive.accel, dt);
+            // F = m·u·h₀ + J/dt, constant over the substeps.
+            let force = (self.mass * drive.accel) * h0 + impulse / dt;
+            let body = &mut self.world.bodies[a.handle[i]];
+            body.reset_forces(false);
+            body.add_force(vector(force), false);
+            // The rate loop's impulse I·Δω, applied as the exact new rate.
+            body.set_angvel(drive.turn_rate, false);
+            a.command[i] = command;
+            a.actuator[i] = drive.saturation;
+            a.accel[i] = drive.accel;
+            a.skidding[i] = skidding;
+        }
+        // 2. Target.
+        let next_time = (self.steps + 1) as f64 * dt;
+        if let Some(target) = &self.target {
+            let next = target.path.at(next_time);
+            self.world.bodies[target.handle]
+                .set_next_kinematic_position(Pose::new(vector(next.position), next.heading));
+        }
+        // 3. Engine.
+        self.events.started.store(0, Ordering::Relaxed);
+        self.world.step_with_events(&(), &self.events);
+        self.contacts_started = self.events.started.load(Ordering::Relaxed);
+        self.contacts_total += self.contacts_started;
+        self.steps += 1;
+        self.time = next_time;
+        // 4–5. State, footprints, proximity.
+        self.observe();
+    }
+
+    /// Reads the bodies back (projecting in ideal mode), tests footprints, and
+    /// updates proximity.
+    fn observe(&mut self) {
+        let a = &mut self.agents;
+        let ideal = self.no_slip == NoSlip::Ideal;
+        let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
+        for i in 0..a.handle.len() {
+            let body = &mut self.world.bodies[a.handle[i]];
+            let rot = *body.rotation();
+            let (sin, cos) = (rot.sin(), rot.cos());
+            let mut velocity = vec2(body.linvel());
+            let speed = velocity.x * cos + velocity.y * sin;
+            if ideal {
+                // V ← (V·h)·h: the ideal constraint takes the lateral part.
+                velocity = Vec2::new(speed * cos, speed * sin);
+                body.set_linvel(vector(velocity), false);
+            }
+            let p = body.translation();
+            a.x[i] = p.x;
+            a.y[i] = p.y;
+            a.heading[i] = rot.angle();
+            a.trig[i] = (sin, cos);
+            a.speed[i] = speed;
+            a.velocity[i] = velocity;
+            a.turn_rate[i] = body.angvel();
+            a.slip[i] = velocity.y * cos - velocity.x * sin;
+            a.sees_target[i] = match (&self.sensor, target) {
+                (Some(sensor), Some(t)) => sensor.contains(t - Vec2::new(p.x, p.y), (sin, cos)),
+                _ => false,
+            };
+        }
+        self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
+    }
+
+    /// Feeds the state after the last step to `recorder` (computes each
+    /// agent's formation error, eq. 3, first).
+    pub fn record(&mut self, recorder: &mut MetricsRecorder) {
+        let leaders = self.leaders.at(self.time);
+        let target = self.target_state();
+        let a = &mut self.agents;
+        for i in 0..a.handle.len() {
+            let state = AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i]);
+            let (d, e) = match formation_error(&a.slot[i], &state, &leaders) {
+                Ok(e) => (e.distance, e.angle),
+                Err(_) => (-a.slot[i].distance, std::f64::consts::PI),
+            };
+            a.distance_error[i] = d;
+            a.angle_error[i] = e;
+            a.saturated[i] = a.command[i].saturation.any() || a.actuator[i].any();
+        }
+        let has_target = self.target.is_some() && self.sensor.is_some();
+        recorder.record(&StepView {
+            time: self.time,
+            slot_distance: &a.slot_distance,
+            distance_error: &a.distance_error,
+            angle_error: &a.angle_error,
+            sees_target: has_target.then_some(&a.sees_target[..]),
+            saturated: &a.saturated,
+            slip: &a.slip,
+            x: &a.x,
+            y: &a.y,
+            heading: &a.heading,
+            speed: &a.speed,
+            turn_rate: &a.turn_rate,
+            accel: &a.accel,
+            target,
+            min_separation: self.proximity.min_separation(),
+            near_pairs: self.proximity.near_pairs(),
+            contacts_started: self.contacts_started,
+        });
+    }
+
+    /// Number of agents.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.agents.handle.len()
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.agents.handle.is_empty()
+    }
+
+    /// Simulated time, s.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The step, s.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Agent `i`'s state z = (x, y, θ, v), v along the heading.
+    #[must_use]
+    pub fn agent(&self, i: usize) -> AgentState {
+        let a = &self.agents;
+        AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i])
+    }
+
+    /// Agent `i`'s turn rate ω, rad/s.
+    #[must_use]
+    pub fn turn_rate(&self, i: usize) -> f64 {
+        self.agents.turn_rate[i]
+    }
+
+    /// Agent `i`'s lateral speed V·n (m/s, left positive): its slip.
+    #[must_use]
+    pub fn slip(&self, i: usize) -> f64 {
+        self.agents.slip[i]
+    }
+
+    /// Whether agent `i`'s footprint held the target point after the last step.
+    #[must_use]
+    pub fn sees_target(&self, i: usize) -> bool {
+        self.agents.sees_target[i]
+    }
+
+    /// The command applied to agent `i` over the last step, after
+    /// [`Limits::saturate`] (its `saturation` says which limits it hit).
+    #[must_use]
+    pub fn command(&self, i: usize) -> Command {
+        self.agents.command[i]
+    }
+
+    /// Which actuator bounds agent `i`'s last step hit.
+    #[must_use]
+    pub fn actuator_saturation(&self, i: usize) -> ActuatorSaturation {
+        self.agents.actuator[i]
+    }
+
+    /// The drive's forward acceleration u over the last step, m/s².
+    #[must_use]
+    pub fn accel(&self, i: usize) -> f64 {
+        self.agents.accel[i]
+    }
+
+    /// Whether agent `i`'s grip was exceeded in the last step (friction mode).
+    #[must_use]
+    pub fn skidding(&self, i: usize) -> bool {
+        self.agents.skidding[i]
+    }
+
+    /// The slots, by agent index.
+    #[must_use]
+    pub fn slots(&self) -> &[Slot] {
+        &self.agents.slot
+    }
+
+    /// The target's position, velocity and heading now, if there is one.
+    #[must_use]
+    pub fn target_state(&self) -> Option<PointState> {
+        self.target.as_ref().map(|t| t.path.at(self.time))
+    }
+
+    /// The target's collider radius, m.
+    #[must_use]
+    pub fn target_radius(&self) -> Option<f64> {
+        self.target.as_ref().map(|t| t.radius)
+    }
+
+    /// The leaders' state now.
+    #[must_use]
+    pub fn leader_state(&self) -> LeaderState {
+        self.leaders.at(self.time)
+    }
+
+    /// Minimum separation and near pairs after the last step.
+    #[must_use]
+    pub fn proximity(&self) -> &Proximity {
+        &self.proximity
+    }
+
+    /// Contact pairs that started in the last step.
+    #[must_use]
+    pub fn contacts_started(&self) -> u64 {
+        self.contacts_started
+    }
+
+    /// Contact pairs that started since the plant was built.
+    #[must_use]
+    pub fn contacts_total(&self) -> u64 {
+        self.contacts_total
+    }
+
+    /// The agent body every agent uses.
+    #[must_use]
+    pub fn agent_body(&self) -> &AgentBody {
+        &self.body
+    }
+
+    /// The body's mass (kg) and moment of inertia (kg·m²) from its collider.
+    #[must_use]
+    pub fn mass_properties(&self) -> (f64, f64) {
+        (self.mass, self.inertia)
+    }
+
+    /// The Rapier world, for inspection.
+    #[must_use]
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// Agent `i`'s rigid body handle in [`world`](Self::world).
+    #[must_use]
+    pub fn body_handle(&self, i: usize) -> RigidBodyHandle {
+        self.agents.handle[i]
+    }
+}

@@ -16,10 +16,10 @@
 //! - [`ParrySector`] builds the same set from parry primitives. An annular
 //!   sector is not convex and parry's `Compound` can only express unions,
 //!   so it is the CSG (ball of radius L_max) ∩ wedge ∖ (open ball of radius
-//!   L_min), where the wedge is a convex polygon for γ ≤ 180° and the
-//!   complement of one above. Every piece answers parry's exact
-//!   `PointQuery`, so the two tests agree (tested at random poses and on the
-//!   edges), and the parry form serves parry calls on posed shapes.
+//!   L_min), where the wedge is a convex polygon for γ ≤ 180° and the union
+//!   of two above. Every piece answers parry's `PointQuery`, so the two
+//!   tests agree (tested at random poses and on the edges), and the parry
+//!   form serves parry calls on posed shapes.
 //! - [`SectorSpec::compound`] is an inscribed `Compound` of convex
 //!   trapezoids, for parry queries against shapes with extent (its outer arc
 //!   is a polygon, off by at most L_max·(1 − cos(γ/2k)) for k pieces).
@@ -192,16 +192,9 @@ pub struct ParrySector {
     pub outer: Ball,
     /// None when L_min = 0.
     pub inner: Option<Ball>,
-    /// The wedge (γ ≤ 180°) or its complement (γ > 180°); None when γ = 360°.
-    pub wedge: Option<Wedge>,
-}
-
-/// A convex wedge polygon, apex at the sensor, covering the disc L_max.
-#[derive(Debug, Clone)]
-pub struct Wedge {
-    pub polygon: ConvexPolygon,
-    /// True when the footprint is the complement of `polygon`.
-    pub complement: bool,
+    /// Convex polygons whose union is the wedge |bearing| ≤ γ/2 (within
+    /// L_max): one for γ ≤ 180°, two halves above, none for γ = 360°.
+    pub wedge: Vec<ConvexPolygon>,
 }
 
 impl ParrySector {
@@ -209,11 +202,13 @@ impl ParrySector {
     pub fn new(spec: &SectorSpec) -> Self {
         let half = 0.5 * spec.fov;
         let wedge = if half >= PI {
-            None
+            Vec::new()
         } else if half <= PI / 2.0 {
-            Some(Wedge { polygon: wedge_polygon(0.0, half, spec.range_max), complement: false })
+            vec![wedge_polygon(0.0, half, spec.range_max)]
         } else {
-            Some(Wedge { polygon: wedge_polygon(PI, PI - half, spec.range_max), complement: true })
+            // A reflex wedge is not convex: two convex halves, split at the axis.
+            let quarter = 0.5 * half;
+            vec![wedge_polygon(-quarter, quarter, spec.range_max), wedge_polygon(quarter, quarter, spec.range_max)]
         };
         Self {
             outer: Ball::new(spec.range_max),
@@ -224,25 +219,24 @@ impl ParrySector {
 
     /// Is the world point `point` inside, for the sensor frame `sensor` (see
     /// [`SectorSpec::sensor_pose`])? Closed within [`EDGE_TOLERANCE`].
+    ///
+    /// Only solid distances (zero inside) and the ball's analytic projection
+    /// are used: parry's GJK-based projection of a point lying on a
+    /// polygon's edge onto that polygon's boundary can land on a far vertex.
     #[must_use]
     pub fn contains(&self, sensor: &Pose, point: Vector) -> bool {
         let in_closed = |shape: &dyn PointQuery| shape.distance_to_point(sensor, point, true) <= EDGE_TOLERANCE;
-        // Strictly inside by more than the tolerance.
-        let deep_inside = |shape: &dyn PointQuery| {
-            let p = shape.project_point(sensor, point, false);
-            p.is_inside && (p.point - point).length() > EDGE_TOLERANCE
-        };
         if !in_closed(&self.outer) {
             return false;
         }
-        if self.inner.as_ref().is_some_and(|inner| deep_inside(inner)) {
-            return false;
+        if let Some(inner) = &self.inner {
+            // Inside the open inner disc by more than the tolerance: excluded.
+            let p = inner.project_point(sensor, point, false);
+            if p.is_inside && (p.point - point).length() > EDGE_TOLERANCE {
+                return false;
+            }
         }
-        match &self.wedge {
-            None => true,
-            Some(Wedge { polygon, complement: false }) => in_closed(polygon),
-            Some(Wedge { polygon, complement: true }) => !deep_inside(polygon),
-        }
+        self.wedge.is_empty() || self.wedge.iter().any(|w| in_closed(w))
     }
 }
 

@@ -70,6 +70,8 @@ pub struct PhysicsPlant {
     sensor: Option<SectorTest>,
     target: Option<Target>,
     dt: f64,
+    /// h = dt/K, Rapier's substep.
+    substep: f64,
     steps: u64,
     time: f64,
     mass: f64,
@@ -138,6 +140,22 @@ impl EventHandler for ContactCounter {
 
     fn handle_soft_body_tear_event(&self, _: &SoftBodySet, _: &SoftBodyTearEvent) {}
 }
+
+/// Rapier's 2-D position update turns a body by atan(ω'·h), not ω'·h, in a
+/// substep h (it normalises the linearised rotation 1 + i·ω'h). For the body
+/// to turn by exactly ω·h the engine is given ω' = tan(ω·h)/h (ω·h capped
+/// just below 90°, far beyond any agent's turn rate).
+fn engine_rate(turn_rate: f64, substep: f64) -> f64 {
+    (turn_rate * substep).clamp(-MAX_SUBSTEP_TURN, MAX_SUBSTEP_TURN).tan() / substep
+}
+
+/// The inverse of [`engine_rate`]: the body's physical turn rate.
+fn body_rate(engine_rate: f64, substep: f64) -> f64 {
+    (engine_rate * substep).atan() / substep
+}
+
+/// rad per substep.
+const MAX_SUBSTEP_TURN: f64 = 1.5;
 
 fn vector(v: Vec2) -> Vector {
     Vector::new(v.x, v.y)
@@ -236,6 +254,7 @@ impl PhysicsPlant {
             sensor: b.sensor.as_ref().map(SectorTest::new),
             target,
             dt: b.dt,
+            substep: b.dt / b.substeps as f64,
             steps: 0,
             time: 0.0,
             mass,
@@ -296,7 +315,7 @@ impl PhysicsPlant {
             body.reset_forces(false);
             body.add_force(vector(force), false);
             // The rate loop's impulse I·Δω, applied as the exact new rate.
-            body.set_angvel(drive.turn_rate, false);
+            body.set_angvel(engine_rate(drive.turn_rate, self.substep), false);
             a.command[i] = command;
             a.actuator[i] = drive.saturation;
             a.accel[i] = drive.accel;
@@ -344,7 +363,7 @@ impl PhysicsPlant {
             a.trig[i] = (sin, cos);
             a.speed[i] = speed;
             a.velocity[i] = velocity;
-            a.turn_rate[i] = body.angvel();
+            a.turn_rate[i] = body_rate(body.angvel(), self.substep);
             a.slip[i] = velocity.y * cos - velocity.x * sin;
             a.sees_target[i] = match (&self.sensor, target) {
                 (Some(sensor), Some(t)) => sensor.contains(t - Vec2::new(p.x, p.y), (sin, cos)),

@@ -274,7 +274,7 @@ impl MetricsRecorder {
         Summary {
             coverage: target(ratio(self.covered, self.steps)),
             coverage_settled: target(ratio(self.covered_settled, self.settled_steps)),
-            longest_gap_s: target((self.settled_steps > 0).then(|| self.longest_gap as f64 * self.dt)),
+            longest_gap_s: target((self.settled_steps > 0).then_some(self.longest_gap as f64 * self.dt)),
             converged_at_s: self.converged_since,
             distance_error_max: (samples > 0).then_some(self.distance_max),
             distance_error_rms: (samples > 0).then(|| (self.distance_sq_sum / samples as f64).sqrt()),

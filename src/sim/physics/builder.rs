@@ -177,10 +177,10 @@ impl PhysicsPlantBuilder {
         positive("dt", self.dt)?;
         positive("agent radius", self.body.radius)?;
         positive("agent mass", self.body.mass)?;
-        if !(self.body.turn_accel_max > 0.0) {
+        if self.body.turn_accel_max.is_nan() || self.body.turn_accel_max <= 0.0 {
             return Err(BuildError::Parameter { name: "turn_accel_max", value: self.body.turn_accel_max });
         }
-        if !(self.body.safety_distance >= 0.0) {
+        if self.body.safety_distance.is_nan() || self.body.safety_distance < 0.0 {
             return Err(BuildError::Parameter { name: "safety_distance", value: self.body.safety_distance });
         }
         if let NoSlip::Friction { mu } = self.no_slip {
@@ -189,7 +189,7 @@ impl PhysicsPlantBuilder {
         if let Some(s) = self.sensor.filter(|s| !s.is_valid()) {
             return Err(BuildError::Sensor(s));
         }
-        if let Some(&(_, radius)) = self.target.as_ref().filter(|(_, r)| !(*r >= 0.0 && r.is_finite())) {
+        if let Some(&(_, radius)) = self.target.as_ref().filter(|(_, r)| !r.is_finite() || *r < 0.0) {
             return Err(BuildError::Parameter { name: "target radius", value: radius });
         }
         for (index, o) in self.obstacles.iter().enumerate() {

@@ -22,14 +22,23 @@
 /// Per-step proximity results over a set of equal discs.
 #[derive(Debug, Clone, Default)]
 pub struct Proximity {
-    cell: Vec<(i64, i64)>,
+    bucket: Vec<u32>,
     bucket_start: Vec<u32>,
-    sorted: Vec<u32>,
+    /// Agents sorted by bucket, with what the pair test reads, contiguous.
+    sorted: Vec<Entry>,
     near_pairs: Vec<(u32, u32)>,
     min_separation: f64,
     closest: Option<(u32, u32)>,
     /// Closest centre distance found at the last update, the next cell hint.
     spacing_hint: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Entry {
+    x: f64,
+    y: f64,
+    cell: (i64, i64),
+    index: u32,
 }
 
 impl Proximity {
@@ -73,7 +82,7 @@ impl Proximity {
             initial_cell(x, y).max(near)
         };
         loop {
-            if let Some((d, pair)) = self.scan(x, y, cell, near) {
+            if let Some((d, pair)) = self.scan(&x[..n], &y[..n], cell, near) {
                 self.min_separation = d - 2.0 * radius;
                 self.closest = Some(pair);
                 self.spacing_hint = d;
@@ -88,54 +97,65 @@ impl Proximity {
     /// One grid pass with cells of side `cell`: near pairs (centres closer
     /// than `near`) and the closest pair if it is closer than `cell`.
     fn scan(&mut self, x: &[f64], y: &[f64], cell: f64, near: f64) -> Option<(f64, (u32, u32))> {
-        let n = x.len().min(y.len());
+        let n = x.len();
         let buckets = (2 * n).next_power_of_two();
         let shift = 64 - buckets.trailing_zeros();
-        self.cell.resize(n, (0, 0));
-        self.sorted.resize(n, 0);
+        self.bucket.resize(n, 0);
+        self.sorted.resize(n, Entry::default());
         self.bucket_start.clear();
         self.bucket_start.resize(buckets + 1, 0);
         let inv = 1.0 / cell;
+        // Counting sort by bucket: count, prefix sums, scatter (stable).
         for i in 0..n {
-            let c = ((x[i] * inv).floor() as i64, (y[i] * inv).floor() as i64);
-            self.cell[i] = c;
-            self.bucket_start[hash(c, shift) + 1] += 1;
+            let b = hash(((x[i] * inv).floor() as i64, (y[i] * inv).floor() as i64), shift);
+            self.bucket[i] = b as u32;
+            self.bucket_start[b + 1] += 1;
         }
         for b in 0..buckets {
             self.bucket_start[b + 1] += self.bucket_start[b];
         }
-        // Scatter in index order (stable), using bucket_start as a cursor
-        // and then shifting it back.
         for i in 0..n {
-            let b = hash(self.cell[i], shift);
-            self.sorted[self.bucket_start[b] as usize] = i as u32;
+            let b = self.bucket[i] as usize;
+            let cell = ((x[i] * inv).floor() as i64, (y[i] * inv).floor() as i64);
+            self.sorted[self.bucket_start[b] as usize] = Entry { x: x[i], y: y[i], cell, index: i as u32 };
             self.bucket_start[b] += 1;
         }
-        for b in (1..=buckets).rev() {
-            self.bucket_start[b] = self.bucket_start[b - 1];
-        }
+        // The scatter moved every start to the next bucket's: shift back.
+        self.bucket_start.copy_within(0..buckets, 1);
         self.bucket_start[0] = 0;
 
         let (near_sq, cell_sq) = (near * near, cell * cell);
         let mut best: Option<(f64, (u32, u32))> = None;
-        const HALF_STENCIL: [(i64, i64); 5] = [(0, 0), (1, 0), (1, 1), (0, 1), (-1, 1)];
-        for i in 0..n {
-            let (cx, cy) = self.cell[i];
-            for (k, &(dx, dy)) in HALF_STENCIL.iter().enumerate() {
-                let target = (cx + dx, cy + dy);
-                let b = hash(target, shift);
-                for &j in &self.sorted[self.bucket_start[b] as usize..self.bucket_start[b + 1] as usize] {
-                    let j = j as usize;
-                    if self.cell[j] != target || (k == 0 && j <= i) {
-                        continue;
-                    }
-                    let d_sq = (x[j] - x[i]).powi(2) + (y[j] - y[i]).powi(2);
-                    let pair = (i.min(j) as u32, i.max(j) as u32);
-                    if d_sq < near_sq {
-                        self.near_pairs.push(pair);
-                    }
-                    if d_sq < cell_sq && best.is_none_or(|(b, p)| d_sq < b || (d_sq == b && pair < p)) {
-                        best = Some((d_sq, pair));
+        const HALF_STENCIL: [(i64, i64); 4] = [(1, 0), (1, 1), (0, 1), (-1, 1)];
+        let sorted = &self.sorted;
+        let starts = &self.bucket_start;
+        let near_pairs = &mut self.near_pairs;
+        let mut visit = |a: &Entry, b: &Entry| {
+            let d_sq = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
+            if d_sq < cell_sq {
+                let pair = (a.index.min(b.index), a.index.max(b.index));
+                if d_sq < near_sq {
+                    near_pairs.push(pair);
+                }
+                if best.is_none_or(|(bd, bp)| d_sq < bd || (d_sq == bd && pair < bp)) {
+                    best = Some((d_sq, pair));
+                }
+            }
+        };
+        for (k, a) in sorted.iter().enumerate() {
+            let own = hash(a.cell, shift);
+            // The agent's own cell: later entries of its bucket only.
+            for b in &sorted[k + 1..starts[own + 1] as usize] {
+                if b.cell == a.cell {
+                    visit(a, b);
+                }
+            }
+            for &(dx, dy) in &HALF_STENCIL {
+                let target = (a.cell.0 + dx, a.cell.1 + dy);
+                let h = hash(target, shift);
+                for b in &sorted[starts[h] as usize..starts[h + 1] as usize] {
+                    if b.cell == target {
+                        visit(a, b);
                     }
                 }
             }

@@ -1,0 +1,107 @@
+//! The physics plant's throughput beside a bare Rapier step of the same N
+//! free bodies, for N = 10 … 10,000 (agent-steps per second; the overhead
+//! is the ratio of the two in one run).
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use rapier2d_f64::prelude::*;
+use std::f64::consts::{PI, TAU};
+use std::time::Duration;
+use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use vigil::geometry::Vec2;
+use vigil::rng::Rng;
+use vigil::sim::MetricsRecorder;
+use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant, SectorSpec};
+
+const DT: f64 = 0.01;
+
+fn leaders() -> Leaders {
+    Leaders {
+        path: Path::Circle { center: Vec2::zeros(), radius: 40.0, speed: 1.5, phase: 0.0 },
+        b1: 1.0,
+        phase: 0.0,
+        spin: 0.05,
+    }
+}
+
+/// N slots on rings 1.5 m apart, neighbours ≥ 1.5 m apart on each ring,
+/// and agents near them, moving with the formation.
+fn layout(n: usize) -> Vec<(Slot, AgentState)> {
+    let start = leaders().at(0.0);
+    let mut rng = Rng::new(1);
+    let mut out = Vec::with_capacity(n);
+    let mut ring = 0;
+    while out.len() < n {
+        let d = 5.0 + 1.5 * f64::from(ring);
+        let count = ((TAU * d / 1.5) as usize).min(n - out.len());
+        for k in 0..count {
+            let slot = Slot::new(d, TAU * k as f64 / count as f64);
+            let p = start.first.position
+                + slot.offset(start.frame_angle())
+                + Vec2::new(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
+            out.push((slot, AgentState::new(p.x, p.y, PI / 2.0, 1.5)));
+        }
+        ring += 1;
+    }
+    out
+}
+
+fn plant(n: usize) -> PhysicsPlant {
+    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
+    let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
+        .body(AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 })
+        .no_slip(NoSlip::Ideal)
+        .sensor(SectorSpec::new(90f64.to_radians(), 2.0, 8.0))
+        .target(leaders().path, 0.0)
+        .dt(DT);
+    for (slot, state) in layout(n) {
+        builder = builder.agent(slot, state);
+    }
+    let mut plant = builder.build().unwrap();
+    // Past the initial transient.
+    for _ in 0..200 {
+        plant.step();
+    }
+    plant
+}
+
+/// The same bodies in a bare Rapier world: no control, no queries.
+fn bare(n: usize) -> PhysicsWorld {
+    let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
+    world.integration_parameters.dt = DT;
+    for (_, s) in layout(n) {
+        let body = RigidBodyBuilder::dynamic()
+            .translation(Vector::new(s.x, s.y))
+            .rotation(s.heading)
+            .linvel(Vector::new(s.speed * s.heading.cos(), s.speed * s.heading.sin()))
+            .can_sleep(false);
+        world.insert(body, ColliderBuilder::ball(0.25).mass(1.0).active_events(ActiveEvents::COLLISION_EVENTS));
+    }
+    for _ in 0..200 {
+        world.step();
+    }
+    world
+}
+
+fn physics(c: &mut Criterion) {
+    let mut group = c.benchmark_group("physics");
+    group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(20);
+    for n in [10, 100, 1_000, 10_000] {
+        group.throughput(Throughput::Elements(n as u64));
+        let mut world = bare(n);
+        group.bench_with_input(BenchmarkId::new("bare_rapier", n), &n, |b, _| b.iter(|| world.step()));
+        let mut p = plant(n);
+        group.bench_with_input(BenchmarkId::new("vigil_step", n), &n, |b, _| b.iter(|| p.step()));
+        let mut p = plant(n);
+        let mut recorder = MetricsRecorder::new(DT, 0.0);
+        group.bench_with_input(BenchmarkId::new("vigil_step_and_record", n), &n, |b, _| {
+            b.iter(|| {
+                p.step();
+                p.record(&mut recorder);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, physics);
+criterion_main!(benches);

@@ -10,7 +10,8 @@ use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
 use vigil::sim::MetricsRecorder;
-use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant, SectorSpec};
+use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+use vigil::surveillance::Sensor;
 
 const DT: f64 = 0.01;
 
@@ -50,7 +51,7 @@ fn plant(n: usize) -> PhysicsPlant {
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
         .body(AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 })
         .no_slip(NoSlip::Ideal)
-        .sensor(SectorSpec::new(90f64.to_radians(), 2.0, 8.0))
+        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(leaders().path, 0.0)
         .dt(DT);
     for (slot, state) in layout(n) {

@@ -4,8 +4,9 @@ use std::f64::consts::{FRAC_PI_3, PI};
 use vigil::formation::{AgentState, Controls, Law, Leaders, Limits, Path, Slot, UnicycleTrack};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
-use vigil::sim::physics::{AgentBody, NoSlip, Obstacle, PhysicsPlant, SectorSpec};
+use vigil::sim::physics::{AgentBody, NoSlip, Obstacle, PhysicsPlant};
 use vigil::sim::{KinematicPlant, KinematicProbe, MetricsRecorder};
+use vigil::surveillance::Sensor;
 
 fn line_leaders() -> Leaders {
     Leaders { path: Path::Line { start: Vec2::zeros(), velocity: Vec2::new(1.0, 0.5) }, b1: 2.0, phase: 0.0, spin: 0.0 }
@@ -66,7 +67,7 @@ fn ring_run() -> (Vec<u64>, vigil::sim::Summary) {
     let mut builder = PhysicsPlant::builder(leaders, Law::default(), limits)
         .body(AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: 20.0, safety_distance: 0.3 })
         .no_slip(NoSlip::Friction { mu: 0.8 })
-        .sensor(SectorSpec::new(90f64.to_radians(), 2.0, 8.0))
+        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(Path::Unicycle(track), 0.3);
     let mut rng = Rng::new(4);
     for k in 0..10 {

@@ -6,33 +6,34 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot, UnicycleTrack};
 use vigil::geometry::{Vec2, unit, wrap_angle};
 use vigil::rng::Rng;
-use vigil::sim::physics::{EDGE_TOLERANCE, PhysicsPlant, SectorSpec};
+use vigil::sim::physics::{EDGE_TOLERANCE, ParrySector, PhysicsPlant, sensor_pose};
+use vigil::surveillance::Sensor;
 
 /// The sector by its definition: range and bearing from the axis, with atan2.
-fn direct(spec: &SectorSpec, agent: Vec2, heading: f64, point: Vec2) -> bool {
+fn direct(spec: &Sensor, agent: Vec2, heading: f64, point: Vec2) -> bool {
     let d = point - agent;
     let r = d.norm();
     if r < spec.range_min - EDGE_TOLERANCE || r > spec.range_max + EDGE_TOLERANCE {
         return false;
     }
-    let bearing = wrap_angle(d.y.atan2(d.x) - heading - spec.axis).abs();
-    spec.fov >= TAU || r == 0.0 || bearing <= 0.5 * spec.fov + EDGE_TOLERANCE / r
+    let bearing = wrap_angle(d.y.atan2(d.x) - heading - spec.axis_rad).abs();
+    spec.fov_rad >= TAU || r == 0.0 || bearing <= 0.5 * spec.fov_rad + EDGE_TOLERANCE / r
 }
 
-fn specs() -> [SectorSpec; 5] {
+fn specs() -> [Sensor; 5] {
     [
-        SectorSpec::new(90f64.to_radians(), 2.0, 8.0),
-        SectorSpec::new(200f64.to_radians(), 1.0, 5.0).axis(30f64.to_radians()),
-        SectorSpec::new(TAU, 0.5, 3.0),
-        SectorSpec::new(60f64.to_radians(), 0.0, 10.0).axis(-FRAC_PI_2 / 2.0),
-        SectorSpec::new(PI, 0.0, 4.0),
+        Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap(),
+        Sensor::new(200f64.to_radians(), 1.0, 5.0, 30f64.to_radians()).unwrap(),
+        Sensor::new(TAU, 0.5, 3.0, std::f64::consts::FRAC_PI_2).unwrap(),
+        Sensor::new(60f64.to_radians(), 0.0, 10.0, -FRAC_PI_2 / 2.0).unwrap(),
+        Sensor::new(PI, 0.0, 4.0, std::f64::consts::FRAC_PI_2).unwrap(),
     ]
 }
 
 /// Points on the sector's boundary (in the sensor frame: range, bearing),
 /// and the same points pushed 1 µm outwards.
-fn edge_points(spec: &SectorSpec, rng: &mut Rng) -> Vec<((f64, f64), (f64, f64))> {
-    let half = 0.5 * spec.fov;
+fn edge_points(spec: &Sensor, rng: &mut Rng) -> Vec<((f64, f64), (f64, f64))> {
+    let half = 0.5 * spec.fov_rad;
     let push = 1e-6;
     let mut points = Vec::new();
     for _ in 0..1000 {
@@ -41,14 +42,14 @@ fn edge_points(spec: &SectorSpec, rng: &mut Rng) -> Vec<((f64, f64), (f64, f64))
         if spec.range_min > 0.0 {
             points.push(((spec.range_min, a), (spec.range_min - push, a)));
         }
-        if spec.fov < TAU {
+        if spec.fov_rad < TAU {
             let r = rng.uniform(spec.range_min.max(0.1), spec.range_max);
             let side = if rng.unit() < 0.5 { -1.0 } else { 1.0 };
             // Across the radial edge: a bearing push of push/r.
             points.push(((r, side * half), (r, side * (half + push / r))));
         }
     }
-    if spec.fov < TAU {
+    if spec.fov_rad < TAU {
         // Corners, pushed out radially.
         for (r, out) in [(spec.range_min, -push), (spec.range_max, push)] {
             for side in [-1.0, 1.0] {
@@ -66,13 +67,13 @@ fn parry_and_analytic_footprints_agree_with_the_direct_test() {
     let mut rng = Rng::new(5);
     let mut checked = 0;
     for spec in specs() {
-        let parry = spec.parry_shape();
+        let parry = ParrySector::new(&spec);
         let mut check = |agent: Vec2, heading: f64, point: Vec2, expect: Option<bool>| {
             let want = direct(&spec, agent, heading, point);
             if let Some(e) = expect {
                 assert_eq!(want, e, "{spec:?}: direct test at {point:?}");
             }
-            let pose = spec.sensor_pose(agent, heading);
+            let pose = sensor_pose(&spec, agent, heading);
             let through_parry = parry.contains(&pose, rapier2d_f64::math::Vector::new(point.x, point.y));
             assert_eq!(through_parry, want, "{spec:?}: parry at agent {agent:?} θ {heading} point {point:?}");
             assert_eq!(spec.contains(agent, heading, point), want, "{spec:?}: analytic at {point:?}");
@@ -90,7 +91,7 @@ fn parry_and_analytic_footprints_agree_with_the_direct_test() {
         for ((r, a), (r_out, a_out)) in edge_points(&spec, &mut rng) {
             let agent = Vec2::new(rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0));
             let heading = rng.uniform(-PI, PI);
-            let axis = heading + spec.axis;
+            let axis = heading + spec.axis_rad;
             check(agent, heading, agent + r * unit(axis + a), Some(true));
             check(agent, heading, agent + r_out * unit(axis + a_out), Some(false));
         }
@@ -101,7 +102,7 @@ fn parry_and_analytic_footprints_agree_with_the_direct_test() {
 
 #[test]
 fn the_plant_reports_what_the_direct_test_sees() {
-    let spec = SectorSpec::new(90f64.to_radians(), 2.0, 8.0);
+    let spec = Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap();
     let track = UnicycleTrack::new(Vec2::zeros(), 0.0, 1.5, 0.05, &[]);
     let leaders = Leaders { path: Path::Unicycle(track.clone()), b1: 1.0, phase: 0.0, spin: 0.1 };
     let mut rng = Rng::new(9);

@@ -19,10 +19,10 @@
 //! [`KinematicProbe`] feeds the recorder from the [`KinematicPlant`].
 
 use super::KinematicPlant;
-use super::physics::footprint::{SectorSpec, SectorTest};
 use super::physics::proximity::Proximity;
 use crate::formation::{AgentState, Path, PointState, formation_error};
 use crate::geometry::Vec2;
+use crate::surveillance::{FootprintTest, Sensor};
 use serde::Serialize;
 use std::collections::BTreeSet;
 use std::time::Instant;
@@ -313,7 +313,7 @@ impl MetricsRecorder {
 pub struct KinematicProbe {
     radius: f64,
     safety_distance: f64,
-    sensor: Option<SectorTest>,
+    sensor: Option<FootprintTest>,
     target: Option<Path>,
     proximity: Proximity,
     slot_distance: Vec<f64>,
@@ -356,8 +356,8 @@ impl KinematicProbe {
     }
 
     #[must_use]
-    pub fn sensor(mut self, sensor: SectorSpec) -> Self {
-        self.sensor = Some(SectorTest::new(&sensor));
+    pub fn sensor(mut self, sensor: Sensor) -> Self {
+        self.sensor = Some(FootprintTest::new(&sensor));
         self
     }
 

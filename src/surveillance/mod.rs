@@ -74,7 +74,7 @@ pub mod visibility;
 pub use envelope::{Envelope, EnvelopeError};
 pub use feasible::{Case, Infeasible, LimitsError, SpeedLimits};
 pub use plan::{AgentRule, Plan, PlanError, PlanRequest, RingSpec, ring_slots};
-pub use sensor::{Aabb, Aperture, PieceFit, Sensor, SensorError};
+pub use sensor::{Aabb, Aperture, EDGE_TOL, FootprintTest, PieceFit, Sensor, SensorError};
 pub use separation::{RingMotion, separation_from_pose};
 pub use sizing::{Certificate, ExactSizing, Family, SizingError, size_exact};
 pub use visibility::{Visible, visible_set};

@@ -284,7 +284,7 @@ impl fmt::Display for Plan {
         if let Some(m) = self.max_separation_deg {
             write!(f, "; max|β| = {m:.2}°")?;
         }
-        Ok(())
+        writeln!(f)
     }
 }
 

@@ -12,8 +12,8 @@ use crate::geometry::{Vec2, unit, wrap_angle};
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::fmt;
 
-/// Slack for "on the edge": 1e-9 (m, and rad).
-const EDGE_TOL: f64 = 1e-9;
+/// Points this close (m) to a footprint's boundary count as inside it.
+pub const EDGE_TOL: f64 = 1e-9;
 
 /// Bad sensor parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,17 +172,7 @@ impl Sensor {
     /// with heading `agent_heading`. Edges count as inside (to 1e-9).
     #[must_use]
     pub fn contains(&self, agent_position: Vec2, agent_heading: f64, point: Vec2) -> bool {
-        let rel = point - agent_position;
-        let dist = rel.norm();
-        if dist < self.range_min - EDGE_TOL || dist > self.range_max + EDGE_TOL {
-            return false;
-        }
-        if self.is_full_turn() || dist == 0.0 {
-            // At the apex (L_min = 0) every direction is on the edge.
-            return true;
-        }
-        let off = wrap_angle(rel.y.atan2(rel.x) - agent_heading - self.axis_rad);
-        off.abs() <= 0.5 * self.fov_rad + EDGE_TOL
+        FootprintTest::new(self).contains(point - agent_position, agent_heading.sin_cos())
     }
 
     /// The footprint as `k` convex pieces in the body frame (agent at the
@@ -252,6 +242,64 @@ impl Sensor {
             max = max.sup(&p);
         }
         Aabb { min: agent_position + min, max: agent_position + max }
+    }
+}
+
+/// [`Sensor::contains`] with its trigonometry done once, for testing many
+/// agents every step: no `atan2`, one sine and cosine of the heading.
+///
+/// How it works: with the point's offset p in the sensor frame (c along the
+/// axis, s across it, r = ‖p‖), the point is inside when L_min ≤ r ≤ L_max
+/// and e = |s|·cos(γ/2) − c·sin(γ/2) ≤ 0, which is r·sin(angle − γ/2) ≤ 0.
+/// Points within [`EDGE_TOL`] (m) of the boundary count as inside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootprintTest {
+    inner_sq: f64,
+    outer_sq: f64,
+    /// (sin q, cos q)
+    axis: (f64, f64),
+    /// (sin γ/2, cos γ/2), or None when γ = 2π (every bearing).
+    half: Option<(f64, f64)>,
+}
+
+impl FootprintTest {
+    #[must_use]
+    pub fn new(sensor: &Sensor) -> Self {
+        let inner = (sensor.range_min - EDGE_TOL).max(0.0);
+        let outer = sensor.range_max + EDGE_TOL;
+        let half = 0.5 * sensor.fov_rad;
+        Self {
+            inner_sq: inner * inner,
+            outer_sq: outer * outer,
+            axis: sensor.axis_rad.sin_cos(),
+            half: (half < std::f64::consts::PI).then(|| half.sin_cos()),
+        }
+    }
+
+    /// `offset` from the agent to the point in the world frame; `(sin θ, cos θ)` of the heading.
+    #[inline]
+    #[must_use]
+    pub fn contains(&self, offset: Vec2, (sin_h, cos_h): (f64, f64)) -> bool {
+        let r_sq = offset.norm_squared();
+        if r_sq > self.outer_sq || r_sq < self.inner_sq {
+            return false;
+        }
+        let Some((sin_half, cos_half)) = self.half else { return true };
+        // Axis direction in the world: the heading turned by q.
+        let (sin_q, cos_q) = self.axis;
+        let ax = cos_h * cos_q - sin_h * sin_q;
+        let ay = sin_h * cos_q + cos_h * sin_q;
+        let c = offset.x * ax + offset.y * ay; // along the axis
+        let s = (offset.y * ax - offset.x * ay).abs(); // across it
+        let e = s * cos_half - c * sin_half;
+        if e <= 0.0 {
+            return true;
+        }
+        // Outside the wedge: its distance is e when the nearer edge ray is the
+        // closest feature, else the distance to the apex.
+        let toward_edge = c * cos_half + s * sin_half > 0.0;
+        let distance_sq = if toward_edge { e * e } else { r_sq };
+        distance_sq <= EDGE_TOL * EDGE_TOL
     }
 }
 

@@ -1,10 +1,9 @@
 //! Building a [`PhysicsPlant`]: the scenario's bodies, in one consuming builder.
 
 use super::PhysicsPlant;
-use super::footprint::SectorSpec;
 use super::no_slip::NoSlip;
 use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
-use crate::geometry::Vec2;
+use crate::surveillance::{Sensor, SensorError};
 use std::fmt;
 
 /// Every agent's body and actuator bounds (the world file's `[agent]`).
@@ -26,20 +25,7 @@ impl Default for AgentBody {
     }
 }
 
-/// A static collider.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Obstacle {
-    /// A rectangle of half-size `half_extents` (m), turned by `angle` (rad).
-    Box {
-        center: Vec2,
-        half_extents: Vec2,
-        angle: f64,
-    },
-    Circle {
-        center: Vec2,
-        radius: f64,
-    },
-}
+pub use crate::world::Obstacle;
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,7 +33,7 @@ pub enum BuildError {
     /// A non-positive or non-finite parameter, named.
     Parameter { name: &'static str, value: f64 },
     /// The sensor's γ, range or axis make no sector.
-    Sensor(SectorSpec),
+    Sensor(SensorError),
     /// Obstacle `index` has a non-positive size.
     Obstacle { index: usize },
 }
@@ -56,13 +42,7 @@ impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Parameter { name, value } => write!(f, "{name} must be positive and finite, got {value}"),
-            Self::Sensor(s) => write!(
-                f,
-                "sensor: need 0 < fov ≤ 360°, 0 ≤ range_min < range_max < ∞ (fov {}°, range [{}, {}] m)",
-                s.fov.to_degrees(),
-                s.range_min,
-                s.range_max
-            ),
+            Self::Sensor(e) => write!(f, "sensor: {e}"),
             Self::Obstacle { index } => write!(f, "obstacle {index}: sizes must be positive"),
         }
     }
@@ -96,7 +76,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) limits: Limits,
     pub(super) body: AgentBody,
     pub(super) no_slip: NoSlip,
-    pub(super) sensor: Option<SectorSpec>,
+    pub(super) sensor: Option<Sensor>,
     pub(super) target: Option<(Path, f64)>,
     pub(super) obstacles: Vec<Obstacle>,
     pub(super) agents: Vec<(Slot, AgentState)>,
@@ -134,7 +114,7 @@ impl PhysicsPlantBuilder {
     }
 
     /// Every agent's sensor footprint (default: none).
-    pub fn sensor(mut self, sensor: SectorSpec) -> Self {
+    pub fn sensor(mut self, sensor: Sensor) -> Self {
         self.sensor = Some(sensor);
         self
     }
@@ -186,8 +166,8 @@ impl PhysicsPlantBuilder {
         if let NoSlip::Friction { mu } = self.no_slip {
             positive("friction mu", mu)?;
         }
-        if let Some(s) = self.sensor.filter(|s| !s.is_valid()) {
-            return Err(BuildError::Sensor(s));
+        if let Some(s) = &self.sensor {
+            s.validate().map_err(BuildError::Sensor)?;
         }
         if let Some(&(_, radius)) = self.target.as_ref().filter(|(_, r)| !r.is_finite() || *r < 0.0) {
             return Err(BuildError::Parameter { name: "target radius", value: radius });

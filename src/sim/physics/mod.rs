@@ -43,7 +43,7 @@ pub mod proximity;
 
 pub use actuators::{ActuatorLimits, ActuatorSaturation, Drive};
 pub use builder::{AgentBody, BuildError, Obstacle, PhysicsPlantBuilder};
-pub use footprint::{EDGE_TOLERANCE, ParrySector, SectorSpec};
+pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip};
 pub use proximity::Proximity;
 
@@ -53,7 +53,7 @@ use crate::formation::{
     formation_error,
 };
 use crate::geometry::Vec2;
-use footprint::SectorTest;
+use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -67,7 +67,7 @@ pub struct PhysicsPlant {
     actuator_limits: ActuatorLimits,
     body: AgentBody,
     no_slip: NoSlip,
-    sensor: Option<SectorTest>,
+    sensor: Option<FootprintTest>,
     target: Option<Target>,
     dt: f64,
     /// h = dt/K, Rapier's substep.
@@ -251,7 +251,7 @@ impl PhysicsPlant {
             actuator_limits: ActuatorLimits { accel_max: b.limits.accel_max, turn_accel_max: b.body.turn_accel_max },
             body: b.body,
             no_slip: b.no_slip,
-            sensor: b.sensor.as_ref().map(SectorTest::new),
+            sensor: b.sensor.as_ref().map(FootprintTest::new),
             target,
             dt: b.dt,
             substep: b.dt / b.substeps as f64,

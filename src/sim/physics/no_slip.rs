@@ -36,15 +36,7 @@ use crate::geometry::Vec2;
 /// Standard gravity, m/s², for the friction bound μ·m·g.
 pub const GRAVITY: f64 = 9.81;
 
-/// How the lateral no-slip constraint is enforced.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum NoSlip {
-    /// Infinite grip: no lateral velocity, ever.
-    #[default]
-    Ideal,
-    /// Coulomb grip: lateral force at most μ·m·g.
-    Friction { mu: f64 },
-}
+pub use crate::world::NoSlip;
 
 /// The constraint impulse (N·s) for one step (see the module docs), and
 /// whether the friction bound cut it.

@@ -1,11 +1,22 @@
 //! `vigil run WORLD`: simulate, write the outputs, check `[expect]`.
 
-use std::path::PathBuf;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
+use vigil::report::atomic::write_file;
+use vigil::report::csv::TrajectoryCsv;
+use vigil::report::figure::render;
+use vigil::report::figure_recorder::FigureRecorder;
+use vigil::report::summary::{check_expectations, metrics_json, summary_json};
+use vigil::sim::run::run as run_scenario;
+use vigil::sim::{Observer, PlantKind, StepView};
+use vigil::world::{self, Overrides};
 
-#[allow(dead_code)] // wired to the runner in the next commit
 pub struct RunArgs {
     pub world: PathBuf,
     pub out: Option<PathBuf>,
@@ -16,8 +27,113 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// The files of `--out`, filled while the run goes.
+struct Outputs {
+    csv: TrajectoryCsv,
+    figure: FigureRecorder,
+}
+
+impl Observer for Outputs {
+    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+        self.csv.observe(view)?;
+        self.figure.observe(view)
+    }
+}
+
+/// Draws a progress bar on stderr once a run has taken more than a second,
+/// and only when stderr is a terminal.
+struct Progress {
+    started: Instant,
+    enabled: bool,
+    bar: Option<ProgressBar>,
+}
+
+impl Progress {
+    fn new(enabled: bool) -> Self {
+        Self { started: Instant::now(), enabled: enabled && std::io::stderr().is_terminal(), bar: None }
+    }
+
+    fn update(&mut self, fraction: f64) {
+        if !self.enabled || self.started.elapsed() < Duration::from_secs(1) {
+            return;
+        }
+        let bar = self.bar.get_or_insert_with(|| {
+            let bar = ProgressBar::new(1000);
+            if let Ok(style) = ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed} / ~{duration}") {
+                bar.set_style(style);
+            }
+            bar
+        });
+        bar.set_position((fraction * 1000.0) as u64);
+    }
+
+    fn finish(self) {
+        if let Some(bar) = self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
+    CliError::Failed(format!("cannot write {what} {}: {e}", path.display()))
+}
+
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
-    let overrides = vigil::world::Overrides { seed: args.seed, duration: args.duration };
-    let _scenario = vigil::world::load_with(&args.world, overrides)?;
-    Err(CliError::Failed("the run command is not wired yet".into()))
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(CliError::Input(format!("`--duration`: expected a number of seconds > 0, got {d}")));
+    }
+    let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
+    let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
+    let mut outputs = match &args.out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| io_error("the output folder", dir, e))?;
+            let path = dir.join("trajectory.csv");
+            let csv = TrajectoryCsv::create(&path).map_err(|e| io_error("the trajectory", &path, e))?;
+            Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
+        }
+        None => None,
+    };
+    let mut progress = Progress::new(!args.quiet);
+    let result = match outputs.as_mut() {
+        Some(o) => run_scenario(&scenario, plant, o, &mut |f| progress.update(f)),
+        None => run_scenario(&scenario, plant, &mut vigil::sim::run::NoObserver, &mut |f| progress.update(f)),
+    };
+    progress.finish();
+    let summary = result.map_err(|e| CliError::Failed(format!("{}: the run failed: {e}", args.world.display())))?;
+    let checked = check_expectations(&summary, &scenario.expect);
+    let document = summary_json(&summary, &scenario, plant, &checked);
+    let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
+    if let (Some(dir), Some(o)) = (&args.out, outputs) {
+        let svg = render(&o.figure.finish());
+        write_file(&dir.join("plot.svg"), svg.as_bytes()).map_err(|e| io_error("the figure", dir, e))?;
+        write_file(&dir.join("summary.json"), text.as_bytes()).map_err(|e| io_error("the summary", dir, e))?;
+        o.csv.finish().map_err(|e| io_error("the trajectory", dir, e))?;
+    }
+    if args.json {
+        print!("{text}");
+    } else if !args.quiet {
+        print_summary(&scenario.name, plant, &metrics_json(&summary));
+        for c in &checked {
+            println!("  expect {}", c.describe());
+        }
+    }
+    let unmet: Vec<String> = checked.iter().filter(|c| !c.met).map(|c| c.describe()).collect();
+    if unmet.is_empty() {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        Err(CliError::Failed(format!("{}: expectations not met: {}", args.world.display(), unmet.join("; "))))
+    }
+}
+
+fn print_summary(name: &str, plant: PlantKind, metrics: &serde_json::Map<String, serde_json::Value>) {
+    println!("{name} — {} plant", plant.name());
+    for (key, value) in metrics {
+        let shown = match value.as_f64() {
+            Some(v) if value.is_f64() => format!("{v:.6}"),
+            _ => value.to_string(),
+        };
+        println!("  {key:<22} {shown}");
+    }
 }

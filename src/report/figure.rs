@@ -139,7 +139,7 @@ fn sector_outline(sensor: &Sensor, position: Vec2, heading: f64) -> Vec<Vec2> {
 pub fn render(data: &FigureData) -> String {
     let raster_rows = if data.has_target { data.agent_paths.len().min(MAX_RASTER_ROWS) + 1 } else { 2 };
     let row_h = if raster_rows > 20 { 6.0 } else { 12.0 };
-    let timeline_height = raster_rows as f64 * row_h + 70.0;
+    let timeline_height = if data.has_target { raster_rows as f64 * row_h + 70.0 } else { 230.0 };
     let height = PLAN_HEIGHT + timeline_height + MARGIN;
     let mut svg = String::with_capacity(1 << 20);
     let _ = writeln!(

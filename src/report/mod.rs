@@ -2,5 +2,8 @@
 //! written whole or not at all.
 
 pub mod atomic;
+pub mod csv;
 pub mod figure;
+pub mod figure_recorder;
 pub mod scenario;
+pub mod summary;

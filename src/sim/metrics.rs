@@ -68,6 +68,18 @@ pub struct StepView<'a> {
     pub contacts_started: u64,
 }
 
+/// Anything that consumes one [`StepView`] per step: the
+/// [`MetricsRecorder`], or a run's outputs beside it.
+pub trait StepSink {
+    fn record(&mut self, view: &StepView<'_>);
+}
+
+impl StepSink for MetricsRecorder {
+    fn record(&mut self, view: &StepView<'_>) {
+        MetricsRecorder::record(self, view);
+    }
+}
+
 /// One trajectory row; `agent` is None for the target.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrajectoryRow {
@@ -368,7 +380,7 @@ impl KinematicProbe {
     }
 
     /// Feeds the plant's state now (after its last step) to `recorder`.
-    pub fn record(&mut self, plant: &KinematicPlant, recorder: &mut MetricsRecorder) {
+    pub fn record(&mut self, plant: &KinematicPlant, recorder: &mut impl StepSink) {
         let n = plant.len();
         for v in [
             &mut self.slot_distance,

@@ -1,9 +1,18 @@
 //! The plants (exact kinematic RK4 and Rapier physics), the step loop and metrics.
+//!
+//! | module | holds |
+//! | --- | --- |
+//! | [`kinematic`] | eq. (1) integrated exactly (RK4), the ground truth |
+//! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
+//! | [`metrics`] | the summary metrics, accumulated step by step |
+//! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
 pub mod kinematic;
 pub mod metrics;
 pub mod physics;
+pub mod run;
 
 pub use kinematic::KinematicPlant;
-pub use metrics::{KinematicProbe, MetricsRecorder, StepView, Summary};
+pub use metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 pub use physics::PhysicsPlant;
+pub use run::{Observer, PlantKind, RunError};

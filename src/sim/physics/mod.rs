@@ -47,7 +47,7 @@ pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip};
 pub use proximity::Proximity;
 
-use super::metrics::{MetricsRecorder, StepView};
+use super::metrics::{StepSink, StepView};
 use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
     formation_error,
@@ -375,7 +375,7 @@ impl PhysicsPlant {
 
     /// Feeds the state after the last step to `recorder` (computes each
     /// agent's formation error, eq. 3, first).
-    pub fn record(&mut self, recorder: &mut MetricsRecorder) {
+    pub fn record(&mut self, recorder: &mut impl StepSink) {
         let leaders = self.leaders.at(self.time);
         let target = self.target_state();
         let a = &mut self.agents;

@@ -1,0 +1,195 @@
+//! Running a scenario: build the chosen plant from it, step it for the
+//! scenario's duration, feed every step to the metrics recorder and every
+//! `record_every`-th step to an [`Observer`] (the outputs), and return the
+//! summary.
+//!
+//! The loop per step is `plant.step()` then one [`StepView`] handed to the
+//! recorder and, when due, the observer. Nothing in the loop allocates.
+
+use std::fmt;
+
+use super::KinematicPlant;
+use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
+use super::physics::{AgentBody, BuildError, PhysicsPlant};
+use crate::formation::Path;
+use crate::world::Scenario;
+
+/// Which plant integrates the agents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlantKind {
+    /// Rapier rigid bodies with actuators and no-slip (the default).
+    Physics,
+    /// The exact RK4 integration of eq. (1).
+    Kinematic,
+}
+
+impl PlantKind {
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Physics => "physics",
+            PlantKind::Kinematic => "kinematic",
+        }
+    }
+}
+
+/// Something that watches a run: called with every `record_every`-th step and
+/// with the last one. An error stops the run.
+pub trait Observer {
+    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String>;
+}
+
+/// An observer that watches nothing.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn observe(&mut self, _: &StepView<'_>) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunError {
+    /// The plant could not be built from the scenario.
+    Build(BuildError),
+    /// The observer failed (e.g. an output could not be written).
+    Observer(String),
+    /// A state became NaN or infinite at time t (s).
+    Diverged { time: f64 },
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::Build(e) => write!(f, "cannot build the plant: {e}"),
+            RunError::Observer(e) => write!(f, "{e}"),
+            RunError::Diverged { time } => write!(f, "the simulation diverged (non-finite state) at t = {time:.3} s"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Forwards each step to the recorder, and every k-th to the observer.
+struct Fanout<'a> {
+    recorder: MetricsRecorder,
+    observer: &'a mut dyn Observer,
+    every: u64,
+    step: u64,
+    last: u64,
+    error: Option<String>,
+    finite: bool,
+}
+
+impl StepSink for Fanout<'_> {
+    fn record(&mut self, view: &StepView<'_>) {
+        self.step += 1;
+        self.recorder.record(view);
+        self.finite &= view.x.iter().chain(view.y).chain(view.speed).all(|v| v.is_finite());
+        if self.error.is_none() && (self.step % self.every == 0 || self.step == self.last) {
+            self.error = self.observer.observe(view).err();
+        }
+    }
+}
+
+/// The physics plant for a scenario.
+pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
+    let a = &s.agent;
+    let mut builder = PhysicsPlant::builder(s.leaders.clone(), s.law, a.limits)
+        .body(AgentBody {
+            radius: a.radius,
+            mass: a.mass,
+            turn_accel_max: a.turn_accel_max,
+            safety_distance: a.safety_distance,
+        })
+        .no_slip(a.no_slip)
+        .dt(s.dt);
+    if let Some(sensor) = a.sensor {
+        builder = builder.sensor(sensor);
+    }
+    if let Some(t) = &s.target {
+        builder = builder.target(Path::Unicycle(t.track.clone()), t.radius);
+    }
+    for o in &s.obstacles {
+        builder = builder.obstacle(*o);
+    }
+    for (slot, state) in s.slots.iter().zip(&s.initial) {
+        builder = builder.agent(*slot, *state);
+    }
+    builder.build()
+}
+
+/// The kinematic plant for a scenario, with the probe that measures it.
+#[must_use]
+pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
+    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits);
+    for (slot, state) in s.slots.iter().zip(&s.initial) {
+        plant.add_agent(*slot, *state);
+    }
+    let mut probe = KinematicProbe::new(s.agent.radius, s.agent.safety_distance);
+    if let Some(sensor) = s.agent.sensor {
+        probe = probe.sensor(sensor);
+    }
+    if let Some(t) = &s.target {
+        probe = probe.target(Path::Unicycle(t.track.clone()));
+    }
+    (plant, probe)
+}
+
+/// Number of steps a scenario runs.
+#[must_use]
+pub fn step_count(s: &Scenario) -> u64 {
+    (s.duration / s.dt).round().max(1.0) as u64
+}
+
+/// Runs `scenario` on `kind`, reporting progress in [0, 1] to `progress`
+/// about a hundred times.
+pub fn run(
+    scenario: &Scenario,
+    kind: PlantKind,
+    observer: &mut dyn Observer,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Summary, RunError> {
+    let steps = step_count(scenario);
+    let mut sink = Fanout {
+        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time),
+        observer,
+        every: scenario.record_every.max(1) as u64,
+        step: 0,
+        last: steps,
+        error: None,
+        finite: true,
+    };
+    let tick = (steps / 100).max(1);
+    let mut step_once: Box<dyn FnMut(&mut Fanout<'_>)> = match kind {
+        PlantKind::Physics => {
+            let mut plant = physics_plant(scenario).map_err(RunError::Build)?;
+            Box::new(move |sink| {
+                plant.step();
+                plant.record(sink);
+            })
+        }
+        PlantKind::Kinematic => {
+            let (mut plant, mut probe) = kinematic_plant(scenario);
+            let dt = scenario.dt;
+            Box::new(move |sink| {
+                plant.step(dt);
+                probe.record(&plant, sink);
+            })
+        }
+    };
+    for k in 1..=steps {
+        step_once(&mut sink);
+        if let Some(e) = sink.error.take() {
+            return Err(RunError::Observer(e));
+        }
+        if !sink.finite {
+            return Err(RunError::Diverged { time: k as f64 * scenario.dt });
+        }
+        if k % tick == 0 {
+            progress(k as f64 / steps as f64);
+        }
+    }
+    Ok(sink.recorder.summary())
+}

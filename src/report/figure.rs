@@ -66,6 +66,7 @@ const PALETTE: [&str; 10] =
 const WIDTH: f64 = 900.0;
 const PLAN_HEIGHT: f64 = 620.0;
 const MARGIN: f64 = 48.0;
+const LEGEND_WIDTH: f64 = 200.0;
 
 /// World-to-screen mapping of the plan view (equal scale on both axes, y up).
 struct View {
@@ -179,7 +180,8 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         .chain(data.leader_path.iter().copied())
         .chain(snapshot_points)
         .chain(obstacle_points);
-    let view = View::fit(all, MARGIN, 36.0, WIDTH - 2.0 * MARGIN, PLAN_HEIGHT - 60.0);
+    // The legend keeps the right-hand column of the panel.
+    let view = View::fit(all, MARGIN, 36.0, WIDTH - 2.0 * MARGIN - LEGEND_WIDTH, PLAN_HEIGHT - 60.0);
     // Scale bar.
     let bar = nice_length(120.0 / view.scale);
     let (bx, by) = (MARGIN, PLAN_HEIGHT - 14.0);
@@ -272,7 +274,7 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         |x, y| format!(r##"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="#1f77b4"/>"##, x + 20.0),
         "agent trajectories",
     ));
-    let lx = WIDTH - MARGIN - 190.0;
+    let lx = WIDTH - MARGIN - LEGEND_WIDTH + 20.0;
     for (k, (swatch, label)) in items.iter().enumerate() {
         let y = 50.0 + 16.0 * k as f64;
         let _ = writeln!(svg, r#"{}<text x="{:.1}" y="{:.1}">{label}</text>"#, swatch(lx, y), lx + 26.0, y + 4.0);
@@ -290,6 +292,20 @@ fn snapshot(svg: &mut String, view: &View, data: &FigureData, snap: &Snapshot) {
                 view.polyline(&sector_outline(sensor, a.position, a.heading))
             );
         }
+    }
+    if snap.target.is_none() && snap.agents.len() > 2 {
+        // The formation's outline: agents in order of bearing from VL1 (Fig. 2's polygon).
+        let centre = snap.leaders[0];
+        let mut ring: Vec<Vec2> = snap.agents.iter().map(|a| a.position).collect();
+        ring.sort_by(|a, b| {
+            let (da, db) = (a - centre, b - centre);
+            da.y.atan2(da.x).total_cmp(&db.y.atan2(db.x))
+        });
+        let _ = writeln!(
+            svg,
+            r##"<polygon points="{}" fill="none" stroke="#444" stroke-width="0.8" stroke-opacity="0.6"/>"##,
+            view.polyline(&ring)
+        );
     }
     let size = (data.agent_radius * view.scale).max(3.5);
     for (i, a) in snap.agents.iter().enumerate() {

@@ -1,0 +1,102 @@
+//! World files resolve to the scenario they describe: units, defaults,
+//! ring layouts by rule, seeds and overrides.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use vigil::world::{self, NoSlip, Overrides};
+
+const MINIMAL: &str = r#"
+[world]
+duration = 10.0
+dt = 0.01
+
+[formation]
+leader = "path"
+slots = [ { d = 4.0, alpha_deg = 90.0 }, { d = 3.0, alpha_deg = -450.0 } ]
+
+[formation.path]
+kind = "circle"
+center = [1.0, 2.0]
+radius = 10.0
+speed = 1.5
+"#;
+
+fn shipped(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds").join(name)
+}
+
+#[test]
+fn a_minimal_world_takes_the_documented_defaults() {
+    let s = world::parse(MINIMAL, "minimal.toml", Overrides::default()).unwrap();
+    assert_eq!(s.name, "minimal.toml");
+    assert_eq!((s.seed, s.settle_time, s.record_every), (0, 0.0, 10));
+    assert_eq!((s.agent.radius, s.agent.mass, s.agent.safety_distance), (0.25, 1.0, 0.3));
+    assert_eq!((s.agent.limits.speed_min, s.agent.limits.speed_max, s.agent.limits.accel_max), (1.0, 2.0, 3.0));
+    assert!((s.agent.limits.turn_rate_max - PI).abs() < 1e-15);
+    assert_eq!(s.agent.no_slip, NoSlip::Ideal);
+    assert!(s.agent.sensor.is_none() && s.target.is_none());
+    // Degrees in, radians wrapped to (−π, π] out.
+    assert!((s.slots[0].alpha - PI / 2.0).abs() < 1e-15);
+    assert!((s.slots[1].alpha + PI / 2.0).abs() < 1e-12);
+    assert_eq!(s.initial.len(), 2);
+    // Scattered ±20 m around VL1's start (11, 2), at speed_min.
+    for p in &s.initial {
+        assert!((p.x - 11.0).abs() <= 20.0 && (p.y - 2.0).abs() <= 20.0 && p.speed == 1.0);
+    }
+}
+
+#[test]
+fn the_seed_draws_the_initial_poses_and_overrides_replace_it() {
+    let a = world::parse(MINIMAL, "m.toml", Overrides::default()).unwrap();
+    let b = world::parse(MINIMAL, "m.toml", Overrides::default()).unwrap();
+    let c = world::parse(MINIMAL, "m.toml", Overrides { seed: Some(9), duration: Some(3.0) }).unwrap();
+    assert_eq!(a.initial, b.initial);
+    assert_ne!(a.initial, c.initial);
+    assert_eq!((c.seed, c.duration), (9, 3.0));
+    let bad = world::parse(MINIMAL, "m.toml", Overrides { seed: None, duration: Some(0.001) }).unwrap_err();
+    assert_eq!(bad.key, "world.dt", "{bad}");
+}
+
+#[test]
+fn ring_rules_lay_out_the_papers_numbers() {
+    let paper = world::load(&shipped("ring-paper.toml")).unwrap();
+    assert_eq!(paper.slots.len(), 6, "N_I* = ⌈π(2 + 1)/(π/2 · 1)⌉ = 6");
+    let ring = paper.ring.as_ref().unwrap();
+    assert_eq!((ring.rule.as_str(), ring.case.as_deref()), ("paper", Some("I")));
+    assert!((ring.spacing - PI / 3.0).abs() < 1e-12);
+    for (k, slot) in paper.slots.iter().enumerate() {
+        assert_eq!(slot.distance, 5.0);
+        let want = vigil::geometry::wrap_angle(k as f64 * PI / 3.0);
+        assert!((slot.alpha - want).abs() < 1e-12, "slot {k}: {}", slot.alpha);
+    }
+    let naive = world::load(&shipped("ring-naive.toml")).unwrap();
+    assert_eq!(naive.slots.len(), 4);
+    let slow = world::load(&shipped("ring-slow-target.toml")).unwrap();
+    let ring = slow.ring.as_ref().unwrap();
+    assert_eq!(ring.case.as_deref(), Some("II"));
+    // N_II* on the half circle: spacing π/N.
+    assert!((ring.spacing - PI / slow.slots.len() as f64).abs() < 1e-12, "{ring:?}");
+}
+
+#[test]
+fn every_shipped_world_checks() {
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds")).unwrap() {
+        let path = entry.unwrap().path();
+        let s = world::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.slots.len(), s.initial.len());
+        assert!(!s.expect.is_empty(), "{}: no [expect]", path.display());
+    }
+}
+
+#[test]
+fn errors_point_at_the_value() {
+    let text = MINIMAL.replace("dt = 0.01", "dt = -1.0");
+    let e = world::parse(&text, "w.toml", Overrides::default()).unwrap_err();
+    assert_eq!((e.line, e.column, e.key.as_str()), (4, 6, "world.dt"), "{e}");
+    assert!(e.message.contains("> 0"), "{e}");
+    let text = MINIMAL.replace("speed = 1.5", "speed = 1.5\nspeeed = 2.0");
+    let e = world::parse(&text, "w.toml", Overrides::default()).unwrap_err();
+    assert_eq!(e.key, "formation.path.speeed", "{e}");
+    assert_eq!(e.line, 15, "{e}");
+}

@@ -154,28 +154,9 @@ fn json_summary_on_stdout_has_the_design_keys() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
-    for key in [
-        "coverage",
-        "coverage_settled",
-        "longest_gap_s",
-        "converged_at_s",
-        "distance_error_max",
-        "distance_error_rms",
-        "angle_error_max_deg",
-        "angle_error_rms_deg",
-        "min_separation",
-        "contacts",
-        "near_pairs",
-        "saturation",
-        "max_slip",
-        "reversed",
-        "steps",
-        "agents",
-        "wall_s",
-        "agent_steps_per_s",
-        "version",
-        "scenario",
-    ] {
+    // Every key an [expect] block may bound is a summary key, and DESIGN.md's others are there too.
+    let others = ["wall_s", "agent_steps_per_s", "version", "scenario"];
+    for key in vigil::world::scenario::EXPECTABLE_KEYS.iter().chain(&others) {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     // No target: coverage metrics are null, not zero.

@@ -16,22 +16,34 @@ fn bad_worlds() -> Vec<PathBuf> {
     files
 }
 
-/// The message names a position (`file:line:col`) or a key (in backticks).
-fn names_key_or_position(stderr: &str, file: &str) -> bool {
-    let located = stderr.split(file).nth(1).is_some_and(|rest| {
+/// The message names a position, `file:line:col:`.
+fn names_position(stderr: &str, file: &str) -> bool {
+    stderr.split(file).nth(1).is_some_and(|rest| {
         let mut parts = rest.trim_start_matches(':').split(':');
-        parts.next().is_some_and(|l| l.parse::<usize>().is_ok())
-            && parts.next().is_some_and(|c| c.parse::<usize>().is_ok())
-    });
-    located || stderr.contains('`')
+        parts.next().is_some_and(|l| l.parse::<usize>().is_ok_and(|l| l > 0))
+            && parts.next().is_some_and(|c| c.parse::<usize>().is_ok_and(|c| c > 0))
+    })
 }
+
+/// Errors about a value name its key (in backticks); syntax errors may not.
+const SYNTAX_ONLY: [&str; 6] = [
+    "bad-syntax.toml",
+    "binary-junk.toml",
+    "invalid-utf8.toml",
+    "empty.toml",
+    "whitespace-only.toml",
+    "duplicate-table.toml",
+];
 
 fn assert_rejected(out: &Output, world: &str, what: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{what} {world}: exit {:?}, stderr: {stderr}", out.status.code());
     assert!(!stderr.contains("panicked"), "{what} {world} panicked: {stderr}");
     assert!(stderr.contains(world), "{what} {world}: the message does not name the file: {stderr}");
-    assert!(names_key_or_position(&stderr, world), "{what} {world}: no key or position in: {stderr}");
+    assert!(names_position(&stderr, world), "{what} {world}: no line and column in: {stderr}");
+    if !SYNTAX_ONLY.iter().any(|f| world.ends_with(f)) {
+        assert!(stderr.contains('`'), "{what} {world}: no key in: {stderr}");
+    }
     assert!(out.stdout.is_empty(), "{what} {world}: printed to stdout on bad input");
 }
 
@@ -66,6 +78,8 @@ fn specific_mistakes_name_their_key() {
         ("missing-formation.toml", "formation"),
         ("duplicate-key.toml", "duration"),
         ("deep-nesting-arrays.toml", "nest"),
+        ("naive-ring-too-large.toml", "formation.agents"),
+        ("paper-ring-too-large.toml", "more than 10000 agents"),
     ];
     for (file, key) in cases {
         let path = dir.join(file);

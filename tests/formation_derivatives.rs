@@ -5,7 +5,7 @@ mod common;
 
 use common::{exact_unicycle, random_leaders};
 use vigil::formation::{AgentState, Law, LawCase, Slot, error_terms, formation_error};
-use vigil::geometry::{Vec2, unit, wrap_angle};
+use vigil::geometry::{unit, wrap_angle};
 use vigil::rng::Rng;
 
 const STATES: usize = 2000;
@@ -178,6 +178,5 @@ fn angle_error_is_undefined_only_on_vl1_and_the_law_still_answers_there() {
         let at_rest = AgentState { speed: 0.0, ..case.agent };
         let c = law.command(&case.slot, &at_rest, &leaders);
         assert!(c.turn_rate.is_finite() && c.accel > 0.0, "{c:?}");
-        let _ = Vec2::zeros();
     }
 }

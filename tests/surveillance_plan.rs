@@ -54,7 +54,7 @@ fn plan_for_a_world_point_and_off_axis() {
 }
 
 fn ring(spin: f64, v_t: f64) -> RingSpec {
-    RingSpec { radius: 5.0, spin, target_speed: v_t, first_alpha: 0.25 }
+    RingSpec { radius: 5.0, spin, target_speed: v_t, target_speed_max: v_t, first_alpha: 0.25 }
 }
 
 #[test]

@@ -55,7 +55,8 @@ fn the_seed_draws_the_initial_poses_and_overrides_replace_it() {
     assert_ne!(a.initial, c.initial);
     assert_eq!((c.seed, c.duration), (9, 3.0));
     let bad = world::parse(MINIMAL, "m.toml", Overrides { seed: None, duration: Some(0.001) }).unwrap_err();
-    assert_eq!(bad.key, "world.dt", "{bad}");
+    assert_eq!(bad.key, "--duration", "{bad}");
+    assert!(bad.message.contains("dt"), "{bad}");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
-use vigil::report::atomic::write_file;
+use vigil::report::atomic::prepare;
 use vigil::report::csv::TrajectoryCsv;
 use vigil::report::figure::render;
 use vigil::report::figure_recorder::FigureRecorder;
@@ -79,11 +79,6 @@ fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
 }
 
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
-    if let Some(d) = args.duration
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(CliError::Input(format!("`--duration`: expected a number of seconds > 0, got {d}")));
-    }
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     let mut outputs = match &args.out {
@@ -106,10 +101,16 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let document = summary_json(&summary, &scenario, plant, &checked);
     let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
     if let (Some(dir), Some(o)) = (&args.out, outputs) {
+        // All three are written in full before any is put in place: a failure
+        // leaves the folder as it was.
         let svg = render(&o.figure.finish());
-        write_file(&dir.join("plot.svg"), svg.as_bytes()).map_err(|e| io_error("the figure", dir, e))?;
-        write_file(&dir.join("summary.json"), text.as_bytes()).map_err(|e| io_error("the summary", dir, e))?;
-        o.csv.finish().map_err(|e| io_error("the trajectory", dir, e))?;
+        let plot = prepare(&dir.join("plot.svg"), svg.as_bytes()).map_err(|e| io_error("the figure", dir, e))?;
+        let summary =
+            prepare(&dir.join("summary.json"), text.as_bytes()).map_err(|e| io_error("the summary", dir, e))?;
+        let trajectory = o.csv.finish().map_err(|e| io_error("the trajectory", dir, e))?;
+        for file in [trajectory, plot, summary] {
+            file.commit().map_err(|e| io_error("the outputs in", dir, e))?;
+        }
     }
     if args.json {
         print!("{text}");

@@ -14,10 +14,11 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Starts writing `path` (through `path` + `.tmp`).
+    /// Starts writing `path` (through `path.<pid>.tmp` beside it, so that
+    /// concurrent runs into one folder do not share a temporary file).
     pub fn create(path: &Path) -> io::Result<Self> {
         let mut name = path.file_name().unwrap_or_default().to_os_string();
-        name.push(".tmp");
+        name.push(format!(".{}.tmp", std::process::id()));
         let temp = path.with_file_name(name);
         let file = File::create(&temp)?;
         Ok(Self { path: path.to_owned(), temp, writer: Some(BufWriter::with_capacity(1 << 16, file)) })
@@ -51,11 +52,17 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Writes `contents` to `path` whole or not at all.
-pub fn write_file(path: &Path, contents: &[u8]) -> io::Result<()> {
+/// A file holding `contents`, written and flushed but not yet in place.
+pub fn prepare(path: &Path, contents: &[u8]) -> io::Result<AtomicFile> {
     let mut file = AtomicFile::create(path)?;
     file.write_all(contents)?;
-    file.commit()
+    file.flush()?;
+    Ok(file)
+}
+
+/// Writes `contents` to `path` whole or not at all.
+pub fn write_file(path: &Path, contents: &[u8]) -> io::Result<()> {
+    prepare(path, contents)?.commit()
 }
 
 #[cfg(test)]
@@ -72,7 +79,8 @@ mod tests {
             f.write_all(b"half").unwrap();
             assert!(!path.exists());
         }
-        assert!(!path.exists() && !dir.join("a.txt.tmp").exists(), "an uncommitted file was left behind");
+        let leftovers = fs::read_dir(&dir).unwrap().count();
+        assert!(!path.exists() && leftovers == 0, "an uncommitted file was left behind");
         write_file(&path, b"whole").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"whole");
         fs::remove_dir_all(&dir).unwrap();

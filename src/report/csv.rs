@@ -29,9 +29,10 @@ impl TrajectoryCsv {
         Ok(Self { file, line: String::with_capacity(256) })
     }
 
-    /// Puts the file in place.
-    pub fn finish(self) -> std::io::Result<()> {
-        self.file.commit()
+    /// The complete file, flushed, ready to be put in place with [`AtomicFile::commit`].
+    pub fn finish(mut self) -> std::io::Result<AtomicFile> {
+        self.file.flush()?;
+        Ok(self.file)
     }
 }
 

@@ -11,6 +11,36 @@ use crate::world::Scenario;
 pub const MAX_DRAWN_PATHS: usize = 300;
 /// Points kept per trajectory at most.
 pub const MAX_PATH_POINTS: usize = 1500;
+/// Columns of the coverage and error timeline at most; past it, neighbouring
+/// columns merge (a gap in either keeps showing), so memory stays bounded
+/// however long the run.
+pub const MAX_TIMELINE: usize = 8192;
+
+/// Halves the timeline by merging neighbouring columns.
+fn compact(d: &mut FigureData) {
+    let pairs = d.times.len() / 2;
+    for k in 0..pairs {
+        let (a, b) = (2 * k, 2 * k + 1);
+        d.times[k] = d.times[a];
+        d.seen_rows[k] = d.seen_rows[a] | d.seen_rows[b];
+        d.seen_count[k] = d.seen_count[a].min(d.seen_count[b]);
+        d.errors[k] = (d.errors[a].0.max(d.errors[b].0), d.errors[a].1.max(d.errors[b].1));
+    }
+    let keep = if d.times.len() % 2 == 1 {
+        let last = d.times.len() - 1;
+        d.times[pairs] = d.times[last];
+        d.seen_rows[pairs] = d.seen_rows[last];
+        d.seen_count[pairs] = d.seen_count[last];
+        d.errors[pairs] = d.errors[last];
+        pairs + 1
+    } else {
+        pairs
+    };
+    d.times.truncate(keep);
+    d.seen_rows.truncate(keep);
+    d.seen_count.truncate(keep);
+    d.errors.truncate(keep);
+}
 
 /// An [`Observer`] that fills a [`FigureData`].
 pub struct FigureRecorder {
@@ -20,6 +50,9 @@ pub struct FigureRecorder {
     next_snapshot: usize,
     stride: usize,
     seen: usize,
+    /// Views per timeline column, and views already in the last column.
+    bin: usize,
+    filled: usize,
 }
 
 impl FigureRecorder {
@@ -45,6 +78,8 @@ impl FigureRecorder {
             next_snapshot: 0,
             stride: views.div_ceil(MAX_PATH_POINTS),
             seen: 0,
+            bin: 1,
+            filled: 0,
         }
     }
 
@@ -70,18 +105,33 @@ impl Observer for FigureRecorder {
                 None => d.leader_path.push(leaders.first.position),
             }
         }
-        d.times.push(v.time);
         let sees = v.sees_target.unwrap_or(&[]);
         let mut rows = 0u64;
         for (i, _) in sees.iter().enumerate().take(MAX_RASTER_ROWS).filter(|&(_, &s)| s) {
             rows |= 1 << i;
         }
-        d.seen_rows.push(rows);
-        d.seen_count.push(sees.iter().filter(|&&s| s).count() as u32);
+        let count = sees.iter().filter(|&&s| s).count() as u32;
         let worst_distance =
             v.distance_error.iter().zip(v.slot_distance).map(|(e, dist)| (e / dist).abs()).fold(0.0, f64::max);
         let worst_angle = v.angle_error.iter().map(|e| e.abs().to_degrees()).fold(0.0, f64::max);
-        d.errors.push((worst_distance, worst_angle));
+        if self.filled == 0 {
+            d.times.push(v.time);
+            d.seen_rows.push(rows);
+            d.seen_count.push(count);
+            d.errors.push((worst_distance, worst_angle));
+        } else if let (Some(r), Some(c), Some(e)) =
+            (d.seen_rows.last_mut(), d.seen_count.last_mut(), d.errors.last_mut())
+        {
+            // Merge into the open column: anyone who saw, the fewest who saw, the worst errors.
+            *r |= rows;
+            *c = (*c).min(count);
+            *e = (e.0.max(worst_distance), e.1.max(worst_angle));
+        }
+        self.filled = (self.filled + 1) % self.bin;
+        if d.times.len() >= MAX_TIMELINE && self.filled == 0 {
+            compact(d);
+            self.bin *= 2;
+        }
         // Snapshot at the first view at or after each chosen instant (the last at the end).
         while self.next_snapshot < self.snapshot_times.len()
             && (v.time + 1e-9 >= self.snapshot_times[self.next_snapshot] || self.next_snapshot == 0)

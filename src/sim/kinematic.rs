@@ -30,6 +30,7 @@ pub struct KinematicPlant {
     speed: Vec<f64>,
     commands: Vec<Command>,
     time: f64,
+    time_carry: f64,
 }
 
 impl KinematicPlant {
@@ -47,6 +48,7 @@ impl KinematicPlant {
             speed: Vec::new(),
             commands: Vec::new(),
             time: 0.0,
+            time_carry: 0.0,
         }
     }
 
@@ -137,6 +139,10 @@ impl KinematicPlant {
             heading[i] = wrap_angle(state.heading + w * dt);
             speed[i] = v2;
         }
-        self.time += dt;
+        // Compensated (Kahan) sum: t stays within an ulp of Σ dt.
+        let y = dt - self.time_carry;
+        let t = self.time + y;
+        self.time_carry = (t - self.time) - y;
+        self.time = t;
     }
 }

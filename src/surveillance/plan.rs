@@ -13,7 +13,7 @@ use super::feasible::{Case, LimitsError, SpeedLimits};
 use super::paper::{PaperCount, max_separation_case_ii, naive_count, paper_case_ii, paper_count};
 use super::sensor::{Aperture, SensorError};
 use super::separation::RingMotion;
-use super::sizing::{Certificate, Family, SizingError, envelope_gap, size_exact};
+use super::sizing::{Certificate, Family, MAX_AGENTS, SizingError, envelope_gap, size_exact};
 use crate::geometry::wrap_angle;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -161,8 +161,14 @@ impl Plan {
         let sees =
             |offsets: &[f64]| -> Result<bool, PlanError> { Ok(envelope_gap(ap, limits, envelope, offsets)?.is_none()) };
         let naive = naive_count(ap);
+        if naive > MAX_AGENTS {
+            return Err(SizingError::TooManyAgents.into());
+        }
         let naive_sees_all = sees(&Family::FullCircle.offsets(naive))?;
         let paper = paper_for(ap, limits, envelope, r.case, r.low.v_t, r.low.spin_d);
+        if paper.is_some_and(|p| p.count > MAX_AGENTS) {
+            return Err(SizingError::TooManyAgents.into());
+        }
         let paper_sees_all = match paper {
             Some(p) => Some(sees(&slots_from(p.count, p.spacing))?),
             None => None,
@@ -331,15 +337,18 @@ pub struct RingSpec {
     pub radius: f64,
     /// φ̇, rad/s (signed).
     pub spin: f64,
-    /// V_t, m/s.
+    /// V_t, m/s: the target's speed, or the lowest of several (maneuvers).
     pub target_speed: f64,
+    /// The highest target speed the ring must handle (= `target_speed` for one).
+    pub target_speed_max: f64,
     /// α₁, rad.
     pub first_alpha: f64,
 }
 
 /// The ring slot angles αᵢ (rad, wrapped to (−π, π]) for `rule` at the
-/// ring's operating point: naive and N on the full circle; paper by eq. (14)
-/// or (16) with that rule's spacing; exact by [`size_exact`] at the point.
+/// ring's operating points (V_t from `target_speed` to `target_speed_max`
+/// at φ̇d = spin·radius): naive and N on the full circle; paper by eq. (14)
+/// or (16) with that rule's spacing; exact by [`size_exact`] over them.
 /// The ring radius is assumed inside the sensor's range.
 pub fn ring_slots(
     rule: AgentRule,
@@ -350,7 +359,12 @@ pub fn ring_slots(
     if !(ring.radius.is_finite() && ring.radius > 0.0) {
         return Err(PlanError::BadRadius { radius: ring.radius });
     }
-    let point = Envelope::Point { v_t: ring.target_speed, spin_d: ring.spin * ring.radius };
+    let spin_d = ring.spin * ring.radius;
+    let point = if ring.target_speed_max > ring.target_speed {
+        Envelope::Range { v_t: (ring.target_speed, ring.target_speed_max), spin_d: (spin_d, spin_d) }
+    } else {
+        Envelope::Point { v_t: ring.target_speed, spin_d }
+    };
     let (count, spacing) = match rule {
         AgentRule::Count(0) => return Err(PlanError::ZeroAgents),
         AgentRule::Count(n) => (n, TAU / n as f64),
@@ -368,6 +382,9 @@ pub fn ring_slots(
             (s.count, s.spacing)
         }
     };
+    if count > MAX_AGENTS && !matches!(rule, AgentRule::Count(_)) {
+        return Err(SizingError::TooManyAgents.into());
+    }
     Ok((0..count).map(|i| wrap_angle(ring.first_alpha + spacing * i as f64)).collect())
 }
 

@@ -71,7 +71,7 @@ impl<'a> Source<'a> {
         let line = &self.text[line_start..line_end];
         let header = |l: &str| l.trim_start_matches('[').split(']').next().unwrap_or("").trim().to_owned();
         if line.trim_start().starts_with('[') {
-            return header(line.trim());
+            return shorten(header(line.trim()));
         }
         let table = before[..line_start]
             .lines()
@@ -81,11 +81,23 @@ impl<'a> Source<'a> {
             .map(header)
             .unwrap_or_default();
         let key = line.split_once('=').map(|(k, _)| k.trim().trim_matches('"').to_owned()).unwrap_or_default();
-        match (table.is_empty(), key.is_empty()) {
+        let full = match (table.is_empty(), key.is_empty()) {
             (true, _) => key,
             (false, true) => table,
             (false, false) => format!("{table}.{key}"),
-        }
+        };
+        shorten(full)
+    }
+}
+
+/// Keys longer than this many characters are cut in messages.
+const MAX_KEY_CHARS: usize = 80;
+
+fn shorten(key: String) -> String {
+    if key.chars().count() <= MAX_KEY_CHARS {
+        key
+    } else {
+        key.chars().take(MAX_KEY_CHARS).chain("…".chars()).collect()
     }
 }
 

@@ -32,7 +32,7 @@ pub const MAX_NESTING: usize = 32;
 pub struct Overrides {
     /// Replaces `world.seed`.
     pub seed: Option<u64>,
-    /// Replaces `world.duration`, s.
+    /// Replaces `world.duration`, s; `world.settle_time` is cut to it when longer.
     pub duration: Option<f64>,
 }
 
@@ -100,10 +100,39 @@ pub fn parse(text: &str, file: &str, overrides: Overrides) -> Result<Scenario, W
     let mut raw: schema::WorldFile = toml::from_str(text).map_err(|e| shape_error(&src, &e))?;
     if let Some(seed) = overrides.seed {
         let span = raw.world.seed.as_ref().map_or(0..0, toml::Spanned::span);
-        raw.world.seed = Some(toml::Spanned::new(span, i64::try_from(seed).unwrap_or(i64::MAX)));
+        let seed = i64::try_from(seed).map_err(|_| WorldError {
+            file: file.to_owned(),
+            line: 0,
+            column: 0,
+            key: "--seed".to_owned(),
+            message: format!("expected a seed from 0 to {}, got {seed}", i64::MAX),
+        })?;
+        raw.world.seed = Some(toml::Spanned::new(span, seed));
     }
     if let Some(duration) = overrides.duration {
+        let fail = |message: String| WorldError {
+            file: file.to_owned(),
+            line: 0,
+            column: 0,
+            key: "--duration".to_owned(),
+            message,
+        };
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(fail(format!("expected a duration > 0 s, got {duration}")));
+        }
+        if *raw.world.dt.get_ref() > duration {
+            return Err(fail(format!(
+                "expected a duration ≥ the world's dt ({} s), got {duration}",
+                raw.world.dt.get_ref()
+            )));
+        }
         raw.world.duration = toml::Spanned::new(raw.world.duration.span(), duration);
+        // A shorter run settles no later than its end.
+        if let Some(settle) = raw.world.settle_time.as_mut()
+            && *settle.get_ref() > duration
+        {
+            *settle = toml::Spanned::new(settle.span(), duration);
+        }
     }
     validate::resolve(&raw, src)
 }

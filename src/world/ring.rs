@@ -14,6 +14,7 @@ use crate::surveillance::{AgentRule, RingSpec, SpeedLimits, ring_slots};
 /// Ring slot angles αᵢ (rad) and how their number was chosen.
 pub fn layout(
     src: Source<'_>,
+    formation_span: std::ops::Range<usize>,
     rule: Option<&Spanned<toml::Value>>,
     agent: &AgentSpec,
     target: Option<&TargetSpec>,
@@ -23,7 +24,11 @@ pub fn layout(
 ) -> Result<(Vec<f64>, RingChoice), WorldError> {
     let key = "formation.agents";
     let Some(rule) = rule else {
-        return Err(src.error(None, key, "a ring needs `agents`: \"paper\", \"exact\", \"naive\" or a whole number"));
+        return Err(src.error(
+            Some(formation_span.clone()),
+            key,
+            "a ring needs `agents`: \"paper\", \"exact\", \"naive\" or a whole number",
+        ));
     };
     let fail = |message: String| src.error(Some(rule.span()), key, message);
     let evenly = |n: usize, spacing: f64| (0..n).map(|i| first_alpha + spacing * i as f64).collect::<Vec<_>>();
@@ -44,7 +49,15 @@ pub fn layout(
             let target = target.ok_or_else(|| fail(format!("agents = \"{name}\" sizes the ring around a [target]")))?;
             let limits =
                 SpeedLimits::new(agent.limits.speed_min, agent.limits.speed_max).map_err(|e| fail(e.to_string()))?;
-            let ring = RingSpec { radius, spin, target_speed: target.speed, first_alpha };
+            // Sized for every target speed the run will see (before and after each maneuver).
+            let speeds = || std::iter::once(target.speed).chain(target.maneuvers.iter().map(|m| m.speed));
+            let ring = RingSpec {
+                radius,
+                spin,
+                target_speed: speeds().fold(f64::INFINITY, f64::min),
+                target_speed_max: speeds().fold(0.0, f64::max),
+                first_alpha,
+            };
             let alphas = ring_slots(rule, &sensor.aperture(), &limits, &ring).map_err(|e| fail(e.to_string()))?;
             let case = limits.classify(target.speed, spin * radius).ok().map(|c| c.to_string());
             let n = alphas.len();

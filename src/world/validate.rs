@@ -331,7 +331,7 @@ fn resolve_formation(
             }
             let first_alpha = deg(c.or(f.first_alpha_deg.as_ref(), 0.0, |v| c.finite(v, "formation.first_alpha_deg"))?);
             let rule = f.agents.as_ref();
-            let (alphas, choice) = ring::layout(c.src, rule, agent, target, spin, d, first_alpha)?;
+            let (alphas, choice) = ring::layout(c.src, spanned.span(), rule, agent, target, spin, d, first_alpha)?;
             (alphas.into_iter().map(|a| Slot::new(d, wrap_angle(a))).collect(), Some(choice))
         }
         (None, None) => {

@@ -3,41 +3,49 @@
 //!
 //! # How it works
 //!
-//! A uniform-grid broad phase rebuilt every step: each agent's centre is
-//! binned into square cells of side c, the cells are hashed into 2N buckets
-//! and the agents sorted by bucket (a counting sort into preallocated
-//! arrays, so no allocation once the arrays have grown to N). Every pair of
+//! A uniform grid of square cells of side c, kept as a *sorted cell list*:
+//! the agents sorted by cell, row by row (cy, then cx). Every pair of
 //! centres closer than c lies in the same or adjacent cells, and a
-//! half-stencil (the cell itself and 4 of its 8 neighbours) visits each
-//! such pair once.
+//! half-stencil visits each such pair once: from a cell, the rest of the
+//! cell and the cell to its right follow it in the order, and the three
+//! cells above it, (cx − 1 … cx + 1, cy + 1), are one contiguous run that
+//! a second cursor reaches by only moving forwards. No hashing, no buckets.
+//!
+//! The order persists between updates. Agents move a small fraction of a
+//! cell per step, so only the few that crossed a cell edge are out of
+//! place, and an insertion sort puts them back in about N comparisons
+//! (a full sort takes over when too many moved: a new cell size, a jump).
 //!
 //! With c ≥ 2r + safety every near pair is found. For the minimum
-//! separation c is also kept above the closest centre distance of the
-//! previous step (times 1.25): if some pair is closer than c the closest
-//! pair found is the true closest pair, and if none is, c doubles and the
-//! pass repeats. Cells never hold more than a few agents (they are at most
-//! ~1.25× the closest spacing, or 2r + safety, across), so the cost is
-//! linear in N. Results are in index order and independent of hashing.
+//! separation c is kept within [1.25 d, 2 d] of the closest centre
+//! distance d of the previous update (reset to 1.5 d when it leaves that
+//! band, so that it rarely changes): if some pair is closer than c the
+//! closest pair found is the true closest pair, and if none is, c doubles
+//! and the pass repeats. Cells hold a few agents at most, so the cost is
+//! linear in N. Results (the distance, the pair, ties broken by index, and
+//! the sorted near pairs) depend only on the positions, not on c or on the
+//! order.
 
 /// Per-step proximity results over a set of equal discs.
 #[derive(Debug, Clone, Default)]
 pub struct Proximity {
-    bucket: Vec<u32>,
-    bucket_start: Vec<u32>,
-    /// Agents sorted by bucket, with what the pair test reads, contiguous.
+    /// Agents sorted by cell key, with what the pair test reads, contiguous.
     sorted: Vec<Entry>,
+    /// The cell side the order in `sorted` was built for, m.
+    cell: f64,
     near_pairs: Vec<(u32, u32)>,
     min_separation: f64,
     closest: Option<(u32, u32)>,
-    /// Closest centre distance found at the last update, the next cell hint.
-    spacing_hint: f64,
+    /// Closest centre distance found at the last update, m.
+    spacing: f64,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
 struct Entry {
+    /// (cy, cx): the cell, row first.
+    key: (i64, i64),
     x: f64,
     y: f64,
-    cell: (i64, i64),
     index: u32,
 }
 
@@ -76,16 +84,14 @@ impl Proximity {
             return;
         }
         let near = 2.0 * radius + safety_distance.max(0.0);
-        let mut cell = if self.spacing_hint > 0.0 && self.spacing_hint.is_finite() {
-            (1.25 * self.spacing_hint).max(near)
-        } else {
-            initial_cell(x, y).max(near)
-        };
+        let d = if self.spacing > 0.0 && self.spacing.is_finite() { self.spacing } else { initial_cell(x, y) / 1.5 };
+        let in_band = self.cell >= (1.25 * d).max(near) && self.cell <= (2.0 * d).max(near);
+        let mut cell = if in_band { self.cell } else { (1.5 * d).max(near) };
         loop {
             if let Some((d, pair)) = self.scan(&x[..n], &y[..n], cell, near) {
                 self.min_separation = d - 2.0 * radius;
                 self.closest = Some(pair);
-                self.spacing_hint = d;
+                self.spacing = d;
                 return;
             }
             // No pair closer than c: the closest pair is farther apart.
@@ -98,37 +104,26 @@ impl Proximity {
     /// than `near`) and the closest pair if it is closer than `cell`.
     fn scan(&mut self, x: &[f64], y: &[f64], cell: f64, near: f64) -> Option<(f64, (u32, u32))> {
         let n = x.len();
-        let buckets = (2 * n).next_power_of_two();
-        let shift = 64 - buckets.trailing_zeros();
-        self.bucket.resize(n, 0);
-        self.sorted.resize(n, Entry::default());
-        self.bucket_start.clear();
-        self.bucket_start.resize(buckets + 1, 0);
+        if self.sorted.len() != n {
+            self.sorted.clear();
+            self.sorted.extend((0..n as u32).map(|index| Entry { index, ..Entry::default() }));
+            self.cell = f64::NAN; // not sorted for any cell size
+        }
         let inv = 1.0 / cell;
-        // Counting sort by bucket: count, prefix sums, scatter (stable).
-        for i in 0..n {
-            let b = hash(((x[i] * inv).floor() as i64, (y[i] * inv).floor() as i64), shift);
-            self.bucket[i] = b as u32;
-            self.bucket_start[b + 1] += 1;
+        for e in &mut self.sorted {
+            let i = e.index as usize;
+            (e.x, e.y) = (x[i], y[i]);
+            e.key = (cell_index(e.y * inv), cell_index(e.x * inv));
         }
-        for b in 0..buckets {
-            self.bucket_start[b + 1] += self.bucket_start[b];
+        if cell == self.cell {
+            sort_nearly_sorted(&mut self.sorted);
+        } else {
+            self.sorted.sort_unstable_by_key(|e| e.key);
+            self.cell = cell;
         }
-        for i in 0..n {
-            let b = self.bucket[i] as usize;
-            let cell = ((x[i] * inv).floor() as i64, (y[i] * inv).floor() as i64);
-            self.sorted[self.bucket_start[b] as usize] = Entry { x: x[i], y: y[i], cell, index: i as u32 };
-            self.bucket_start[b] += 1;
-        }
-        // The scatter moved every start to the next bucket's: shift back.
-        self.bucket_start.copy_within(0..buckets, 1);
-        self.bucket_start[0] = 0;
 
         let (near_sq, cell_sq) = (near * near, cell * cell);
         let mut best: Option<(f64, (u32, u32))> = None;
-        const HALF_STENCIL: [(i64, i64); 4] = [(1, 0), (1, 1), (0, 1), (-1, 1)];
-        let sorted = &self.sorted;
-        let starts = &self.bucket_start;
         let near_pairs = &mut self.near_pairs;
         let mut visit = |a: &Entry, b: &Entry| {
             let d_sq = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
@@ -142,26 +137,57 @@ impl Proximity {
                 }
             }
         };
+        let sorted = &self.sorted;
+        // First entry at or after the row above's run, (cy + 1, cx − 1): it
+        // only moves forwards as the sweep does.
+        let mut above = 0;
         for (k, a) in sorted.iter().enumerate() {
-            let own = hash(a.cell, shift);
-            // The agent's own cell: later entries of its bucket only.
-            for b in &sorted[k + 1..starts[own + 1] as usize] {
-                if b.cell == a.cell {
-                    visit(a, b);
-                }
+            let (cy, cx) = a.key;
+            // The rest of the own cell, then the cell to the right.
+            for b in sorted[k + 1..].iter().take_while(|b| b.key <= (cy, cx + 1)) {
+                visit(a, b);
             }
-            for &(dx, dy) in &HALF_STENCIL {
-                let target = (a.cell.0 + dx, a.cell.1 + dy);
-                let h = hash(target, shift);
-                for b in &sorted[starts[h] as usize..starts[h + 1] as usize] {
-                    if b.cell == target {
-                        visit(a, b);
-                    }
-                }
+            // The three cells above.
+            while above < n && sorted[above].key < (cy + 1, cx - 1) {
+                above += 1;
+            }
+            for b in sorted[above..].iter().take_while(|b| b.key <= (cy + 1, cx + 1)) {
+                visit(a, b);
             }
         }
         self.near_pairs.sort_unstable();
         best.map(|(d_sq, pair)| (d_sq.sqrt(), pair))
+    }
+}
+
+/// ⌊v⌋ as a cell index, clamped to ±2⁵² so that neighbour indices cannot
+/// overflow (cells that far out are beyond f64's resolution anyway). NaN
+/// lands in cell 0. (`f64::floor` is a library call on baseline x86-64.)
+#[inline]
+fn cell_index(v: f64) -> i64 {
+    const LIMIT: f64 = 4_503_599_627_370_496.0; // 2⁵²
+    let v = v.clamp(-LIMIT, LIMIT);
+    let t = v as i64;
+    t - i64::from((t as f64) > v)
+}
+
+/// Insertion sort for an order that is sorted but for a few entries; falls
+/// back to a full sort once it has moved more than a few entries per agent.
+fn sort_nearly_sorted(v: &mut [Entry]) {
+    let mut budget = 4 * v.len() + 64;
+    for k in 1..v.len() {
+        let e = v[k];
+        let mut j = k;
+        while j > 0 && e.key < v[j - 1].key {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = e;
+        budget = budget.saturating_sub(k - j);
+        if budget == 0 {
+            v.sort_unstable_by_key(|e| e.key);
+            return;
+        }
     }
 }
 
@@ -173,12 +199,6 @@ fn initial_cell(x: &[f64], y: &[f64]) -> f64 {
     }
     let area = ((x1 - x0) * (y1 - y0)).max(f64::MIN_POSITIVE);
     (area / x.len() as f64).sqrt()
-}
-
-#[inline]
-fn hash((cx, cy): (i64, i64), shift: u32) -> usize {
-    let h = (cx as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (cy as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
-    (h.wrapping_mul(0x1656_67B1_9E37_79F9) >> shift) as usize
 }
 
 #[cfg(test)]
@@ -217,5 +237,30 @@ mod tests {
         }
         prox.update(&[1.0], &[2.0], 0.25, 0.3);
         assert_eq!(prox.min_separation(), f64::INFINITY);
+    }
+
+    /// Agents drifting a little every update, so that the kept order is
+    /// repaired rather than rebuilt, and now and then one jumps far.
+    #[test]
+    fn kept_order_matches_all_pairs_as_agents_move() {
+        let mut rng = Rng::new(5);
+        let mut prox = Proximity::new();
+        let n = 150;
+        let mut x: Vec<f64> = (0..n).map(|_| rng.uniform(-10.0, 10.0)).collect();
+        let mut y: Vec<f64> = (0..n).map(|_| rng.uniform(-10.0, 10.0)).collect();
+        for step in 0..400 {
+            for i in 0..n {
+                x[i] += rng.uniform(-0.1, 0.1);
+                y[i] += rng.uniform(-0.1, 0.1);
+            }
+            if step % 37 == 0 {
+                let i = (rng.next_u64() % n as u64) as usize;
+                x[i] = rng.uniform(-30.0, 30.0);
+            }
+            let (min, pairs) = brute(&x, &y, 0.25, 0.3);
+            prox.update(&x, &y, 0.25, 0.3);
+            assert!((prox.min_separation() - min).abs() < 1e-9, "step {step}");
+            assert_eq!(prox.near_pairs(), &pairs[..], "step {step}");
+        }
     }
 }

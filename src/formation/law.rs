@@ -41,7 +41,7 @@
 //! [`LawCase`] says which case produced a command.
 
 use super::agent::AgentState;
-use super::error::Relative;
+use super::error::{FormationError, Relative};
 use super::leaders::LeaderState;
 use super::limits::Saturation;
 use super::slot::Slot;
@@ -142,13 +142,30 @@ impl Law {
     /// Eq. (5): agent i's (ω, u) from its own state and the leaders' only.
     #[must_use]
     pub fn command(&self, slot: &Slot, agent: &AgentState, leaders: &LeaderState) -> Command {
+        self.evaluate(slot, agent, agent.heading.sin_cos(), leaders).0
+    }
+
+    /// [`command`](Self::command) with the heading's `(sin θ, cos θ)` given,
+    /// and the formation error (eq. 3) it was computed from, None exactly on
+    /// VL1: one evaluation serves the controller and the metrics.
+    #[must_use]
+    pub(crate) fn evaluate(
+        &self,
+        slot: &Slot,
+        agent: &AgentState,
+        heading_sin_cos: (f64, f64),
+        leaders: &LeaderState,
+    ) -> (Command, Option<FormationError>) {
         let clearance = self.leader_clearance * slot.distance;
-        let trig = agent.heading.sin_cos();
+        let trig = heading_sin_cos;
         match Relative::new(slot, agent, trig, leaders) {
             Ok(rel) if rel.range_sq > clearance * clearance => {
-                self.drive(agent, trig, self.polar_acceleration(&rel), LawCase::Regular)
+                (self.drive(agent, trig, self.polar_acceleration(&rel), LawCase::Regular), Some(rel.error))
             }
-            _ => self.drive(agent, trig, self.slot_tracking_acceleration(slot, agent, leaders), LawCase::NearLeader),
+            rel => {
+                let wanted = self.slot_tracking_acceleration(slot, agent, trig, leaders);
+                (self.drive(agent, trig, wanted, LawCase::NearLeader), rel.ok().map(|r| r.error))
+            }
         }
     }
 
@@ -166,7 +183,13 @@ impl Law {
     }
 
     /// Near VL1: a* = r̈* + (λ_l+γ_l)(ṙ* − ṙ) + λ_lγ_l(r* − r) for the slot point r*.
-    fn slot_tracking_acceleration(&self, slot: &Slot, agent: &AgentState, leaders: &LeaderState) -> Vec2 {
+    fn slot_tracking_acceleration(
+        &self,
+        slot: &Slot,
+        agent: &AgentState,
+        (sin, cos): (f64, f64),
+        leaders: &LeaderState,
+    ) -> Vec2 {
         let (rate, accel) = (leaders.frame_rate(), leaders.frame_accel());
         let radial = unit(leaders.frame_angle() + slot.alpha);
         let tangent = perp(radial);
@@ -177,7 +200,7 @@ impl Law {
         let target_acc = first.acceleration + d * (accel * tangent - rate * rate * radial);
         let g = &self.gains;
         target_acc
-            + (g.lambda_distance + g.gamma_distance) * (target_vel - agent.velocity())
+            + (g.lambda_distance + g.gamma_distance) * (target_vel - agent.speed * Vec2::new(cos, sin))
             + (g.lambda_distance * g.gamma_distance) * (target - agent.position())
     }
 

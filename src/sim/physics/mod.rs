@@ -6,21 +6,30 @@
 //!
 //! # One step, in order
 //!
-//! 1. **Control** (one pass over the agents, flat arrays): read agent i's
-//!    state z = (x, y, θ, v) with v = V·h the velocity along the heading,
-//!    evaluate the law (eq. 5) against the leaders at t, clamp it with
-//!    [`Limits::saturate`], and turn (ω, u) into actuator effort
-//!    ([`actuators`]): a rate-loop impulse setting the body's turn rate, and
-//!    one force, the drive m·u·h plus the no-slip constraint force
-//!    ([`no_slip`]).
-//! 2. **Target**: its next pose from the track, for the kinematic body.
-//! 3. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
-//!    the forces above); collision events are counted as they come.
-//! 4. **State** (second pass): read each body back; in ideal mode project
-//!    its velocity onto the heading; measure slip (the lateral speed);
-//!    test the footprint against the target point.
-//! 5. **Proximity**: minimum surface separation and near pairs
+//! 1. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
+//!    the forces set for this step, see 3); collision events are counted as
+//!    they come.
+//! 2. **Target**: its pose from the track, for the kinematic body (set
+//!    before the engine steps).
+//! 3. **State and control**, in one pass over the agents (flat arrays, each
+//!    body touched once): read body i back; in ideal mode project its
+//!    velocity onto the heading; measure slip (the lateral speed); test the
+//!    footprint against the target point. Then, from the state just read,
+//!    evaluate the law (eq. 5) against the leaders at the new t, clamp it
+//!    with [`Limits::saturate`], and turn (ω, u) into actuator effort
+//!    ([`actuators`]) for the *next* step: a rate-loop impulse setting the
+//!    body's turn rate, and one force, the drive m·u·h plus the no-slip
+//!    constraint force ([`no_slip`]). The law's formation error (eq. 3) is
+//!    kept for [`PhysicsPlant::record`].
+//! 4. **Proximity**: minimum surface separation and near pairs
 //!    ([`proximity`]).
+//!
+//! Building the plant runs 3–4 once, so the first step's effort is ready.
+//! The law reads exactly what it read when it ran at the start of the next
+//! step (nothing touches the bodies in between), so the order changes no
+//! result, only how often the bodies are visited.
+//! [`step_with_controls`](PhysicsPlant::step_with_controls) replaces the
+//! planned effort with its own before the engine steps.
 //!
 //! Nothing in the loop allocates once the plant is built. Results are
 //! deterministic: the same inputs give bit-identical trajectories.
@@ -50,7 +59,6 @@ pub use proximity::Proximity;
 use super::metrics::{MetricsRecorder, StepView};
 use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
-    formation_error,
 };
 use crate::geometry::Vec2;
 use crate::surveillance::FootprintTest;
@@ -64,14 +72,11 @@ pub struct PhysicsPlant {
     leaders: Leaders,
     law: Law,
     limits: Limits,
-    actuator_limits: ActuatorLimits,
+    actuation: Actuation,
     body: AgentBody,
-    no_slip: NoSlip,
     sensor: Option<FootprintTest>,
     target: Option<Target>,
     dt: f64,
-    /// h = dt/K, Rapier's substep.
-    substep: f64,
     steps: u64,
     time: f64,
     mass: f64,
@@ -106,16 +111,80 @@ struct Agents {
     turn_rate: Vec<f64>,
     /// Lateral speed V·n, m/s (signed, left positive).
     slip: Vec<f64>,
-    /// The drive's u over the last step, m/s².
-    accel: Vec<f64>,
-    command: Vec<Command>,
-    actuator: Vec<ActuatorSaturation>,
-    skidding: Vec<bool>,
+    /// What the actuators did over the last step.
+    applied: Effort,
+    /// What the law asks of them over the next step, already set on the bodies.
+    planned: Effort,
     sees_target: Vec<bool>,
-    // Filled when recording.
+    /// ‖r̃‖ − dᵢ (m) and e_θ (rad) now, from the law's evaluation.
     distance_error: Vec<f64>,
     angle_error: Vec<f64>,
+    // Filled when recording.
     saturated: Vec<bool>,
+}
+
+/// One step's actuator effort, by agent index.
+#[derive(Default)]
+struct Effort {
+    /// After [`Limits::saturate`].
+    command: Vec<Command>,
+    actuator: Vec<ActuatorSaturation>,
+    /// The drive's u, m/s².
+    accel: Vec<f64>,
+    skidding: Vec<bool>,
+}
+
+impl Effort {
+    fn push_idle(&mut self) {
+        self.command.push(Command { turn_rate: 0.0, accel: 0.0, case: LawCase::Regular, saturation: Saturation::NONE });
+        self.actuator.push(ActuatorSaturation::default());
+        self.accel.push(0.0);
+        self.skidding.push(false);
+    }
+}
+
+/// What turning a command into body effort needs: the bounds, the
+/// constraint, the body's mass and the steps.
+#[derive(Debug, Clone, Copy)]
+struct Actuation {
+    limits: ActuatorLimits,
+    no_slip: NoSlip,
+    mass: f64,
+    dt: f64,
+    /// h = dt/K, Rapier's substep.
+    substep: f64,
+}
+
+/// The kinematic state of one agent as the actuators see it.
+struct Motion {
+    velocity: Vec2,
+    turn_rate: f64,
+    /// (sin θ, cos θ)
+    trig: (f64, f64),
+}
+
+impl Actuation {
+    /// Sets `body`'s force and turn rate for `command` over the next step:
+    /// returns the drive delivered and whether the grip bound cut the
+    /// no-slip impulse.
+    fn apply(&self, body: &mut RigidBody, command: &Command, motion: &Motion) -> (Drive, bool) {
+        let dt = self.dt;
+        let drive = self.limits.drive(command, motion.turn_rate, dt);
+        // h₀ now and h₁ = h₀ rotated by ω·dt.
+        let (sin, cos) = motion.trig;
+        let (sin_w, cos_w) = (drive.turn_rate * dt).sin_cos();
+        let h0 = Vec2::new(cos, sin);
+        let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
+        let (impulse, skidding) =
+            no_slip::constraint_impulse(self.no_slip, self.mass, motion.velocity, (h0, h1), drive.accel, dt);
+        // F = m·u·h₀ + J/dt, constant over the substeps.
+        let force = (self.mass * drive.accel) * h0 + impulse / dt;
+        body.reset_forces(false);
+        body.add_force(vector(force), false);
+        // The rate loop's impulse I·Δω, applied as the exact new rate.
+        body.set_angvel(engine_rate(drive.turn_rate, self.substep), false);
+        (drive, skidding)
+    }
 }
 
 /// Counts collision-start events as the engine reports them.
@@ -228,15 +297,8 @@ impl PhysicsPlant {
             agents.velocity.push(velocity);
             agents.turn_rate.push(0.0);
             agents.slip.push(0.0);
-            agents.accel.push(0.0);
-            agents.command.push(Command {
-                turn_rate: 0.0,
-                accel: 0.0,
-                case: LawCase::Regular,
-                saturation: Saturation::NONE,
-            });
-            agents.actuator.push(ActuatorSaturation::default());
-            agents.skidding.push(false);
+            agents.applied.push_idle();
+            agents.planned.push_idle();
             agents.sees_target.push(false);
             agents.distance_error.push(0.0);
             agents.angle_error.push(0.0);
@@ -248,13 +310,17 @@ impl PhysicsPlant {
             leaders: b.leaders,
             law: b.law,
             limits: b.limits,
-            actuator_limits: ActuatorLimits { accel_max: b.limits.accel_max, turn_accel_max: b.body.turn_accel_max },
+            actuation: Actuation {
+                limits: ActuatorLimits { accel_max: b.limits.accel_max, turn_accel_max: b.body.turn_accel_max },
+                no_slip: b.no_slip,
+                mass,
+                dt: b.dt,
+                substep: b.dt / b.substeps as f64,
+            },
             body: b.body,
-            no_slip: b.no_slip,
             sensor: b.sensor.as_ref().map(FootprintTest::new),
             target,
             dt: b.dt,
-            substep: b.dt / b.substeps as f64,
             steps: 0,
             time: 0.0,
             mass,
@@ -285,65 +351,53 @@ impl PhysicsPlant {
 
     fn advance(&mut self, open_loop: Option<&[Controls]>) {
         let dt = self.dt;
-        let leaders = self.leaders.at(self.time);
         let a = &mut self.agents;
-        let n = a.handle.len();
-        // 1. Control: law, limits, actuators, no-slip force.
-        for i in 0..n {
-            let state = AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i]);
-            let wanted = match open_loop {
-                None => self.law.command(&a.slot[i], &state, &leaders),
-                Some(c) => Command {
-                    turn_rate: c[i].turn_rate,
-                    accel: c[i].accel,
-                    case: LawCase::Regular,
-                    saturation: Saturation::NONE,
-                },
-            };
-            let command = self.limits.saturate(wanted, state.speed, dt);
-            let drive = self.actuator_limits.drive(&command, a.turn_rate[i], dt);
-            // h₀ now and h₁ = h₀ rotated by ω·dt.
-            let (sin, cos) = a.trig[i];
-            let (sin_w, cos_w) = (drive.turn_rate * dt).sin_cos();
-            let h0 = Vec2::new(cos, sin);
-            let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
-            let (impulse, skidding) =
-                no_slip::constraint_impulse(self.no_slip, self.mass, a.velocity[i], (h0, h1), drive.accel, dt);
-            // F = m·u·h₀ + J/dt, constant over the substeps.
-            let force = (self.mass * drive.accel) * h0 + impulse / dt;
-            let body = &mut self.world.bodies[a.handle[i]];
-            body.reset_forces(false);
-            body.add_force(vector(force), false);
-            // The rate loop's impulse I·Δω, applied as the exact new rate.
-            body.set_angvel(engine_rate(drive.turn_rate, self.substep), false);
-            a.command[i] = command;
-            a.actuator[i] = drive.saturation;
-            a.accel[i] = drive.accel;
-            a.skidding[i] = skidding;
+        match open_loop {
+            // The law's effort is on the bodies already (see `observe`).
+            None => std::mem::swap(&mut a.applied, &mut a.planned),
+            Some(controls) => {
+                for (i, c) in controls.iter().enumerate().take(a.handle.len()) {
+                    let wanted = Command {
+                        turn_rate: c.turn_rate,
+                        accel: c.accel,
+                        case: LawCase::Regular,
+                        saturation: Saturation::NONE,
+                    };
+                    let command = self.limits.saturate(wanted, a.speed[i], dt);
+                    let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
+                    let (drive, skidding) =
+                        self.actuation.apply(&mut self.world.bodies[a.handle[i]], &command, &motion);
+                    let e = &mut a.applied;
+                    (e.command[i], e.actuator[i], e.accel[i], e.skidding[i]) =
+                        (command, drive.saturation, drive.accel, skidding);
+                }
+            }
         }
-        // 2. Target.
+        // Target.
         let next_time = (self.steps + 1) as f64 * dt;
         if let Some(target) = &self.target {
             let next = target.path.at(next_time);
             self.world.bodies[target.handle]
                 .set_next_kinematic_position(Pose::new(vector(next.position), next.heading));
         }
-        // 3. Engine.
+        // Engine.
         self.events.started.store(0, Ordering::Relaxed);
         self.world.step_with_events(&(), &self.events);
         self.contacts_started = self.events.started.load(Ordering::Relaxed);
         self.contacts_total += self.contacts_started;
         self.steps += 1;
         self.time = next_time;
-        // 4–5. State, footprints, proximity.
         self.observe();
     }
 
-    /// Reads the bodies back (projecting in ideal mode), tests footprints, and
-    /// updates proximity.
+    /// Reads the bodies back (projecting in ideal mode), tests footprints,
+    /// plans and sets the law's effort for the next step, and updates
+    /// proximity: steps 3–4 of the module docs.
     fn observe(&mut self) {
         let a = &mut self.agents;
-        let ideal = self.no_slip == NoSlip::Ideal;
+        let dt = self.dt;
+        let ideal = self.actuation.no_slip == NoSlip::Ideal;
+        let leaders = self.leaders.at(self.time);
         let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
         for i in 0..a.handle.len() {
             let body = &mut self.world.bodies[a.handle[i]];
@@ -357,37 +411,45 @@ impl PhysicsPlant {
                 body.set_linvel(vector(velocity), false);
             }
             let p = body.translation();
+            let heading = rot.angle();
+            let turn_rate = body_rate(body.angvel(), self.actuation.substep);
             a.x[i] = p.x;
             a.y[i] = p.y;
-            a.heading[i] = rot.angle();
+            a.heading[i] = heading;
             a.trig[i] = (sin, cos);
             a.speed[i] = speed;
             a.velocity[i] = velocity;
-            a.turn_rate[i] = body_rate(body.angvel(), self.substep);
+            a.turn_rate[i] = turn_rate;
             a.slip[i] = velocity.y * cos - velocity.x * sin;
             a.sees_target[i] = match (&self.sensor, target) {
                 (Some(sensor), Some(t)) => sensor.contains(t - Vec2::new(p.x, p.y), (sin, cos)),
                 _ => false,
             };
+            // The law for the next step, from the state just read.
+            let slot = &a.slot[i];
+            let state = AgentState::new(p.x, p.y, heading, speed);
+            let (wanted, error) = self.law.evaluate(slot, &state, heading.sin_cos(), &leaders);
+            (a.distance_error[i], a.angle_error[i]) = match error {
+                Some(e) => (e.distance, e.angle),
+                None => (-slot.distance, std::f64::consts::PI),
+            };
+            let command = self.limits.saturate(wanted, speed, dt);
+            let (drive, skidding) =
+                self.actuation.apply(body, &command, &Motion { velocity, turn_rate, trig: (sin, cos) });
+            let e = &mut a.planned;
+            (e.command[i], e.actuator[i], e.accel[i], e.skidding[i]) =
+                (command, drive.saturation, drive.accel, skidding);
         }
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
     }
 
-    /// Feeds the state after the last step to `recorder` (computes each
-    /// agent's formation error, eq. 3, first).
+    /// Feeds the state after the last step to `recorder` (each agent's
+    /// formation error, eq. 3, is the one the law computed from it).
     pub fn record(&mut self, recorder: &mut MetricsRecorder) {
-        let leaders = self.leaders.at(self.time);
         let target = self.target_state();
         let a = &mut self.agents;
         for i in 0..a.handle.len() {
-            let state = AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i]);
-            let (d, e) = match formation_error(&a.slot[i], &state, &leaders) {
-                Ok(e) => (e.distance, e.angle),
-                Err(_) => (-a.slot[i].distance, std::f64::consts::PI),
-            };
-            a.distance_error[i] = d;
-            a.angle_error[i] = e;
-            a.saturated[i] = a.command[i].saturation.any() || a.actuator[i].any();
+            a.saturated[i] = a.applied.command[i].saturation.any() || a.applied.actuator[i].any();
         }
         let has_target = self.target.is_some() && self.sensor.is_some();
         recorder.record(&StepView {
@@ -403,7 +465,7 @@ impl PhysicsPlant {
             heading: &a.heading,
             speed: &a.speed,
             turn_rate: &a.turn_rate,
-            accel: &a.accel,
+            accel: &a.applied.accel,
             target,
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
@@ -469,25 +531,25 @@ impl PhysicsPlant {
     /// [`Limits::saturate`] (its `saturation` says which limits it hit).
     #[must_use]
     pub fn command(&self, i: usize) -> Command {
-        self.agents.command[i]
+        self.agents.applied.command[i]
     }
 
     /// Which actuator bounds agent `i`'s last step hit.
     #[must_use]
     pub fn actuator_saturation(&self, i: usize) -> ActuatorSaturation {
-        self.agents.actuator[i]
+        self.agents.applied.actuator[i]
     }
 
     /// The drive's forward acceleration u over the last step, m/s².
     #[must_use]
     pub fn accel(&self, i: usize) -> f64 {
-        self.agents.accel[i]
+        self.agents.applied.accel[i]
     }
 
     /// Whether agent `i`'s grip was exceeded in the last step (friction mode).
     #[must_use]
     pub fn skidding(&self, i: usize) -> bool {
-        self.agents.skidding[i]
+        self.agents.applied.skidding[i]
     }
 
     /// The slots, by agent index.

@@ -145,9 +145,10 @@ impl Law {
         self.evaluate(slot, agent, agent.heading.sin_cos(), leaders).0
     }
 
-    /// [`command`](Self::command) with the heading's `(sin θ, cos θ)` given,
-    /// and the formation error (eq. 3) it was computed from, None exactly on
-    /// VL1: one evaluation serves the controller and the metrics.
+    /// [`command`](Self::command) with the heading's `(sin θ, cos θ)` given
+    /// (θ is read only through them; `agent.heading` is not used), and the
+    /// formation error (eq. 3) it was computed from, None exactly on VL1:
+    /// one evaluation serves the controller and the metrics.
     #[must_use]
     pub(crate) fn evaluate(
         &self,

@@ -6,11 +6,10 @@
 //!
 //! # One step, in order
 //!
-//! 1. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
+//! 1. **Target**: its next pose from the track, for the kinematic body.
+//! 2. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
 //!    the forces set for this step, see 3); collision events are counted as
 //!    they come.
-//! 2. **Target**: its pose from the track, for the kinematic body (set
-//!    before the engine steps).
 //! 3. **State and control**, in one pass over the agents (flat arrays, each
 //!    body touched once): read body i back; in ideal mode project its
 //!    velocity onto the heading; measure slip (the lateral speed); test the
@@ -20,14 +19,17 @@
 //!    ([`actuators`]) for the *next* step: a rate-loop impulse setting the
 //!    body's turn rate, and one force, the drive m·u·h plus the no-slip
 //!    constraint force ([`no_slip`]). The law's formation error (eq. 3) is
-//!    kept for [`PhysicsPlant::record`].
+//!    kept for [`PhysicsPlant::record`]. The law and the actuators take
+//!    sin θ and cos θ straight from the body's rotation (a unit complex
+//!    number, cos θ + i sin θ), not from θ; θ itself (one `atan2`) is kept
+//!    for the readers of the state.
 //! 4. **Proximity**: minimum surface separation and near pairs
 //!    ([`proximity`]).
 //!
 //! Building the plant runs 3–4 once, so the first step's effort is ready.
-//! The law reads exactly what it read when it ran at the start of the next
-//! step (nothing touches the bodies in between), so the order changes no
-//! result, only how often the bodies are visited.
+//! Planning at the end of step k is the same computation as planning at
+//! the start of step k + 1 (nothing touches the bodies in between), so the
+//! order changes no result, only how often the bodies are visited.
 //! [`step_with_controls`](PhysicsPlant::step_with_controls) replaces the
 //! planned effort with its own before the engine steps.
 //!
@@ -428,7 +430,8 @@ impl PhysicsPlant {
             // The law for the next step, from the state just read.
             let slot = &a.slot[i];
             let state = AgentState::new(p.x, p.y, heading, speed);
-            let (wanted, error) = self.law.evaluate(slot, &state, heading.sin_cos(), &leaders);
+            // The heading's sine and cosine straight from the rotation (its cos and sin parts).
+            let (wanted, error) = self.law.evaluate(slot, &state, (sin, cos), &leaders);
             (a.distance_error[i], a.angle_error[i]) = match error {
                 Some(e) => (e.distance, e.angle),
                 None => (-slot.distance, std::f64::consts::PI),

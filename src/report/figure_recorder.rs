@@ -94,7 +94,7 @@ impl Observer for FigureRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         let d = &mut self.data;
         let leaders = self.leaders.at(v.time);
-        let keep_point = self.seen % self.stride == 0;
+        let keep_point = self.seen.is_multiple_of(self.stride);
         self.seen += 1;
         if keep_point {
             for (i, path) in d.agent_paths.iter_mut().enumerate() {

@@ -241,7 +241,8 @@ impl MetricsRecorder {
         self.contacts += view.contacts_started;
         self.near_pairs.extend(view.near_pairs.iter().copied());
         let steps = self.steps;
-        if let Some((_, rows)) = self.trajectory.as_mut().filter(|(every, _)| (steps - 1) % *every as u64 == 0) {
+        if let Some((_, rows)) = self.trajectory.as_mut().filter(|(every, _)| (steps - 1).is_multiple_of(*every as u64))
+        {
             for i in 0..n {
                 rows.push(TrajectoryRow {
                     t: view.time,

@@ -87,7 +87,7 @@ impl StepSink for Fanout<'_> {
         self.step += 1;
         self.recorder.record(view);
         self.finite &= view.x.iter().chain(view.y).chain(view.speed).all(|v| v.is_finite());
-        if self.error.is_none() && (self.step % self.every == 0 || self.step == self.last) {
+        if self.error.is_none() && (self.step.is_multiple_of(self.every) || self.step == self.last) {
             self.error = self.observer.observe(view).err();
         }
     }

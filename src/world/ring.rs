@@ -11,6 +11,15 @@ use crate::geometry::wrap_angle;
 use crate::surveillance::plan::BadAgentRule;
 use crate::surveillance::{AgentRule, RingSpec, SpeedLimits, ring_slots};
 
+/// Where the ring is: its radius d (m), the frame's spin φ̇ (rad/s) and the
+/// first slot's angle α₁ (rad).
+#[derive(Debug, Clone, Copy)]
+pub struct RingGeometry {
+    pub radius: f64,
+    pub spin: f64,
+    pub first_alpha: f64,
+}
+
 /// Ring slot angles αᵢ (rad) and how their number was chosen.
 pub fn layout(
     src: Source<'_>,
@@ -18,10 +27,9 @@ pub fn layout(
     rule: Option<&Spanned<toml::Value>>,
     agent: &AgentSpec,
     target: Option<&TargetSpec>,
-    spin: f64,
-    radius: f64,
-    first_alpha: f64,
+    ring: RingGeometry,
 ) -> Result<(Vec<f64>, RingChoice), WorldError> {
+    let RingGeometry { radius, spin, first_alpha } = ring;
     let key = "formation.agents";
     let Some(rule) = rule else {
         return Err(src.error(

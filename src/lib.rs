@@ -12,9 +12,11 @@
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the kinematic and Rapier plants, the step loop, metrics |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
+//! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!
 //! `formation` and `surveillance` are pure math: no engine types, no I/O.
 
+pub mod cli;
 pub mod formation;
 pub mod geometry;
 pub mod report;

@@ -3,12 +3,11 @@
 //! Exit status: 0 success; 1 the run failed or an `[expect]` was not met;
 //! 2 bad input (usage, an unreadable or invalid world).
 
-mod cli;
-
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use vigil::cli;
 
 /// Formation control and cooperative surveillance of a moving target by
 /// nonholonomic ground robots, simulated on Rapier.

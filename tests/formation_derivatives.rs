@@ -180,3 +180,87 @@ fn angle_error_is_undefined_only_on_vl1_and_the_law_still_answers_there() {
         assert!(c.turn_rate.is_finite() && c.accel > 0.0, "{c:?}");
     }
 }
+
+/// Leaders whose frame is not rigid: VL2 on a path of its own, so the
+/// frame angle's second derivative φ̈_B (the last term of AA) is not zero.
+fn free_leaders(rng: &mut Rng) -> impl Fn(f64) -> vigil::formation::LeaderState + use<> {
+    use vigil::formation::{LeaderState, Path};
+    use vigil::geometry::Vec2;
+    let first = Path::Circle {
+        center: Vec2::new(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
+        radius: rng.uniform(3.0, 10.0),
+        speed: rng.uniform(-2.0, 2.0),
+        phase: rng.uniform(-3.0, 3.0),
+    };
+    let second = Path::Line {
+        start: Vec2::new(rng.uniform(10.0, 20.0), rng.uniform(-5.0, 5.0)),
+        velocity: Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)),
+    };
+    move |t| LeaderState::from_points(first.at(t), second.at(t)).unwrap()
+}
+
+#[test]
+fn a_non_rigid_frame_is_differentiated_and_enters_aa() {
+    let mut rng = Rng::new(16);
+    let mut largest_frame_accel: f64 = 0.0;
+    for _ in 0..STATES {
+        let leaders = free_leaders(&mut rng);
+        let t = rng.uniform(0.0, 10.0);
+        let now = leaders(t);
+        let rate = central(|tau| wrap_angle(leaders(t + tau).frame_angle() - now.frame_angle()));
+        let accel = central(|tau| leaders(t + tau).frame_rate());
+        let mut worst = 0.0;
+        assert_term("φ̇_B", now.frame_rate(), rate, now.frame_rate().abs() + 1e-3, &mut worst);
+        assert_term("φ̈_B", now.frame_accel(), accel, now.frame_accel().abs() + 1e-3, &mut worst);
+        largest_frame_accel = largest_frame_accel.max(now.frame_accel().abs());
+        // AA with this frame, against the difference of ė_θ along the motion.
+        let rel = rng.uniform(1.0, 8.0) * unit(rng.uniform(-3.2, 3.2));
+        let vl1 = now.first.position;
+        let agent = AgentState::new(vl1.x + rel.x, vl1.y + rel.y, rng.uniform(-3.2, 3.2), rng.uniform(0.5, 2.5));
+        let slot = Slot::new(4.0, 0.3);
+        let terms = error_terms(&agent, &now).unwrap();
+        let drift = central(|tau| {
+            let z = exact_unicycle(agent, 0.0, 0.0, tau);
+            formation_error(&slot, &z, &leaders(t + tau)).unwrap().angle_rate
+        });
+        assert_term("AA (free frame)", terms.aa, drift, terms.aa.abs() + terms.bb.abs() + terms.cc.abs(), &mut worst);
+    }
+    assert!(largest_frame_accel > 1e-2, "the frames tried were all but rigid");
+}
+
+#[test]
+fn below_the_speed_floor_the_law_turns_with_the_floor_and_drives_forwards() {
+    let mut rng = Rng::new(17);
+    let law = Law::default();
+    let g = law.gains;
+    let mut seen = 0;
+    for _ in 0..STATES {
+        let case = random_case(&mut rng);
+        let leaders = case.leaders.at(case.t);
+        let agent = AgentState { speed: rng.uniform(-0.5, 0.99 * law.speed_floor), ..case.agent };
+        let command = law.command(&case.slot, &agent, &leaders);
+        if command.case != LawCase::LowSpeed {
+            continue;
+        }
+        seen += 1;
+        // a* = F/(2R)·r̃ + G·perp(r̃), rebuilt here from eqs. (3)–(5).
+        let e = formation_error(&case.slot, &agent, &leaders).unwrap();
+        let t = error_terms(&agent, &leaders).unwrap();
+        let f = -g.lambda_distance * e.distance_sq_rate
+            - g.gamma_distance * (e.distance_sq_rate + g.lambda_distance * e.distance_sq)
+            - t.a;
+        let gg = -g.lambda_angle * e.angle_rate - g.gamma_angle * (e.angle_rate + g.lambda_angle * e.angle) - t.aa;
+        let rel = agent.position() - leaders.first.position;
+        let wanted = f / (2.0 * rel.norm_squared()) * rel + gg * vigil::geometry::perp(rel);
+        let (h, n) = (unit(agent.heading), unit(agent.heading + std::f64::consts::FRAC_PI_2));
+        let turn_rate = wanted.dot(&n) / law.speed_floor;
+        let accel = wanted.dot(&h).max(law.speed_recovery * (law.speed_floor - agent.speed));
+        assert!(
+            (command.turn_rate - turn_rate).abs() <= 1e-9 * (1.0 + turn_rate.abs()),
+            "{command:?} vs ω {turn_rate}"
+        );
+        assert!((command.accel - accel).abs() <= 1e-9 * (1.0 + accel.abs()), "{command:?} vs u {accel}");
+        assert!(command.accel > 0.0, "an agent below the floor must drive forwards");
+    }
+    assert!(seen > 100, "only {seen} low-speed cases");
+}

@@ -4,8 +4,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::CliError;
-use vigil::report::scenario::scenario_json;
-use vigil::world;
+use crate::report::scenario::scenario_json;
+use crate::world;
 
 pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     let s = world::load(path)?;

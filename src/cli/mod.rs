@@ -32,8 +32,8 @@ impl fmt::Display for CliError {
     }
 }
 
-impl From<vigil::world::WorldError> for CliError {
-    fn from(e: vigil::world::WorldError) -> Self {
+impl From<crate::world::WorldError> for CliError {
+    fn from(e: crate::world::WorldError) -> Self {
         CliError::Input(e.to_string())
     }
 }

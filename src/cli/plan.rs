@@ -4,8 +4,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::CliError;
-use vigil::surveillance::{Envelope, Plan, PlanRequest};
-use vigil::world;
+use crate::surveillance::{Envelope, Plan, PlanRequest};
+use crate::world;
 
 /// The sizing flags of `vigil plan` (degrees and m/s, as typed).
 #[derive(Debug, Clone, Copy)]

@@ -8,14 +8,14 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
-use vigil::report::atomic::prepare;
-use vigil::report::csv::TrajectoryCsv;
-use vigil::report::figure::render;
-use vigil::report::figure_recorder::FigureRecorder;
-use vigil::report::summary::{check_expectations, metrics_json, summary_json};
-use vigil::sim::run::run as run_scenario;
-use vigil::sim::{Observer, PlantKind, StepView};
-use vigil::world::{self, Overrides};
+use crate::report::atomic::prepare;
+use crate::report::csv::TrajectoryCsv;
+use crate::report::figure::render;
+use crate::report::figure_recorder::FigureRecorder;
+use crate::report::summary::{check_expectations, metrics_json, summary_json};
+use crate::sim::run::run as run_scenario;
+use crate::sim::{Observer, PlantKind, StepView};
+use crate::world::{self, Overrides};
 
 pub struct RunArgs {
     pub world: PathBuf,
@@ -93,7 +93,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut progress = Progress::new(!args.quiet);
     let result = match outputs.as_mut() {
         Some(o) => run_scenario(&scenario, plant, o, &mut |f| progress.update(f)),
-        None => run_scenario(&scenario, plant, &mut vigil::sim::run::NoObserver, &mut |f| progress.update(f)),
+        None => run_scenario(&scenario, plant, &mut crate::sim::run::NoObserver, &mut |f| progress.update(f)),
     };
     progress.finish();
     let summary = result.map_err(|e| CliError::Failed(format!("{}: the run failed: {e}", args.world.display())))?;

@@ -19,6 +19,12 @@ use crate::surveillance::{Sensor, SpeedLimits};
 
 type Result<T> = std::result::Result<T, WorldError>;
 
+/// Largest magnitude of any number in a world (m, s, m/s, …): far beyond any
+/// scenario, small enough that squares and products stay finite.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+/// Smallest value of a quantity that must be positive.
+pub const MIN_POSITIVE: f64 = 1e-9;
+
 /// Checks values against the source they came from.
 struct Checker<'a> {
     src: Source<'a>,
@@ -29,24 +35,26 @@ impl Checker<'_> {
         self.src.error(Some(span), key, message)
     }
 
-    /// A finite number.
+    /// A finite number of at most [`MAX_MAGNITUDE`] (so squares and products stay finite).
     fn finite(&self, value: &Number, key: &str) -> Result<f64> {
         let v = *value.get_ref();
-        if v.is_finite() {
-            Ok(v)
-        } else {
+        if !v.is_finite() {
             Err(self.fail(value.span(), key, format!("expected a finite number, got {v}")))
+        } else if v.abs() > MAX_MAGNITUDE {
+            Err(self.fail(value.span(), key, format!("expected a number of magnitude ≤ {MAX_MAGNITUDE:e}, got {v:e}")))
+        } else {
+            Ok(v)
         }
     }
 
     /// A finite number satisfying `ok`, else `expected`.
     fn check(&self, value: &Number, key: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64> {
         let v = self.finite(value, key)?;
-        if ok(v) { Ok(v) } else { Err(self.fail(value.span(), key, format!("expected {expected}, got {v}"))) }
+        if ok(v) { Ok(v) } else { Err(self.fail(value.span(), key, format!("expected {expected}, got {}", show(v)))) }
     }
 
     fn positive(&self, value: &Number, key: &str) -> Result<f64> {
-        self.check(value, key, |v| v > 0.0, "a number > 0")
+        self.check(value, key, |v| v >= MIN_POSITIVE, "a number > 0 (at least 1e-9)")
     }
 
     fn non_negative(&self, value: &Number, key: &str) -> Result<f64> {
@@ -59,16 +67,25 @@ impl Checker<'_> {
 
     fn pair(&self, value: &Spanned<[f64; 2]>, key: &str) -> Result<Vec2> {
         let [a, b] = *value.get_ref();
-        if a.is_finite() && b.is_finite() {
+        if a.is_finite() && b.is_finite() && a.abs() <= MAX_MAGNITUDE && b.abs() <= MAX_MAGNITUDE {
             Ok(Vec2::new(a, b))
         } else {
-            Err(self.fail(value.span(), key, format!("expected two finite numbers, got [{a}, {b}]")))
+            Err(self.fail(
+                value.span(),
+                key,
+                format!("expected two finite numbers of magnitude ≤ {MAX_MAGNITUDE:e}, got [{}, {}]", show(a), show(b)),
+            ))
         }
     }
 
     fn required<'v, T>(&self, value: Option<&'v T>, span: Range<usize>, key: &str, why: &str) -> Result<&'v T> {
         value.ok_or_else(|| self.fail(span, key, format!("missing key `{key}`: {why}")))
     }
+}
+
+/// A number as a message shows it: plain, or in e-notation when extreme.
+fn show(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
 }
 
 fn deg(value: f64) -> f64 {

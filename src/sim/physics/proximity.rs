@@ -83,6 +83,11 @@ impl Proximity {
         if n < 2 {
             return;
         }
+        if !x[..n].iter().chain(&y[..n]).all(|v| v.is_finite()) {
+            // A diverged state has no closest pair; the run reports the divergence.
+            self.min_separation = f64::NAN;
+            return;
+        }
         let near = 2.0 * radius + safety_distance.max(0.0);
         let d = if self.spacing > 0.0 && self.spacing.is_finite() { self.spacing } else { initial_cell(x, y) / 1.5 };
         let in_band = self.cell >= (1.25 * d).max(near) && self.cell <= (2.0 * d).max(near);
@@ -97,6 +102,11 @@ impl Proximity {
             // No pair closer than c: the closest pair is farther apart.
             self.near_pairs.clear();
             cell *= 2.0;
+            if !(cell * cell).is_finite() {
+                // Centres more than ~1e154 m apart: squared distances overflow.
+                self.min_separation = f64::NAN;
+                return;
+            }
         }
     }
 

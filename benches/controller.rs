@@ -1,22 +1,16 @@
 //! The formation law and the kinematic plant: one law evaluation, and the
 //! plant's throughput in agent-steps per second for N = 10 … 10,000.
 
+mod common;
+
+use common::leaders;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::f64::consts::PI;
 use std::hint::black_box;
-use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use vigil::formation::{AgentState, Law, Limits, Slot};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
 use vigil::sim::KinematicPlant;
-
-fn leaders() -> Leaders {
-    Leaders {
-        path: Path::Circle { center: Vec2::zeros(), radius: 40.0, speed: 1.5, phase: 0.0 },
-        b1: 1.0,
-        phase: 0.0,
-        spin: 0.05,
-    }
-}
 
 fn law_evaluation(c: &mut Criterion) {
     let leaders = leaders().at(3.0);

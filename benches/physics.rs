@@ -2,11 +2,14 @@
 //! free bodies, for N = 10 … 10,000 (agent-steps per second; the overhead
 //! is the ratio of the two in one run).
 
+mod common;
+
+use common::leaders;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use rapier2d_f64::prelude::*;
 use std::f64::consts::{PI, TAU};
 use std::time::Duration;
-use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use vigil::formation::{AgentState, Law, Limits, Slot};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
 use vigil::sim::MetricsRecorder;
@@ -14,15 +17,6 @@ use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
 use vigil::surveillance::Sensor;
 
 const DT: f64 = 0.01;
-
-fn leaders() -> Leaders {
-    Leaders {
-        path: Path::Circle { center: Vec2::zeros(), radius: 40.0, speed: 1.5, phase: 0.0 },
-        b1: 1.0,
-        phase: 0.0,
-        spin: 0.05,
-    }
-}
 
 /// N slots on rings 1.5 m apart, neighbours ≥ 1.5 m apart on each ring,
 /// and agents near them, moving with the formation.

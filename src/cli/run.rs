@@ -101,8 +101,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let document = summary_json(&summary, &scenario, plant, &checked);
     let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
     if let (Some(dir), Some(o)) = (&args.out, outputs) {
-        // All three are written in full before any is put in place: a failure
-        // leaves the folder as it was.
+        // All three are written and synced before any is renamed into place, and
+        // summary.json goes last: a summary beside a trajectory and a figure
+        // means those two are from its run. (Three renames are not one atomic
+        // step; a rename failing midway is reported and leaves no temporary file.)
         let svg = render(&o.figure.finish());
         let plot = prepare(&dir.join("plot.svg"), svg.as_bytes()).map_err(|e| io_error("the figure", dir, e))?;
         let summary =

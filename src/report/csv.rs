@@ -10,7 +10,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::atomic::AtomicFile;
+use super::atomic::{AtomicFile, Sealed};
 use crate::geometry::cross;
 use crate::sim::{Observer, StepView};
 
@@ -29,10 +29,9 @@ impl TrajectoryCsv {
         Ok(Self { file, line: String::with_capacity(256) })
     }
 
-    /// The complete file, flushed, ready to be put in place with [`AtomicFile::commit`].
-    pub fn finish(mut self) -> std::io::Result<AtomicFile> {
-        self.file.flush()?;
-        Ok(self.file)
+    /// The complete file, synced, ready to be renamed into place.
+    pub fn finish(self) -> std::io::Result<Sealed> {
+        self.file.seal()
     }
 }
 

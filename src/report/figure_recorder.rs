@@ -12,8 +12,10 @@ pub const MAX_DRAWN_PATHS: usize = 300;
 /// Points kept per trajectory at most.
 pub const MAX_PATH_POINTS: usize = 1500;
 /// Columns of the coverage and error timeline at most; past it, neighbouring
-/// columns merge (a gap in either keeps showing), so memory stays bounded
-/// however long the run.
+/// columns merge so memory stays bounded however long the run. A merged
+/// column keeps the fewest agents seeing (so the "any agent" row keeps every
+/// gap), the worst errors, and in each agent's row whether it saw the target
+/// at any time in the column.
 pub const MAX_TIMELINE: usize = 8192;
 
 /// Halves the timeline by merging neighbouring columns.
@@ -59,7 +61,9 @@ impl FigureRecorder {
     #[must_use]
     pub fn new(s: &Scenario) -> Self {
         let views = (s.duration / s.dt / s.record_every as f64).ceil().max(1.0) as usize;
-        let settle = if s.settle_time > 0.0 { s.settle_time } else { s.duration / 3.0 };
+        // The run ends at steps × dt, which rounding may put just before `duration`.
+        let end = crate::sim::run::step_count(s) as f64 * s.dt;
+        let settle = if s.settle_time > 0.0 { s.settle_time.min(end) } else { end / 3.0 };
         let title = format!("{} ({} agents)", s.name, s.slots.len());
         let data = FigureData {
             title,
@@ -74,7 +78,7 @@ impl FigureRecorder {
         Self {
             data,
             leaders: s.leaders.clone(),
-            snapshot_times: vec![0.0, settle, 0.5 * (settle + s.duration), s.duration],
+            snapshot_times: vec![0.0, settle, 0.5 * (settle + end), end],
             next_snapshot: 0,
             stride: views.div_ceil(MAX_PATH_POINTS),
             seen: 0,

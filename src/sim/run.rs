@@ -86,7 +86,8 @@ impl StepSink for Fanout<'_> {
     fn record(&mut self, view: &StepView<'_>) {
         self.step += 1;
         self.recorder.record(view);
-        self.finite &= view.x.iter().chain(view.y).chain(view.speed).all(|v| v.is_finite());
+        self.finite &=
+            view.x.iter().chain(view.y).chain(view.speed).all(|v| v.is_finite()) && !view.min_separation.is_nan();
         if self.error.is_none() && (self.step.is_multiple_of(self.every) || self.step == self.last) {
             self.error = self.observer.observe(view).err();
         }

@@ -32,7 +32,8 @@ pub const MAX_NESTING: usize = 32;
 pub struct Overrides {
     /// Replaces `world.seed`.
     pub seed: Option<u64>,
-    /// Replaces `world.duration`, s; `world.settle_time` is cut to it when longer.
+    /// Replaces `world.duration`, s. A `settle_time` beyond it is kept (the
+    /// settled metrics are then null).
     pub duration: Option<f64>,
 }
 
@@ -126,15 +127,14 @@ pub fn parse(text: &str, file: &str, overrides: Overrides) -> Result<Scenario, W
                 raw.world.dt.get_ref()
             )));
         }
-        raw.world.duration = toml::Spanned::new(raw.world.duration.span(), duration);
-        // A shorter run settles no later than its end.
-        if let Some(settle) = raw.world.settle_time.as_mut()
-            && *settle.get_ref() > duration
-        {
-            *settle = toml::Spanned::new(settle.span(), duration);
+        if duration > validate::MAX_MAGNITUDE {
+            return Err(fail(format!("expected a duration ≤ {:e} s, got {duration:e}", validate::MAX_MAGNITUDE)));
         }
+        raw.world.duration = toml::Spanned::new(raw.world.duration.span(), duration);
     }
-    validate::resolve(&raw, src)
+    // A run cut short by --duration may end before settle_time: its settled
+    // metrics are then null (no settled steps), not an error in the file.
+    validate::resolve(&raw, src, overrides.duration.is_some())
 }
 
 /// A TOML or serde error, with the key it concerns. serde names a missing or

@@ -92,8 +92,10 @@ fn deg(value: f64) -> f64 {
     value.to_radians()
 }
 
-/// Resolves a parsed world file into a scenario.
-pub fn resolve(file: &WorldFile, src: Source<'_>) -> Result<Scenario> {
+/// Resolves a parsed world file into a scenario. With `late_settle`, a
+/// `settle_time` beyond the duration is accepted (the duration came from the
+/// command line).
+pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<Scenario> {
     let c = Checker { src };
     let w = &file.world;
     let duration = c.positive(&w.duration, "world.duration")?;
@@ -112,7 +114,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>) -> Result<Scenario> {
         None => 0,
     };
     let settle_time = c.or(w.settle_time.as_ref(), 0.0, |v| {
-        c.check(v, "world.settle_time", |x| (0.0..=duration).contains(&x), "0 ≤ settle_time ≤ duration")
+        c.check(v, "world.settle_time", |x| x >= 0.0 && (late_settle || x <= duration), "0 ≤ settle_time ≤ duration")
     })?;
     let record_every = match &w.record_every {
         Some(k) if *k.get_ref() < 1 => {

@@ -609,7 +609,9 @@ impl PhysicsPlant {
         (self.mass, self.inertia)
     }
 
-    /// The Rapier world, for inspection.
+    /// The Rapier world, for inspection. Between steps its bodies already
+    /// carry the effort planned for the next step (forces, commanded turn
+    /// rate); the last step's turn rate is [`turn_rate`](Self::turn_rate).
     #[must_use]
     pub fn world(&self) -> &PhysicsWorld {
         &self.world

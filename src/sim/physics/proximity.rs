@@ -56,7 +56,8 @@ impl Proximity {
     }
 
     /// Smallest surface distance between two agents at the last update, m
-    /// (negative: overlap; +∞ with fewer than two agents).
+    /// (negative: overlap; +∞ with fewer than two agents; NaN when a
+    /// position is not finite or centres are more than ~1e154 m apart).
     #[must_use]
     pub fn min_separation(&self) -> f64 {
         self.min_separation

@@ -50,14 +50,18 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Size the sensor ring: naive, the paper's N and the exact N.
+    /// Size the sensor ring: naive, the paper's N and the exact N (over all of
+    /// region I unless an operating point is given).
     Plan {
         /// Take sensor, speeds and ring from this world.
         world: Option<PathBuf>,
+        /// Sensor field of view γ, degrees.
         #[arg(long, value_name = "G", required_unless_present = "world", conflicts_with = "world")]
         fov_deg: Option<f64>,
+        /// V_min, m/s.
         #[arg(long, value_name = "A", required_unless_present = "world", conflicts_with = "world")]
         speed_min: Option<f64>,
+        /// V_max, m/s.
         #[arg(long, value_name = "B", required_unless_present = "world", conflicts_with = "world")]
         speed_max: Option<f64>,
         /// Sensor axis from the heading [90].
@@ -66,8 +70,10 @@ enum Command {
         /// Size for one operating point: ring radius d (with --spin-deg-s and --target-speed).
         #[arg(long, value_name = "D", requires_all = ["spin_deg_s", "target_speed"], conflicts_with = "world")]
         radius: Option<f64>,
+        /// φ̇, the ring's spin, °/s (signed, counter-clockwise > 0).
         #[arg(long, value_name = "W", allow_hyphen_values = true, requires = "radius", conflicts_with = "world")]
         spin_deg_s: Option<f64>,
+        /// V_t, the target's speed, m/s.
         #[arg(long, value_name = "V", requires = "radius", conflicts_with = "world")]
         target_speed: Option<f64>,
         /// Print the plan as JSON.

@@ -101,3 +101,38 @@ fn errors_point_at_the_value() {
     assert_eq!(e.key, "formation.path.speeed", "{e}");
     assert_eq!(e.line, 15, "{e}");
 }
+
+#[test]
+fn slots_the_speed_window_cannot_hold_are_reported() {
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds")).unwrap() {
+        let path = entry.unwrap().path();
+        let s = world::load(&path).unwrap();
+        assert!(s.unreachable_slots().is_empty(), "{}: {:?}", path.display(), s.unreachable_slots());
+    }
+    // Leaders at |(4, 0.5)| = 4.03 m/s, agents capped at speed_max = 2 m/s.
+    let fast = MINIMAL.replace(
+        "kind = \"circle\"\ncenter = [1.0, 2.0]\nradius = 10.0\nspeed = 1.5",
+        "kind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [4.0, 0.5]",
+    );
+    let s = world::parse(&fast, "fast.toml", Overrides::default()).unwrap();
+    let warnings = s.unreachable_slots();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].contains("4.031"), "{warnings:?}");
+    // A rigid frame (no spin) translates: every slot moves at VL1's 1.5 m/s.
+    let s = world::parse(MINIMAL, "m.toml", Overrides::default()).unwrap();
+    for (_, lo, hi) in s.slot_speeds() {
+        assert!((lo - 1.5).abs() < 1e-9 && (hi - 1.5).abs() < 1e-9);
+    }
+    // Spinning once in the run about leaders on a line at 1.5 m/s: |v ± φ̇d|.
+    let spinning = MINIMAL
+        .replace(
+            "kind = \"circle\"\ncenter = [1.0, 2.0]\nradius = 10.0\nspeed = 1.5",
+            "kind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [1.5, 0.0]",
+        )
+        .replace("leader = \"path\"", "leader = \"path\"\nspin_deg_s = 36.0");
+    let s = world::parse(&spinning, "s.toml", Overrides::default()).unwrap();
+    for (i, lo, hi) in s.slot_speeds() {
+        let w = 36f64.to_radians() * s.slots[i].distance;
+        assert!((lo - (w - 1.5).abs()).abs() < 1e-3 && (hi - (w + 1.5)).abs() < 1e-3, "slot {i}: {lo}..{hi}");
+    }
+}

@@ -77,5 +77,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         println!("  … and {} more", s.slots.len() - 12);
     }
     println!("  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
+    for warning in s.unreachable_slots() {
+        println!("  warning: {warning}");
+    }
     Ok(ExitCode::SUCCESS)
 }

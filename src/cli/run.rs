@@ -81,6 +81,11 @@ fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
+    if !args.quiet {
+        for warning in scenario.unreachable_slots() {
+            eprintln!("vigil: warning: {}: {warning}", args.world.display());
+        }
+    }
     let mut outputs = match &args.out {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| io_error("the output folder", dir, e))?;

@@ -45,7 +45,7 @@ use super::error::{FormationError, Relative};
 use super::leaders::LeaderState;
 use super::limits::Saturation;
 use super::slot::Slot;
-use crate::geometry::{Vec2, perp, unit};
+use crate::geometry::{Vec2, perp};
 
 /// λ and γ of the sliding surfaces, for the distance (l) and angle (θ) errors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,18 +191,11 @@ impl Law {
         (sin, cos): (f64, f64),
         leaders: &LeaderState,
     ) -> Vec2 {
-        let (rate, accel) = (leaders.frame_rate(), leaders.frame_accel());
-        let radial = unit(leaders.frame_angle() + slot.alpha);
-        let tangent = perp(radial);
-        let d = slot.distance;
-        let first = &leaders.first;
-        let target = first.position + d * radial;
-        let target_vel = first.velocity + d * rate * tangent;
-        let target_acc = first.acceleration + d * (accel * tangent - rate * rate * radial);
+        let target = slot.point(leaders);
         let g = &self.gains;
-        target_acc
-            + (g.lambda_distance + g.gamma_distance) * (target_vel - agent.speed * Vec2::new(cos, sin))
-            + (g.lambda_distance * g.gamma_distance) * (target - agent.position())
+        target.acceleration
+            + (g.lambda_distance + g.gamma_distance) * (target.velocity - agent.speed * Vec2::new(cos, sin))
+            + (g.lambda_distance * g.gamma_distance) * (target.position - agent.position())
     }
 
     /// u = a*·h, ω = (a*·n)/v, regularised below the speed floor.

@@ -127,3 +127,36 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "steps",
     "agents",
 ];
+
+impl Scenario {
+    /// Speeds an agent needs to hold each slot with zero error, sampled at
+    /// 256 instants over the run: (slot index, slowest, fastest), m/s.
+    #[must_use]
+    pub fn slot_speeds(&self) -> Vec<(usize, f64, f64)> {
+        let samples = 256;
+        let mut range = vec![(f64::INFINITY, 0.0f64); self.slots.len()];
+        for k in 0..=samples {
+            let leaders = self.leaders.at(self.duration * f64::from(k) / f64::from(samples));
+            for (r, slot) in range.iter_mut().zip(&self.slots) {
+                let v = slot.point(&leaders).velocity.norm();
+                *r = (r.0.min(v), r.1.max(v));
+            }
+        }
+        range.into_iter().enumerate().map(|(i, (lo, hi))| (i, lo, hi)).collect()
+    }
+
+    /// Slots whose zero-error speed leaves the speed window the law keeps
+    /// (max(V_min, speed floor) to V_max): agents there cannot settle.
+    #[must_use]
+    pub fn unreachable_slots(&self) -> Vec<String> {
+        let low = self.agent.limits.speed_min.max(self.law.speed_floor);
+        let high = self.agent.limits.speed_max;
+        self.slot_speeds()
+            .into_iter()
+            .filter(|&(_, lo, hi)| lo < low - 1e-9 || hi > high + 1e-9)
+            .map(|(i, lo, hi)| {
+                format!("slot {i} needs speeds from {lo:.3} to {hi:.3} m/s, outside [{low}, {high}]: its agent cannot settle")
+            })
+            .collect()
+    }
+}

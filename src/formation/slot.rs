@@ -5,7 +5,7 @@ use super::path::PointState;
 use crate::geometry::{Vec2, perp, unit};
 
 /// Agent i's place in frame B: distance dᵢ = ‖bᵢ‖ from VL1 (m) and angle
-/// αᵢ = ∠([bᵢ]_B) from the VL1→VL2 axis (rad, counter-clockwise).
+/// αᵢ = ∠(\[bᵢ\]_B) from the VL1→VL2 axis (rad, counter-clockwise).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Slot {
     pub distance: f64,

@@ -75,7 +75,7 @@ impl Proximity {
         &self.near_pairs
     }
 
-    /// Recomputes everything for discs of `radius` centred at (x[i], y[i]).
+    /// Recomputes everything for discs of `radius` centred at `(x[i], y[i])`.
     pub fn update(&mut self, x: &[f64], y: &[f64], radius: f64, safety_distance: f64) {
         let n = x.len().min(y.len());
         self.near_pairs.clear();

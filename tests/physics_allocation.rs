@@ -1,0 +1,145 @@
+//! The control loop allocates nothing per step: a counting allocator
+//! watches steps of the physics and kinematic plants (with the metrics
+//! recorder) once they are past their first steps.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use std::f64::consts::PI;
+use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot, UnicycleTrack};
+use vigil::geometry::Vec2;
+use vigil::sim::physics::{AgentBody, PhysicsPlant};
+use vigil::sim::{MetricsRecorder, StepSink};
+use vigil::surveillance::Sensor;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// A sink that keeps nothing, to count the plants' own allocations.
+struct Discard;
+
+impl StepSink for Discard {
+    fn record(&mut self, _: &vigil::sim::StepView<'_>) {}
+}
+
+fn ring() -> (Leaders, Vec<(Slot, AgentState)>) {
+    let track = UnicycleTrack::new(Vec2::zeros(), 0.0, 1.4, 0.03, &[]);
+    let leaders = Leaders { path: Path::Unicycle(track), b1: 1.0, phase: 0.0, spin: -0.08 };
+    let start = leaders.at(0.0);
+    let agents = (0..12)
+        .map(|k| {
+            let slot = Slot::new(6.0, f64::from(k) * PI / 6.0);
+            let p = start.first.position + slot.offset(start.frame_angle());
+            (slot, AgentState::new(p.x, p.y, PI / 2.0 + slot.alpha, 1.4))
+        })
+        .collect();
+    (leaders, agents)
+}
+
+/// Allocations by a bare Rapier world of the same bodies over `steps` steps after `warm_up`.
+fn bare_rapier_allocations(agents: &[(Slot, AgentState)], warm_up: usize, steps: usize) -> u64 {
+    use rapier2d_f64::prelude::*;
+    let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
+    let mut handles = Vec::new();
+    for (_, s) in agents {
+        let body = RigidBodyBuilder::dynamic()
+            .translation(Vector::new(s.x, s.y))
+            .linvel(Vector::new(s.speed * s.heading.cos(), s.speed * s.heading.sin()))
+            .can_sleep(false);
+        handles.push(
+            world.insert(body, ColliderBuilder::ball(0.25).mass(1.0).active_events(ActiveEvents::COLLISION_EVENTS)).0,
+        );
+    }
+    // The target: a kinematic ball moved every step, as in the plant.
+    let target = world.insert(RigidBodyBuilder::kinematic_position_based(), ColliderBuilder::ball(0.3)).0;
+    // Any controller touches its bodies every step; Rapier records each
+    // mutably borrowed body for its change tracking.
+    let mut step = |world: &mut PhysicsWorld, k: usize| {
+        let x = 0.014 * k as f64;
+        world.bodies[target].set_next_kinematic_position(Pose::new(Vector::new(x, 0.0), 0.0));
+        for &h in &handles {
+            let body = &mut world.bodies[h];
+            body.reset_forces(false);
+            body.add_force(Vector::new(0.1, 0.0), false);
+        }
+        world.step_with_events(&(), &());
+    };
+    for k in 0..warm_up {
+        step(&mut world, k);
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for k in warm_up..warm_up + steps {
+        step(&mut world, k);
+    }
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn steady_steps_allocate_nothing() {
+    let (leaders, agents) = ring();
+    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
+    let mut builder = PhysicsPlant::builder(leaders.clone(), Law::default(), limits)
+        .body(AgentBody::default())
+        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, PI / 2.0).unwrap())
+        .target(leaders.path.clone(), 0.3);
+    for (slot, state) in &agents {
+        builder = builder.agent(*slot, *state);
+    }
+    let mut plant = builder.build().unwrap();
+    let mut recorder = MetricsRecorder::new(plant.dt(), 0.0);
+    // Warm up: the engine sizes its buffers in the first steps.
+    for _ in 0..200 {
+        plant.step();
+        plant.record(&mut recorder);
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..500 {
+        plant.step();
+        plant.record(&mut Discard);
+    }
+    let physics = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    // Rapier allocates a few times per step of a controlled world (its solver
+    // and its change tracking of mutated bodies); Vigil's loop must add nothing.
+    let engine = bare_rapier_allocations(&agents, 200, 500);
+    println!("physics plant: {physics} allocations in 500 steps of 12 agents; bare Rapier: {engine}");
+    assert_eq!(physics, engine, "Vigil's loop allocates beyond the engine's own");
+
+    // The kinematic plant with its probe, through a scenario-free set-up.
+    let mut kin = vigil::sim::KinematicPlant::new(leaders, Law::default(), limits);
+    for (slot, state) in &agents {
+        kin.add_agent(*slot, *state);
+    }
+    let mut probe = vigil::sim::KinematicProbe::new(0.25, 0.3);
+    for _ in 0..50 {
+        kin.step(0.01);
+        probe.record(&kin, &mut recorder);
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..500 {
+        kin.step(0.01);
+        probe.record(&kin, &mut recorder);
+    }
+    let kinematic = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    println!("kinematic plant + recorder: {kinematic} allocations in 500 steps");
+    assert_eq!(kinematic, 0, "the kinematic step allocates");
+}

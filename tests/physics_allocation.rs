@@ -74,7 +74,7 @@ fn bare_rapier_allocations(agents: &[(Slot, AgentState)], warm_up: usize, steps:
     let target = world.insert(RigidBodyBuilder::kinematic_position_based(), ColliderBuilder::ball(0.3)).0;
     // Any controller touches its bodies every step; Rapier records each
     // mutably borrowed body for its change tracking.
-    let mut step = |world: &mut PhysicsWorld, k: usize| {
+    let step = |world: &mut PhysicsWorld, k: usize| {
         let x = 0.014 * k as f64;
         world.bodies[target].set_next_kinematic_position(Pose::new(Vector::new(x, 0.0), 0.0));
         for &h in &handles {

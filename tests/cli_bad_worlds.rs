@@ -127,3 +127,22 @@ fn usage_errors_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
     }
 }
+
+#[test]
+fn a_world_with_more_agents_than_the_limit_is_refused() {
+    let dir = std::env::temp_dir().join(format!("vigil-many-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("many.toml");
+    let mut text = String::from("[world]\nduration = 1.0\ndt = 0.01\n\n[formation]\nleader = \"path\"\nslots = [\n");
+    for _ in 0..=vigil::world::validate::MAX_AGENTS {
+        text.push_str("  { d = 4.0, alpha_deg = 1.0 },\n");
+    }
+    text.push_str("]\n\n[formation.path]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]\n");
+    std::fs::write(&path, &text).unwrap();
+    let world = path.to_str().unwrap();
+    let out = vigil(&["check", world]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_rejected(&out, world, "check");
+    assert!(stderr.contains("formation.slots") && stderr.contains("at most 100000"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

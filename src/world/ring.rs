@@ -7,6 +7,7 @@ use toml::Spanned;
 
 use super::error::{Source, WorldError};
 use super::scenario::{AgentSpec, RingChoice, TargetSpec};
+use super::validate::MAX_AGENTS;
 use crate::geometry::wrap_angle;
 use crate::surveillance::plan::BadAgentRule;
 use crate::surveillance::{AgentRule, RingSpec, SpeedLimits, ring_slots};
@@ -41,12 +42,14 @@ pub fn layout(
     let fail = |message: String| src.error(Some(rule.span()), key, message);
     let evenly = |n: usize, spacing: f64| (0..n).map(|i| first_alpha + spacing * i as f64).collect::<Vec<_>>();
     match rule.get_ref() {
-        toml::Value::Integer(n) if (1..=100_000).contains(n) => {
+        toml::Value::Integer(n) if (1..=MAX_AGENTS as i64).contains(n) => {
             let n = *n as usize;
             let spacing = TAU / n as f64;
             Ok((evenly(n, spacing), RingChoice { rule: "fixed".into(), agents: n, spacing, case: None }))
         }
-        toml::Value::Integer(n) => Err(fail(format!("expected a whole number of agents from 1 to 100000, got {n}"))),
+        toml::Value::Integer(n) => {
+            Err(fail(format!("expected a whole number of agents from 1 to {MAX_AGENTS}, got {n}")))
+        }
         toml::Value::String(name) if matches!(name.as_str(), "paper" | "exact" | "naive") => {
             let rule: AgentRule = name.parse().map_err(|e: BadAgentRule| fail(e.to_string()))?;
             let sensor = agent.sensor.ok_or_else(|| {

@@ -24,6 +24,8 @@ type Result<T> = std::result::Result<T, WorldError>;
 pub const MAX_MAGNITUDE: f64 = 1e9;
 /// Smallest value of a quantity that must be positive.
 pub const MIN_POSITIVE: f64 = 1e-9;
+/// Most agents a world may have (explicit slots or `agents = N`).
+pub const MAX_AGENTS: usize = 100_000;
 
 /// Checks values against the source they came from.
 struct Checker<'a> {
@@ -320,6 +322,14 @@ fn resolve_formation(
             }
             if slots.get_ref().is_empty() {
                 return Err(c.fail(slots.span(), "formation.slots", "expected at least one slot"));
+            }
+            if slots.get_ref().len() > MAX_AGENTS {
+                let n = slots.get_ref().len();
+                return Err(c.fail(
+                    slots.span(),
+                    "formation.slots",
+                    format!("expected at most {MAX_AGENTS} slots, got {n}"),
+                ));
             }
             let slots = slots
                 .get_ref()

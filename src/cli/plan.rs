@@ -30,8 +30,7 @@ fn request_from_world(path: &Path) -> Result<PlanRequest, CliError> {
     let l = &s.agent.limits;
     let mut request = PlanRequest::new(sensor.fov_rad, l.speed_min, l.speed_max).axis(sensor.axis_rad);
     if let (Some(target), Some(slot)) = (&s.target, s.slots.first()) {
-        let speeds = || std::iter::once(target.speed).chain(target.maneuvers.iter().map(|m| m.speed));
-        let (lo, hi) = (speeds().fold(f64::INFINITY, f64::min), speeds().fold(0.0, f64::max));
+        let (lo, hi) = target.speed_range();
         let spin_d = s.leaders.spin * slot.distance;
         request = if hi > lo {
             request.envelope(Envelope::Range { v_t: (lo, hi), spin_d: (spin_d, spin_d) })

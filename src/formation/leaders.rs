@@ -85,7 +85,7 @@ impl Leaders {
     #[must_use]
     pub fn at(&self, t: f64) -> LeaderState {
         let first = self.path.at(t);
-        let phi = self.phase + self.spin * t;
+        let phi = self.frame_angle(t);
         let axis = unit(phi);
         let velocity = first.velocity + self.b1 * self.spin * perp(axis);
         let second = PointState {

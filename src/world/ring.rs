@@ -61,14 +61,8 @@ pub fn layout(
             let limits =
                 SpeedLimits::new(agent.limits.speed_min, agent.limits.speed_max).map_err(|e| fail(e.to_string()))?;
             // Sized for every target speed the run will see (before and after each maneuver).
-            let speeds = || std::iter::once(target.speed).chain(target.maneuvers.iter().map(|m| m.speed));
-            let ring = RingSpec {
-                radius,
-                spin,
-                target_speed: speeds().fold(f64::INFINITY, f64::min),
-                target_speed_max: speeds().fold(0.0, f64::max),
-                first_alpha,
-            };
+            let (slowest, fastest) = target.speed_range();
+            let ring = RingSpec { radius, spin, target_speed: slowest, target_speed_max: fastest, first_alpha };
             let alphas = ring_slots(rule, &sensor.aperture(), &limits, &ring).map_err(|e| fail(e.to_string()))?;
             let case = limits.classify(target.speed, spin * radius).ok().map(|c| c.to_string());
             let n = alphas.len();

@@ -74,6 +74,16 @@ pub struct TargetSpec {
     pub track: UnicycleTrack,
 }
 
+impl TargetSpec {
+    /// The slowest and fastest speeds of the run (m/s): the initial speed and
+    /// every maneuver's.
+    #[must_use]
+    pub fn speed_range(&self) -> (f64, f64) {
+        let speeds = || std::iter::once(self.speed).chain(self.maneuvers.iter().map(|m| m.speed));
+        (speeds().fold(f64::INFINITY, f64::min), speeds().fold(0.0, f64::max))
+    }
+}
+
 /// A static obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Obstacle {

@@ -77,21 +77,57 @@ fn bare(n: usize) -> PhysicsWorld {
     world
 }
 
+/// What any controller must do to Rapier bodies each step, with no
+/// computation: read each body's state, then set its velocity (projected
+/// onto the heading, as ideal no-slip does), its force and its turn rate.
+/// This is the floor under Vigil's step: the engine's cost of being driven.
+fn touch(world: &mut PhysicsWorld, handles: &[RigidBodyHandle]) {
+    for &h in handles {
+        let body = &mut world.bodies[h];
+        let rot = *body.rotation();
+        let (sin, cos) = (rot.sin(), rot.cos());
+        let v = body.linvel();
+        let speed = v.x * cos + v.y * sin;
+        body.set_linvel(Vector::new(speed * cos, speed * sin), false);
+        body.reset_forces(false);
+        body.add_force(Vector::new(0.01 * cos, 0.01 * sin), false);
+        body.set_angvel(0.05, false);
+    }
+    world.step();
+}
+
 fn physics(c: &mut Criterion) {
     let mut group = c.benchmark_group("physics");
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(20);
     for n in [10, 100, 1_000, 10_000] {
         group.throughput(Throughput::Elements(n as u64));
-        let mut world = bare(n);
-        group.bench_with_input(BenchmarkId::new("bare_rapier", n), &n, |b, _| b.iter(|| world.step()));
-        let mut p = plant(n);
-        group.bench_with_input(BenchmarkId::new("vigil_step", n), &n, |b, _| b.iter(|| p.step()));
-        let mut p = plant(n);
-        let mut recorder = MetricsRecorder::new(DT, 0.0);
-        group.bench_with_input(BenchmarkId::new("vigil_step_and_record", n), &n, |b, _| {
+        // Each set-up runs only when its bench is selected, so a filtered
+        // run (or a profile of one bench) measures that bench alone.
+        let mut world = None;
+        group.bench_with_input(BenchmarkId::new("bare_rapier", n), &n, |b, &n| {
+            let world = world.get_or_insert_with(|| bare(n));
+            b.iter(|| world.step())
+        });
+        let mut touched = None;
+        group.bench_with_input(BenchmarkId::new("touched_rapier", n), &n, |b, &n| {
+            let (world, handles) = touched.get_or_insert_with(|| {
+                let world = bare(n);
+                let handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
+                (world, handles)
+            });
+            b.iter(|| touch(world, handles))
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step", n), &n, |b, &n| {
+            let p = p.get_or_insert_with(|| plant(n));
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_and_record", n), &n, |b, &n| {
+            let (p, recorder) = p.get_or_insert_with(|| (plant(n), MetricsRecorder::new(DT, 0.0)));
             b.iter(|| {
                 p.step();
-                p.record(&mut recorder);
+                p.record(recorder);
             })
         });
     }

@@ -7,6 +7,7 @@
 //! | module | holds |
 //! | --- | --- |
 //! | [`geometry`] | angle wrapping, the paper's ∠, 2-D helpers |
+//! | [`small_angle`] | sin, cos, tan and atan of a step's small turn angles, by series |
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
@@ -22,5 +23,6 @@ pub mod geometry;
 pub mod report;
 pub mod rng;
 pub mod sim;
+pub mod small_angle;
 pub mod surveillance;
 pub mod world;

@@ -64,6 +64,8 @@ pub(crate) struct Relative {
     pub position: Vec2,
     /// ‖r̃‖²
     pub range_sq: f64,
+    /// 1/‖r̃‖², the one division every 1/R term shares.
+    pub inv_range_sq: f64,
     pub error: FormationError,
     /// A of eq. (4)
     pub a: f64,
@@ -87,6 +89,7 @@ impl Relative {
         if range_sq == 0.0 {
             return Err(UndefinedAngle);
         }
+        let inv_range_sq = 1.0 / range_sq;
         let bearing = rel.y.atan2(rel.x);
         let angular_momentum = cross(rel, rel_vel); // N = x̃ỹ' − ỹx̃'
         let range_sq_rate = 2.0 * rel.dot(&rel_vel); // R' = ė_l
@@ -96,16 +99,16 @@ impl Relative {
             distance_sq: range_sq - d * d,
             angle: wrap_angle(bearing - leaders.frame_angle() - slot.alpha),
             distance_sq_rate: range_sq_rate,
-            angle_rate: angular_momentum / range_sq - leaders.frame_rate(),
+            angle_rate: angular_momentum * inv_range_sq - leaders.frame_rate(),
             distance: range_sq.sqrt() - d,
         };
         // A = 2‖ṽ‖² − 2 r̃·r̈_v1
         let a = 2.0 * rel_vel.norm_squared() - 2.0 * rel.dot(&accel1);
         // AA = −(r̃ × r̈_v1)/R − N·R'/R² − φ̈_B
-        let aa = -cross(rel, accel1) / range_sq
-            - angular_momentum * range_sq_rate / (range_sq * range_sq)
+        let aa = -cross(rel, accel1) * inv_range_sq
+            - angular_momentum * range_sq_rate * (inv_range_sq * inv_range_sq)
             - leaders.frame_accel();
-        Ok(Self { position: rel, range_sq, error, a, aa })
+        Ok(Self { position: rel, range_sq, inv_range_sq, error, a, aa })
     }
 }
 
@@ -131,7 +134,7 @@ pub fn error_terms(agent: &AgentState, leaders: &LeaderState) -> Result<ErrorTer
         b: 2.0 * along,
         c: 2.0 * v * across,
         aa: rel.aa,
-        bb: -across / rel.range_sq,
-        cc: v * along / rel.range_sq,
+        bb: -across * rel.inv_range_sq,
+        cc: v * along * rel.inv_range_sq,
     })
 }

@@ -180,7 +180,7 @@ impl Law {
             - rel.a;
         // G = −λ_θ ė_θ − γ_θ (ė_θ + λ_θ e_θ) − AA
         let gg = -g.lambda_angle * e.angle_rate - g.gamma_angle * (e.angle_rate + g.lambda_angle * e.angle) - rel.aa;
-        (f / (2.0 * rel.range_sq)) * rel.position + gg * perp(rel.position)
+        (0.5 * f * rel.inv_range_sq) * rel.position + gg * perp(rel.position)
     }
 
     /// Near VL1: a* = r̈* + (λ_l+γ_l)(ṙ* − ṙ) + λ_lγ_l(r* − r) for the slot point r*.

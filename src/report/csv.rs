@@ -47,7 +47,7 @@ impl Observer for TrajectoryCsv {
                 "{t},{i},{},{},{},{},{},{},{},{},{sees}",
                 v.x[i],
                 v.y[i],
-                v.heading[i].to_degrees(),
+                v.heading.angle(i).to_degrees(),
                 v.speed[i],
                 v.turn_rate[i].to_degrees(),
                 v.accel[i],

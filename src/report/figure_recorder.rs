@@ -143,7 +143,7 @@ impl Observer for FigureRecorder {
             let agents = (0..v.x.len())
                 .map(|i| AgentPose {
                     position: Vec2::new(v.x[i], v.y[i]),
-                    heading: v.heading[i],
+                    heading: v.heading.angle(i),
                     sees_target: v.sees_target.is_some_and(|s| s[i]),
                 })
                 .collect();

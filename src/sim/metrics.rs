@@ -51,8 +51,7 @@ pub struct StepView<'a> {
     pub slip: &'a [f64],
     pub x: &'a [f64],
     pub y: &'a [f64],
-    /// rad
-    pub heading: &'a [f64],
+    pub heading: Headings<'a>,
     /// v, m/s.
     pub speed: &'a [f64],
     /// ω, rad/s.
@@ -66,6 +65,27 @@ pub struct StepView<'a> {
     pub near_pairs: &'a [(u32, u32)],
     /// Contact pairs that started this step.
     pub contacts_started: u64,
+}
+
+/// The agents' headings θ in the form the plant keeps them.
+#[derive(Debug, Clone, Copy)]
+pub enum Headings<'a> {
+    /// θ, rad.
+    Angles(&'a [f64]),
+    /// (sin θ, cos θ), as a rigid body's rotation holds them: θ is computed
+    /// (one `atan2`) only for the agents whose heading is read.
+    SinCos(&'a [(f64, f64)]),
+}
+
+impl Headings<'_> {
+    /// Agent `i`'s θ, rad (in [−π, π] when computed from a rotation).
+    #[must_use]
+    pub fn angle(&self, i: usize) -> f64 {
+        match self {
+            Self::Angles(a) => a[i],
+            Self::SinCos(t) => t[i].0.atan2(t[i].1),
+        }
+    }
 }
 
 /// Anything that consumes one [`StepView`] per step: the
@@ -249,7 +269,7 @@ impl MetricsRecorder {
                     agent: Some(i as u32),
                     x: view.x[i],
                     y: view.y[i],
-                    heading: view.heading[i],
+                    heading: view.heading.angle(i),
                     speed: view.speed[i],
                     turn_rate: view.turn_rate[i],
                     accel: view.accel[i],
@@ -436,7 +456,7 @@ impl KinematicProbe {
             slip: &self.slip,
             x: &self.x,
             y: &self.y,
-            heading: &self.heading,
+            heading: Headings::Angles(&self.heading),
             speed: &self.speed,
             turn_rate: &self.turn_rate,
             accel: &self.accel,

@@ -13,6 +13,6 @@ pub mod physics;
 pub mod run;
 
 pub use kinematic::KinematicPlant;
-pub use metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
+pub use metrics::{Headings, KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 pub use physics::PhysicsPlant;
 pub use run::{Observer, PlantKind, RunError};

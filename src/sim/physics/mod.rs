@@ -21,8 +21,8 @@
 //!    constraint force ([`no_slip`]). The law's formation error (eq. 3) is
 //!    kept for [`PhysicsPlant::record`]. The law and the actuators take
 //!    sin θ and cos θ straight from the body's rotation (a unit complex
-//!    number, cos θ + i sin θ), not from θ; θ itself (one `atan2`) is kept
-//!    for the readers of the state.
+//!    number, cos θ + i sin θ), not from θ; θ itself (one `atan2`) is
+//!    computed only where it is read.
 //! 4. **Proximity**: minimum surface separation and near pairs
 //!    ([`proximity`]).
 //!
@@ -58,11 +58,12 @@ pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip};
 pub use proximity::Proximity;
 
-use super::metrics::{StepSink, StepView};
+use super::metrics::{Headings, StepSink, StepView};
 use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
+use crate::small_angle;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -103,8 +104,8 @@ struct Agents {
     slot_distance: Vec<f64>,
     x: Vec<f64>,
     y: Vec<f64>,
-    heading: Vec<f64>,
-    /// (sin θ, cos θ) of `heading`, from the body's rotation.
+    /// (sin θ, cos θ): the body's rotation. θ itself is computed only when
+    /// read ([`PhysicsPlant::agent`], [`Headings`]): nothing in the step needs it.
     trig: Vec<(f64, f64)>,
     /// v = V·h, m/s.
     speed: Vec<f64>,
@@ -174,7 +175,7 @@ impl Actuation {
         let drive = self.limits.drive(command, motion.turn_rate, dt);
         // h₀ now and h₁ = h₀ rotated by ω·dt.
         let (sin, cos) = motion.trig;
-        let (sin_w, cos_w) = (drive.turn_rate * dt).sin_cos();
+        let (sin_w, cos_w) = small_angle::sin_cos(drive.turn_rate * dt);
         let h0 = Vec2::new(cos, sin);
         let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
         let (impulse, skidding) =
@@ -217,12 +218,12 @@ impl EventHandler for ContactCounter {
 /// to turn by exactly ω·h the engine is given ω' = tan(ω·h)/h (ω·h capped
 /// just below 90°, far beyond any agent's turn rate).
 fn engine_rate(turn_rate: f64, substep: f64) -> f64 {
-    (turn_rate * substep).clamp(-MAX_SUBSTEP_TURN, MAX_SUBSTEP_TURN).tan() / substep
+    small_angle::tan((turn_rate * substep).clamp(-MAX_SUBSTEP_TURN, MAX_SUBSTEP_TURN)) / substep
 }
 
 /// The inverse of [`engine_rate`]: the body's physical turn rate.
 fn body_rate(engine_rate: f64, substep: f64) -> f64 {
-    (engine_rate * substep).atan() / substep
+    small_angle::atan(engine_rate * substep) / substep
 }
 
 /// rad per substep.
@@ -293,7 +294,6 @@ impl PhysicsPlant {
             agents.x.push(state.x);
             agents.y.push(state.y);
             let rot = *world.bodies[handle].rotation();
-            agents.heading.push(rot.angle());
             agents.trig.push((rot.sin(), rot.cos()));
             agents.speed.push(state.speed);
             agents.velocity.push(velocity);
@@ -413,11 +413,9 @@ impl PhysicsPlant {
                 body.set_linvel(vector(velocity), false);
             }
             let p = body.translation();
-            let heading = rot.angle();
             let turn_rate = body_rate(body.angvel(), self.actuation.substep);
             a.x[i] = p.x;
             a.y[i] = p.y;
-            a.heading[i] = heading;
             a.trig[i] = (sin, cos);
             a.speed[i] = speed;
             a.velocity[i] = velocity;
@@ -429,8 +427,9 @@ impl PhysicsPlant {
             };
             // The law for the next step, from the state just read.
             let slot = &a.slot[i];
-            let state = AgentState::new(p.x, p.y, heading, speed);
-            // The heading's sine and cosine straight from the rotation (its cos and sin parts).
+            // The law reads θ only through (sin θ, cos θ), straight from the
+            // rotation; NaN makes any other use of θ visible.
+            let state = AgentState::new(p.x, p.y, f64::NAN, speed);
             let (wanted, error) = self.law.evaluate(slot, &state, (sin, cos), &leaders);
             (a.distance_error[i], a.angle_error[i]) = match error {
                 Some(e) => (e.distance, e.angle),
@@ -465,7 +464,7 @@ impl PhysicsPlant {
             slip: &a.slip,
             x: &a.x,
             y: &a.y,
-            heading: &a.heading,
+            heading: Headings::SinCos(&a.trig),
             speed: &a.speed,
             turn_rate: &a.turn_rate,
             accel: &a.applied.accel,
@@ -509,7 +508,8 @@ impl PhysicsPlant {
     #[must_use]
     pub fn agent(&self, i: usize) -> AgentState {
         let a = &self.agents;
-        AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i])
+        let (sin, cos) = a.trig[i];
+        AgentState::new(a.x[i], a.y[i], sin.atan2(cos), a.speed[i])
     }
 
     /// Agent `i`'s turn rate ω, rad/s.

@@ -1,6 +1,8 @@
 //! The physics plant's throughput beside a bare Rapier step of the same N
 //! free bodies, for N = 10 … 10,000 (agent-steps per second; the overhead
-//! is the ratio of the two in one run).
+//! is the ratio of the two in one run), and beside the same bare world with
+//! every body read and written each step (`touched_rapier`): the engine's
+//! cost of being driven at all, the floor under any controller.
 
 mod common;
 

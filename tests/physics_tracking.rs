@@ -13,10 +13,10 @@
 
 use std::f64::consts::{FRAC_PI_3, PI};
 use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
-use vigil::geometry::Vec2;
+use vigil::geometry::{Vec2, wrap_angle};
 use vigil::rng::Rng;
-use vigil::sim::KinematicPlant;
 use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+use vigil::sim::{KinematicPlant, StepSink, StepView};
 
 /// Seeds whose transients bring no two agents into contact.
 const SEEDS: [u64; 3] = [8, 11, 12];
@@ -93,4 +93,40 @@ fn the_gap_is_first_order_in_dt() {
             assert!((0.8..1.4).contains(&order), "seed {seed}: order {order}");
         }
     }
+}
+
+/// The heading the plant reports, through `agent` and through the recorder's
+/// view, is the body's rotation angle, and it follows the kinematic plant's.
+#[test]
+fn reported_headings_are_the_bodies_rotations() {
+    struct LastHeadings(Vec<f64>);
+    impl StepSink for LastHeadings {
+        fn record(&mut self, view: &StepView<'_>) {
+            self.0 = (0..view.x.len()).map(|i| view.heading.angle(i)).collect();
+        }
+    }
+    let (leaders, agents) = fig2(8);
+    let mut kinematic = KinematicPlant::new(leaders.clone(), Law::default(), Limits::NONE);
+    let body = AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: f64::INFINITY, safety_distance: 0.3 };
+    let mut builder = PhysicsPlant::builder(leaders, Law::default(), Limits::NONE).body(body).dt(0.01);
+    for &(slot, state) in &agents {
+        kinematic.add_agent(slot, state);
+        builder = builder.agent(slot, state);
+    }
+    let mut physics = builder.build().unwrap();
+    let mut sink = LastHeadings(Vec::new());
+    let mut worst = 0.0_f64;
+    for step in 0..3000 {
+        kinematic.step(0.01);
+        physics.step();
+        physics.record(&mut sink);
+        for i in 0..agents.len() {
+            let heading = physics.agent(i).heading;
+            assert_eq!(sink.0[i], heading, "step {step}, agent {i}");
+            assert_eq!(heading, physics.world().bodies[physics.body_handle(i)].rotation().angle());
+            worst = worst.max(wrap_angle(heading - kinematic.agent(i).heading).abs());
+        }
+    }
+    println!("largest heading gap over 30 s: {worst:.2e} rad");
+    assert!(worst < 0.02, "{worst} rad");
 }

@@ -467,3 +467,22 @@ impl KinematicProbe {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Headings;
+
+    #[test]
+    fn headings_from_a_rotation_read_back_the_angle() {
+        let angles: Vec<f64> =
+            (0..=64).map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::TAU / 64.0).collect();
+        let trig: Vec<(f64, f64)> = angles.iter().map(|a| a.sin_cos()).collect();
+        let (from_angles, from_trig) = (Headings::Angles(&angles), Headings::SinCos(&trig));
+        for (i, &a) in angles.iter().enumerate() {
+            assert_eq!(from_angles.angle(i), a);
+            // −π and +π are the same heading; atan2 gives one of them.
+            let d = (from_trig.angle(i) - a).abs();
+            assert!(d < 1e-15 || (d - std::f64::consts::TAU).abs() < 1e-15, "{i}: {} vs {a}", from_trig.angle(i));
+        }
+    }
+}

@@ -80,16 +80,17 @@ fn bare(n: usize) -> PhysicsWorld {
 }
 
 /// What any controller must do to Rapier bodies each step, with no
-/// computation: read each body's state, then set its velocity (projected
-/// onto the heading, as ideal no-slip does), its force and its turn rate.
-/// This is the floor under Vigil's step: the engine's cost of being driven.
+/// computation: read each body's state, then set its velocity (along the
+/// heading, as ideal no-slip does; held at its start speed so the workload
+/// stays the same however long the bench runs), its force and its turn
+/// rate. This is the floor under Vigil's step: the engine's cost of being
+/// driven.
 fn touch(world: &mut PhysicsWorld, handles: &[RigidBodyHandle]) {
     for &h in handles {
         let body = &mut world.bodies[h];
         let rot = *body.rotation();
         let (sin, cos) = (rot.sin(), rot.cos());
-        let v = body.linvel();
-        let speed = v.x * cos + v.y * sin;
+        let speed = 1.5;
         body.set_linvel(Vector::new(speed * cos, speed * sin), false);
         body.reset_forces(false);
         body.add_force(Vector::new(0.01 * cos, 0.01 * sin), false);

@@ -4,9 +4,9 @@
 //! turn rate to and from Rapier's linearised rotation (ω·h in a substep h):
 //! angles of a few hundredths of a radian. There the Taylor series reach
 //! round-off in a handful of terms, for a fraction of the cost of the
-//! general library routines, and they are plain IEEE arithmetic, so they
-//! give the same bits on every machine (the platform's `sin_cos`, `tan`
-//! and `atan` may not).
+//! general library routines, and they are plain IEEE arithmetic, so on that
+//! range they give the same bits on every machine (the platform's
+//! `sin_cos`, `tan` and `atan` may not; larger arguments still go to them).
 //!
 //! For |x| ≤ [`SMALL`] = 1/16 the first omitted term is below 1e-18 of the
 //! result; `tests` bounds the difference from the library functions in
@@ -22,6 +22,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() > SMALL || x.is_nan() {
         return x.sin_cos();
     }
+    if x == 0.0 {
+        return (x, 1.0); // keeps the sign of −0.0
+    }
     let x2 = x * x;
     // sin x = x − x³/3! + x⁵/5! − x⁷/7! + x⁹/9!
     let sin = x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0))));
@@ -36,6 +39,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 pub fn tan(x: f64) -> f64 {
     if x.abs() > SMALL || x.is_nan() {
         return x.tan();
+    }
+    if x == 0.0 {
+        return x; // keeps the sign of −0.0
     }
     let x2 = x * x;
     // tan x = x + x³/3 + 2x⁵/15 + 17x⁷/315 + 62x⁹/2835 + 1382x¹¹/155925 + 21844x¹³/6081075
@@ -53,6 +59,9 @@ pub fn tan(x: f64) -> f64 {
 pub fn atan(x: f64) -> f64 {
     if x.abs() > SMALL || x.is_nan() {
         return x.atan();
+    }
+    if x == 0.0 {
+        return x; // keeps the sign of −0.0
     }
     let x2 = x * x;
     // atan x = x − x³/3 + x⁵/5 − x⁷/7 + x⁹/9 − x¹¹/11 + x¹³/13
@@ -103,6 +112,9 @@ mod tests {
     fn exact_at_zero_and_the_library_beyond_the_range() {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         assert_eq!((tan(0.0), atan(0.0)), (0.0, 0.0));
+        for negative_zero in [sin_cos(-0.0).0, tan(-0.0), atan(-0.0)] {
+            assert!(negative_zero == 0.0 && negative_zero.is_sign_negative());
+        }
         for x in [SMALL * 1.0000001, -0.1, 0.5, 3.0, -100.0] {
             assert_eq!(sin_cos(x), x.sin_cos());
             assert_eq!(tan(x), x.tan());

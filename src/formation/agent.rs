@@ -31,6 +31,25 @@ impl AgentState {
     }
 }
 
+/// z with the heading carried as its unit vector h = (cos θ, sin θ), not as
+/// θ: what the law reads. A rigid body's rotation gives h directly, so the
+/// physics plant never needs θ to plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HeadingVectorState {
+    pub position: Vec2,
+    /// v, m/s.
+    pub speed: f64,
+    /// (sin θ, cos θ)
+    pub sin_cos: (f64, f64),
+}
+
+impl From<&AgentState> for HeadingVectorState {
+    #[inline]
+    fn from(z: &AgentState) -> Self {
+        Self { position: z.position(), speed: z.speed, sin_cos: z.heading.sin_cos() }
+    }
+}
+
 /// The controls of eq. (1): turn rate ω (rad/s) and forward acceleration u (m/s²).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controls {

@@ -26,7 +26,7 @@
 //! C·BB − B·CC = −2v exactly, whatever the position: the system is singular
 //! only at zero speed, and ill-conditioned (terms ∝ 1/R) near VL1.
 
-use super::agent::AgentState;
+use super::agent::{AgentState, HeadingVectorState};
 use super::leaders::LeaderState;
 use super::slot::Slot;
 use crate::geometry::{UndefinedAngle, Vec2, cross, wrap_angle};
@@ -75,15 +75,10 @@ pub(crate) struct Relative {
 
 impl Relative {
     /// Fails when the agent is exactly on VL1, where ∠r̃ is undefined.
-    /// `heading_sin_cos` is `agent.heading.sin_cos()`, computed once by the caller.
-    pub(crate) fn new(
-        slot: &Slot,
-        agent: &AgentState,
-        heading_sin_cos: (f64, f64),
-        leaders: &LeaderState,
-    ) -> Result<Self, UndefinedAngle> {
-        let (sin, cos) = heading_sin_cos;
-        let rel = Vec2::new(agent.x, agent.y) - leaders.first.position;
+    #[inline]
+    pub(crate) fn new(slot: &Slot, agent: &HeadingVectorState, leaders: &LeaderState) -> Result<Self, UndefinedAngle> {
+        let (sin, cos) = agent.sin_cos;
+        let rel = agent.position - leaders.first.position;
         let rel_vel = agent.speed * Vec2::new(cos, sin) - leaders.first.velocity;
         let range_sq = rel.norm_squared();
         if range_sq == 0.0 {
@@ -118,14 +113,15 @@ pub fn formation_error(
     agent: &AgentState,
     leaders: &LeaderState,
 ) -> Result<FormationError, UndefinedAngle> {
-    Relative::new(slot, agent, agent.heading.sin_cos(), leaders).map(|r| r.error)
+    Relative::new(slot, &agent.into(), leaders).map(|r| r.error)
 }
 
 /// Eq. (4), corrected: the drift and control terms of ë_l and ë_θ.
 pub fn error_terms(agent: &AgentState, leaders: &LeaderState) -> Result<ErrorTerms, UndefinedAngle> {
     // The terms do not depend on the slot; any slot gives the same drift.
-    let (sin, cos) = agent.heading.sin_cos();
-    let rel = Relative::new(&Slot::new(0.0, 0.0), agent, (sin, cos), leaders)?;
+    let state = HeadingVectorState::from(agent);
+    let (sin, cos) = state.sin_cos;
+    let rel = Relative::new(&Slot::new(0.0, 0.0), &state, leaders)?;
     let along = rel.position.dot(&Vec2::new(cos, sin)); // r̃·h
     let across = rel.position.dot(&Vec2::new(-sin, cos)); // r̃·n
     let v = agent.speed;

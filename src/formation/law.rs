@@ -40,7 +40,7 @@
 //!
 //! [`LawCase`] says which case produced a command.
 
-use super::agent::AgentState;
+use super::agent::{AgentState, HeadingVectorState};
 use super::error::{FormationError, Relative};
 use super::leaders::LeaderState;
 use super::limits::Saturation;
@@ -142,30 +142,28 @@ impl Law {
     /// Eq. (5): agent i's (ω, u) from its own state and the leaders' only.
     #[must_use]
     pub fn command(&self, slot: &Slot, agent: &AgentState, leaders: &LeaderState) -> Command {
-        self.evaluate(slot, agent, agent.heading.sin_cos(), leaders).0
+        self.evaluate(slot, &agent.into(), leaders).0
     }
 
-    /// [`command`](Self::command) with the heading's `(sin θ, cos θ)` given
-    /// (θ is read only through them; `agent.heading` is not used), and the
-    /// formation error (eq. 3) it was computed from, None exactly on VL1:
-    /// one evaluation serves the controller and the metrics.
+    /// [`command`](Self::command) for a state whose heading is given as
+    /// (sin θ, cos θ), and the formation error (eq. 3) it was computed from,
+    /// None exactly on VL1: one evaluation serves the controller and the
+    /// metrics.
     #[must_use]
     pub(crate) fn evaluate(
         &self,
         slot: &Slot,
-        agent: &AgentState,
-        heading_sin_cos: (f64, f64),
+        agent: &HeadingVectorState,
         leaders: &LeaderState,
     ) -> (Command, Option<FormationError>) {
         let clearance = self.leader_clearance * slot.distance;
-        let trig = heading_sin_cos;
-        match Relative::new(slot, agent, trig, leaders) {
+        match Relative::new(slot, agent, leaders) {
             Ok(rel) if rel.range_sq > clearance * clearance => {
-                (self.drive(agent, trig, self.polar_acceleration(&rel), LawCase::Regular), Some(rel.error))
+                (self.drive(agent, self.polar_acceleration(&rel), LawCase::Regular), Some(rel.error))
             }
             rel => {
-                let wanted = self.slot_tracking_acceleration(slot, agent, trig, leaders);
-                (self.drive(agent, trig, wanted, LawCase::NearLeader), rel.ok().map(|r| r.error))
+                let wanted = self.slot_tracking_acceleration(slot, agent, leaders);
+                (self.drive(agent, wanted, LawCase::NearLeader), rel.ok().map(|r| r.error))
             }
         }
     }
@@ -184,22 +182,18 @@ impl Law {
     }
 
     /// Near VL1: a* = r̈* + (λ_l+γ_l)(ṙ* − ṙ) + λ_lγ_l(r* − r) for the slot point r*.
-    fn slot_tracking_acceleration(
-        &self,
-        slot: &Slot,
-        agent: &AgentState,
-        (sin, cos): (f64, f64),
-        leaders: &LeaderState,
-    ) -> Vec2 {
+    fn slot_tracking_acceleration(&self, slot: &Slot, agent: &HeadingVectorState, leaders: &LeaderState) -> Vec2 {
         let target = slot.point(leaders);
         let g = &self.gains;
+        let (sin, cos) = agent.sin_cos;
         target.acceleration
             + (g.lambda_distance + g.gamma_distance) * (target.velocity - agent.speed * Vec2::new(cos, sin))
-            + (g.lambda_distance * g.gamma_distance) * (target.position - agent.position())
+            + (g.lambda_distance * g.gamma_distance) * (target.position - agent.position)
     }
 
     /// u = a*·h, ω = (a*·n)/v, regularised below the speed floor.
-    fn drive(&self, agent: &AgentState, (sin, cos): (f64, f64), wanted: Vec2, case: LawCase) -> Command {
+    fn drive(&self, agent: &HeadingVectorState, wanted: Vec2, case: LawCase) -> Command {
+        let (sin, cos) = agent.sin_cos;
         let along = wanted.x * cos + wanted.y * sin;
         let across = -wanted.x * sin + wanted.y * cos;
         if agent.speed >= self.speed_floor {

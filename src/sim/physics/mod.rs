@@ -59,6 +59,7 @@ pub use no_slip::{GRAVITY, NoSlip};
 pub use proximity::Proximity;
 
 use super::metrics::{Headings, StepSink, StepView};
+use crate::formation::agent::HeadingVectorState;
 use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
 };
@@ -427,10 +428,9 @@ impl PhysicsPlant {
             };
             // The law for the next step, from the state just read.
             let slot = &a.slot[i];
-            // The law reads θ only through (sin θ, cos θ), straight from the
-            // rotation; NaN makes any other use of θ visible.
-            let state = AgentState::new(p.x, p.y, f64::NAN, speed);
-            let (wanted, error) = self.law.evaluate(slot, &state, (sin, cos), &leaders);
+            // θ as (sin θ, cos θ), straight from the rotation.
+            let state = HeadingVectorState { position: Vec2::new(p.x, p.y), speed, sin_cos: (sin, cos) };
+            let (wanted, error) = self.law.evaluate(slot, &state, &leaders);
             (a.distance_error[i], a.angle_error[i]) = match error {
                 Some(e) => (e.distance, e.angle),
                 None => (-slot.distance, std::f64::consts::PI),

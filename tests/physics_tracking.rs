@@ -40,8 +40,9 @@ fn fig2(seed: u64) -> (Leaders, Vec<(Slot, AgentState)>) {
     (leaders, agents)
 }
 
-/// Largest position gap (m) between the plants over 30 s at `dt` with `substeps`.
-fn largest_gap(seed: u64, dt: f64, substeps: usize) -> f64 {
+/// Fig. 2 for `seed` on both plants: the kinematic one, and the physics one
+/// with ideal no-slip, no limits, a step of `dt` and `substeps` substeps.
+fn fig2_plants(seed: u64, dt: f64, substeps: usize) -> (KinematicPlant, PhysicsPlant) {
     let (leaders, agents) = fig2(seed);
     let mut kinematic = KinematicPlant::new(leaders.clone(), Law::default(), Limits::NONE);
     let body = AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: f64::INFINITY, safety_distance: 0.3 };
@@ -54,14 +55,19 @@ fn largest_gap(seed: u64, dt: f64, substeps: usize) -> f64 {
         kinematic.add_agent(slot, state);
         builder = builder.agent(slot, state);
     }
-    let mut physics = builder.build().unwrap();
+    (kinematic, builder.build().unwrap())
+}
+
+/// Largest position gap (m) between the plants over 30 s at `dt` with `substeps`.
+fn largest_gap(seed: u64, dt: f64, substeps: usize) -> f64 {
+    let (mut kinematic, mut physics) = fig2_plants(seed, dt, substeps);
     let steps = (30.0 / dt).round() as usize;
     let mut worst = 0.0_f64;
     for _ in 0..steps {
         kinematic.step(dt);
         physics.step();
         assert!(physics.proximity().min_separation() > 0.0, "seed {seed}: agents touched");
-        for i in 0..agents.len() {
+        for i in 0..physics.len() {
             assert!(!physics.command(i).saturation.any() && !physics.actuator_saturation(i).any());
             worst = worst.max(kinematic.agent(i).position().metric_distance(&physics.agent(i).position()));
         }
@@ -105,22 +111,14 @@ fn reported_headings_are_the_bodies_rotations() {
             self.0 = (0..view.x.len()).map(|i| view.heading.angle(i)).collect();
         }
     }
-    let (leaders, agents) = fig2(8);
-    let mut kinematic = KinematicPlant::new(leaders.clone(), Law::default(), Limits::NONE);
-    let body = AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: f64::INFINITY, safety_distance: 0.3 };
-    let mut builder = PhysicsPlant::builder(leaders, Law::default(), Limits::NONE).body(body).dt(0.01);
-    for &(slot, state) in &agents {
-        kinematic.add_agent(slot, state);
-        builder = builder.agent(slot, state);
-    }
-    let mut physics = builder.build().unwrap();
+    let (mut kinematic, mut physics) = fig2_plants(8, 0.01, 4);
     let mut sink = LastHeadings(Vec::new());
     let mut worst = 0.0_f64;
     for step in 0..3000 {
         kinematic.step(0.01);
         physics.step();
         physics.record(&mut sink);
-        for i in 0..agents.len() {
+        for i in 0..physics.len() {
             let heading = physics.agent(i).heading;
             assert_eq!(sink.0[i], heading, "step {step}, agent {i}");
             assert_eq!(heading, physics.world().bodies[physics.body_handle(i)].rotation().angle());

@@ -8,7 +8,7 @@
 //! shift of dt/(2K), not a drift, but the Fig. 2 transient is violent
 //! (scattered agents turn at up to ~190 rad/s under an unlimited law), so
 //! it shows: the measured gap is ≈ C·dt/K, first order in dt and in 1/K.
-//! With Rapier's default K = 4 the gap at dt = 0.01 is 1.6–2.5 cm for these
+//! With Rapier's default K = 4 the gap at dt = 0.01 is 1.6–2.7 cm for these
 //! seeds; K = 16 brings it under 1 cm.
 
 use std::f64::consts::{FRAC_PI_3, PI};

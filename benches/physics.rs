@@ -45,7 +45,7 @@ fn layout(n: usize) -> Vec<(Slot, AgentState)> {
 fn plant(n: usize) -> PhysicsPlant {
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
-        .body(AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 })
+        .body(AgentBody { radius: 0.25, mass: 1.0, ..AgentBody::default() })
         .no_slip(NoSlip::Ideal)
         .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(leaders().path, 0.0)

@@ -65,7 +65,7 @@ fn ring_run() -> (Vec<u64>, vigil::sim::Summary) {
     let leaders = Leaders { path: Path::Unicycle(track.clone()), b1: 1.0, phase: 0.0, spin: 0.07 };
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.3, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders, Law::default(), limits)
-        .body(AgentBody { radius: 0.25, mass: 1.0, turn_accel_max: 20.0, safety_distance: 0.3 })
+        .body(AgentBody { turn_accel_max: 20.0, ..AgentBody::default() })
         .no_slip(NoSlip::Friction { mu: 0.8 })
         .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(Path::Unicycle(track), 0.3);

@@ -12,7 +12,7 @@ fn leaders() -> Leaders {
 
 fn builder(no_slip: NoSlip) -> PhysicsPlantBuilder {
     PhysicsPlant::builder(leaders(), Law::default(), Limits::NONE)
-        .body(AgentBody { radius: 0.25, mass: 2.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 })
+        .body(AgentBody { radius: 0.25, mass: 2.0, ..AgentBody::default() })
         .no_slip(no_slip)
         .dt(0.01)
 }
@@ -47,7 +47,7 @@ fn friction_skids_on_a_turn_that_ideal_grip_holds() {
         for _ in 0..500 {
             plant.step_with_controls(&[Controls { turn_rate: 0.5, accel: 0.2 }]);
             worst = worst.max(plant.slip(0).abs());
-            assert!(!plant.skidding(0));
+            assert!(!plant.traction_limited(0));
         }
         worst
     };

@@ -13,7 +13,15 @@
 //!
 //! The three headings' sines and cosines come from one `sin_cos` of θ and
 //! one of ωh/2 by the angle-addition formulas.
+//!
+//! With a bound on dω/dt ([`KinematicPlant::turn_accel_max`]) the turn rate
+//! is a state and follows the command through the same [`RateLoop`] as the
+//! physics plant's; θ(t) is then the loop's exact heading, sampled at the
+//! step's start, middle and end (two `sin_cos` where the ramp makes the two
+//! half-steps differ). Without one, ω is the command held over the step:
+//! eq. (1) exactly.
 
+use super::rate_loop::RateLoop;
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
 use crate::geometry::wrap_angle;
 
@@ -28,9 +36,13 @@ pub struct KinematicPlant {
     y: Vec<f64>,
     heading: Vec<f64>,
     speed: Vec<f64>,
+    /// ω, rad/s, at the end of the last step.
+    turn_rate: Vec<f64>,
     commands: Vec<Command>,
+    rate_loop: RateLoop,
     time: f64,
     time_carry: f64,
+    last_dt: f64,
 }
 
 impl KinematicPlant {
@@ -46,10 +58,21 @@ impl KinematicPlant {
             y: Vec::new(),
             heading: Vec::new(),
             speed: Vec::new(),
+            turn_rate: Vec::new(),
             commands: Vec::new(),
+            rate_loop: RateLoop::UNLIMITED,
             time: 0.0,
             time_carry: 0.0,
+            last_dt: 0.0,
         }
+    }
+
+    /// Bounds dω/dt at `accel_max` (rad/s², the same bound as the physics
+    /// plant's rate loop); default +∞, ω held as commanded (eq. 1).
+    #[must_use]
+    pub fn turn_accel_max(mut self, accel_max: f64) -> Self {
+        self.rate_loop = RateLoop { accel_max };
+        self
     }
 
     /// Adds an agent holding `slot`, starting at `state`; returns its index.
@@ -59,6 +82,7 @@ impl KinematicPlant {
         self.y.push(state.y);
         self.heading.push(state.heading);
         self.speed.push(state.speed);
+        self.turn_rate.push(0.0);
         self.commands.push(Command {
             turn_rate: 0.0,
             accel: 0.0,
@@ -97,6 +121,18 @@ impl KinematicPlant {
         &self.slots
     }
 
+    /// Agent `i`'s turn rate ω at the end of the last step, rad/s.
+    #[must_use]
+    pub fn turn_rate(&self, i: usize) -> f64 {
+        self.turn_rate[i]
+    }
+
+    /// The last step's dt, s (0 before the first).
+    #[must_use]
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
     /// The commands applied over the last step (zero before the first).
     #[must_use]
     pub fn commands(&self) -> &[Command] {
@@ -120,23 +156,30 @@ impl KinematicPlant {
         let leaders = self.leaders.at(self.time);
         let n = self.slots.len();
         let (x, y, heading, speed) = (&mut self.x[..n], &mut self.y[..n], &mut self.heading[..n], &mut self.speed[..n]);
-        let (slots, commands) = (&self.slots[..n], &mut self.commands[..n]);
+        let (slots, commands, rates) = (&self.slots[..n], &mut self.commands[..n], &mut self.turn_rate[..n]);
         let half = 0.5 * dt;
+        let rate_loop = self.rate_loop;
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
             let command = self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, dt);
             commands[i] = command;
-            let (w, u) = (command.turn_rate, command.accel);
+            let u = command.accel;
+            // Δθ over the first half-step and the whole step.
+            let turn = rate_loop.step(rates[i], command.turn_rate, dt);
+            let first = rate_loop.angle_at(rates[i], command.turn_rate, half);
+            rates[i] = turn.rate;
             // Headings at the start, middle and end of the step.
             let (s0, c0) = state.heading.sin_cos();
-            let (sh, ch) = (w * half).sin_cos();
+            let (sh, ch) = first.sin_cos();
             let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+            let second = turn.angle - first;
+            let (sh, ch) = if second == first { (sh, ch) } else { second.sin_cos() };
             let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
             let (v0, v1, v2) = (state.speed, state.speed + u * half, state.speed + u * dt);
             // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
             x[i] += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
             y[i] += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
-            heading[i] = wrap_angle(state.heading + w * dt);
+            heading[i] = wrap_angle(state.heading + turn.angle);
             speed[i] = v2;
         }
         // Compensated (Kahan) sum: t stays within an ulp of Σ dt.
@@ -144,5 +187,6 @@ impl KinematicPlant {
         let t = self.time + y;
         self.time_carry = (t - self.time) - y;
         self.time = t;
+        self.last_dt = dt;
     }
 }

@@ -14,7 +14,9 @@
 //! | `converged_at_s` | time of the first step of the current run of steps with every agent within 1 % of dᵢ and 0.5° |
 //! | `distance_error_*`, `angle_error_*` | max and root-mean-square over settled agent-steps |
 //! | `min_separation`, `contacts`, `near_pairs` | minimum, sum of contacts started, distinct pairs closer than the safety distance |
-//! | `saturation`, `max_slip`, `reversed` | saturated agent-steps / agent-steps, max \|V·n\|, agents with v < 0 in the last view |
+//! | `saturation`, `reversed` | saturated agent-steps / agent-steps, agents with v < 0 in the last view |
+//! | `max_slip`, `max_ground_speed` | max over agent-steps of the step's lateral and whole displacement over dt |
+//! | `traction_limited` | agent-steps on the friction circle / agent-steps (null without a grip model) |
 //!
 //! [`KinematicProbe`] feeds the recorder from the [`KinematicPlant`].
 
@@ -47,8 +49,13 @@ pub struct StepView<'a> {
     pub sees_target: Option<&'a [bool]>,
     /// Any control at its bound this step.
     pub saturated: &'a [bool],
-    /// Lateral speed, m/s.
+    /// Lateral speed over the ground, m/s.
     pub slip: &'a [f64],
+    /// Speed over the ground, m/s.
+    pub ground_speed: &'a [f64],
+    /// The tyre was on its friction circle this step; None where grip is
+    /// not modelled (ideal no-slip, the kinematic plant).
+    pub traction_limited: Option<&'a [bool]>,
     pub x: &'a [f64],
     pub y: &'a [f64],
     pub heading: Headings<'a>,
@@ -135,6 +142,8 @@ pub struct Summary {
     pub near_pairs: u64,
     pub saturation: f64,
     pub max_slip: f64,
+    pub max_ground_speed: f64,
+    pub traction_limited: Option<f64>,
     pub reversed: u64,
     pub steps: u64,
     pub agents: u64,
@@ -168,6 +177,8 @@ pub struct MetricsRecorder {
     agent_steps: u64,
     saturated: u64,
     max_slip: f64,
+    max_ground_speed: f64,
+    traction_steps: Option<u64>,
     reversed: u64,
     trajectory: Option<(usize, Vec<TrajectoryRow>)>,
 }
@@ -201,6 +212,8 @@ impl MetricsRecorder {
             agent_steps: 0,
             saturated: 0,
             max_slip: 0.0,
+            max_ground_speed: 0.0,
+            traction_steps: None,
             reversed: 0,
             trajectory: None,
         }
@@ -245,10 +258,14 @@ impl MetricsRecorder {
             }
             self.saturated += u64::from(view.saturated[i]);
             self.max_slip = self.max_slip.max(view.slip[i].abs());
+            self.max_ground_speed = self.max_ground_speed.max(view.ground_speed[i]);
             reversed += u64::from(view.speed[i] < 0.0);
         }
         if settled {
             self.settled_samples += n as u64;
+        }
+        if let Some(limited) = view.traction_limited {
+            *self.traction_steps.get_or_insert(0) += limited.iter().filter(|&&l| l).count() as u64;
         }
         self.reversed = reversed;
         self.agent_steps += n as u64;
@@ -318,6 +335,8 @@ impl MetricsRecorder {
             near_pairs: self.near_pairs.len() as u64,
             saturation: ratio(self.saturated, self.agent_steps).unwrap_or(0.0),
             max_slip: self.max_slip,
+            max_ground_speed: self.max_ground_speed,
+            traction_limited: self.traction_steps.and_then(|k| ratio(k, self.agent_steps)),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,
@@ -355,6 +374,7 @@ pub struct KinematicProbe {
     sees_target: Vec<bool>,
     saturated: Vec<bool>,
     slip: Vec<f64>,
+    ground_speed: Vec<f64>,
     x: Vec<f64>,
     y: Vec<f64>,
     heading: Vec<f64>,
@@ -379,6 +399,7 @@ impl KinematicProbe {
             sees_target: Vec::new(),
             saturated: Vec::new(),
             slip: Vec::new(),
+            ground_speed: Vec::new(),
             x: Vec::new(),
             y: Vec::new(),
             heading: Vec::new(),
@@ -408,6 +429,7 @@ impl KinematicProbe {
             &mut self.distance_error,
             &mut self.angle_error,
             &mut self.slip,
+            &mut self.ground_speed,
             &mut self.x,
             &mut self.y,
             &mut self.heading,
@@ -436,7 +458,9 @@ impl KinematicProbe {
             self.y[i] = z.y;
             self.heading[i] = z.heading;
             self.speed[i] = z.speed;
-            self.turn_rate[i] = command.turn_rate;
+            self.turn_rate[i] = plant.turn_rate(i);
+            // Rolling exactly: the ground speed is the speed, at its largest over the step.
+            self.ground_speed[i] = z.speed.abs().max((z.speed - command.accel * plant.last_dt()).abs());
             self.accel[i] = command.accel;
             self.saturated[i] = command.saturation.any();
             self.sees_target[i] = match (&self.sensor, &target) {
@@ -454,6 +478,8 @@ impl KinematicProbe {
             sees_target: has_target.then_some(&self.sees_target[..]),
             saturated: &self.saturated,
             slip: &self.slip,
+            ground_speed: &self.ground_speed,
+            traction_limited: None,
             x: &self.x,
             y: &self.y,
             heading: Headings::Angles(&self.heading),

@@ -103,6 +103,8 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
             mass: a.mass,
             turn_accel_max: a.turn_accel_max,
             safety_distance: a.safety_distance,
+            contact_friction: a.contact_friction,
+            restitution: a.restitution,
         })
         .no_slip(a.no_slip)
         .dt(s.dt);
@@ -124,7 +126,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
 /// The kinematic plant for a scenario, with the probe that measures it.
 #[must_use]
 pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
-    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits);
+    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits).turn_accel_max(s.agent.turn_accel_max);
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }

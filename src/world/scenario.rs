@@ -46,15 +46,28 @@ pub struct AgentSpec {
     /// m between surfaces; closer pairs are counted.
     pub safety_distance: f64,
     pub no_slip: NoSlip,
+    /// Bumper friction against agents, obstacles and the target.
+    pub contact_friction: f64,
+    /// Bumper restitution, 0 to 1.
+    pub restitution: f64,
     pub sensor: Option<Sensor>,
+}
+
+impl AgentSpec {
+    /// Default bumper friction: rubber-faced bumpers sliding on each other
+    /// or on a wall.
+    pub const BUMPER_FRICTION: f64 = 0.3;
+    /// Default bumper restitution: almost no bounce.
+    pub const BUMPER_RESTITUTION: f64 = 0.05;
 }
 
 /// The lateral no-slip constraint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NoSlip {
-    /// Lateral velocity removed every step.
+    /// Infinite grip: the agent never moves sideways, whoever pushes it.
     Ideal,
-    /// Lateral force bounded by μ·m·g: the agent skids past its grip.
+    /// A friction circle: the tyre's whole force (drive and lateral) is at
+    /// most μ·m·g, its yaw torque μ·m·g times the radius.
     Friction { mu: f64 },
 }
 
@@ -133,6 +146,8 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "near_pairs",
     "saturation",
     "max_slip",
+    "max_ground_speed",
+    "traction_limited",
     "reversed",
     "steps",
     "agents",

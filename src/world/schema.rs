@@ -51,6 +51,8 @@ pub struct AgentSection {
     pub safety_distance: Option<Number>,
     /// `"ideal"` or `{ friction = μ }`.
     pub no_slip: Option<Spanned<toml::Value>>,
+    pub contact_friction: Option<Number>,
+    pub restitution: Option<Number>,
     pub sensor: Option<Spanned<SensorSection>>,
 }
 

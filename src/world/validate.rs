@@ -183,6 +183,12 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
         None => NoSlip::Ideal,
         Some(v) => resolve_no_slip(c, v)?,
     };
+    let contact_friction = c.or(a.contact_friction.as_ref(), AgentSpec::BUMPER_FRICTION, |v| {
+        c.check(v, "agent.contact_friction", |x| (0.0..=10.0).contains(&x), "0 ≤ contact_friction ≤ 10")
+    })?;
+    let restitution = c.or(a.restitution.as_ref(), AgentSpec::BUMPER_RESTITUTION, |v| {
+        c.check(v, "agent.restitution", |x| (0.0..=1.0).contains(&x), "0 ≤ restitution ≤ 1")
+    })?;
     let sensor = a.sensor.as_ref().map(|s| resolve_sensor(c, s)).transpose()?;
     Ok(AgentSpec {
         radius,
@@ -191,6 +197,8 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
         turn_accel_max,
         safety_distance,
         no_slip,
+        contact_friction,
+        restitution,
         sensor,
     })
 }

@@ -17,15 +17,28 @@ pub struct AgentBody {
     pub turn_accel_max: f64,
     /// Surfaces closer than this (m) make a near pair.
     pub safety_distance: f64,
+    /// Coulomb friction of the bumper against other agents, obstacles and
+    /// the target (Rapier combines two colliders' by their mean).
+    pub contact_friction: f64,
+    /// Restitution of the bumper, 0 (dead) to 1 (elastic).
+    pub restitution: f64,
 }
 
 impl Default for AgentBody {
     fn default() -> Self {
-        Self { radius: 0.25, mass: 1.0, turn_accel_max: 3600f64.to_radians(), safety_distance: 0.3 }
+        Self {
+            radius: 0.25,
+            mass: 1.0,
+            turn_accel_max: 3600f64.to_radians(),
+            safety_distance: 0.3,
+            contact_friction: AgentSpec::BUMPER_FRICTION,
+            restitution: AgentSpec::BUMPER_RESTITUTION,
+        }
     }
 }
 
 pub use crate::world::Obstacle;
+use crate::world::AgentSpec;
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,6 +95,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) agents: Vec<(Slot, AgentState)>,
     pub(super) dt: f64,
     pub(super) substeps: usize,
+    pub(super) ccd: bool,
 }
 
 impl PhysicsPlantBuilder {
@@ -98,6 +112,7 @@ impl PhysicsPlantBuilder {
             agents: Vec::new(),
             dt: 0.01,
             substeps: 4,
+            ccd: true,
         }
     }
 
@@ -149,6 +164,13 @@ impl PhysicsPlantBuilder {
         self
     }
 
+    /// Continuous collision detection on the agents (default: on), so
+    /// that no step is long enough for two bodies to pass through each other.
+    pub fn ccd(mut self, ccd: bool) -> Self {
+        self.ccd = ccd;
+        self
+    }
+
     /// Checks the parameters and creates the Rapier world.
     pub fn build(self) -> Result<PhysicsPlant, BuildError> {
         let positive = |name, value: f64| {
@@ -162,6 +184,12 @@ impl PhysicsPlantBuilder {
         }
         if self.body.safety_distance.is_nan() || self.body.safety_distance < 0.0 {
             return Err(BuildError::Parameter { name: "safety_distance", value: self.body.safety_distance });
+        }
+        if !(self.body.contact_friction >= 0.0 && self.body.contact_friction.is_finite()) {
+            return Err(BuildError::Parameter { name: "contact_friction", value: self.body.contact_friction });
+        }
+        if !(0.0..=1.0).contains(&self.body.restitution) {
+            return Err(BuildError::Parameter { name: "restitution", value: self.body.restitution });
         }
         if let NoSlip::Friction { mu } = self.no_slip {
             positive("friction mu", mu)?;

@@ -11,18 +11,20 @@
 //!    the forces set for this step, see 3); collision events are counted as
 //!    they come.
 //! 3. **State and control**, in one pass over the agents (flat arrays, each
-//!    body touched once): read body i back; in ideal mode project its
-//!    velocity onto the heading; measure slip (the lateral speed); test the
-//!    footprint against the target point. Then, from the state just read,
-//!    evaluate the law (eq. 5) against the leaders at the new t, clamp it
-//!    with [`Limits::saturate`], and turn (ω, u) into actuator effort
-//!    ([`actuators`]) for the *next* step: a rate-loop impulse setting the
-//!    body's turn rate, and one force, the drive m·u·h plus the no-slip
-//!    constraint force ([`no_slip`]). The law's formation error (eq. 3) is
-//!    kept for [`PhysicsPlant::record`]. The law and the actuators take
-//!    sin θ and cos θ straight from the body's rotation (a unit complex
-//!    number, cos θ + i sin θ), not from θ; θ itself (one `atan2`) is
-//!    computed only where it is read.
+//!    body touched once): read body i back; measure its motion over the
+//!    step from its displacement (slip: the lateral part against the
+//!    mid-step heading; ground speed); in ideal mode hold it to its rolling
+//!    path (below); take its turn rate as the rate loop's plus whatever a
+//!    contact added; test the footprint against the target point. Then,
+//!    from the state just read, evaluate the law (eq. 5) against the
+//!    leaders at the new t, clamp it with [`Limits::saturate`], and turn
+//!    (ω, u) into actuator effort ([`actuators`]) for the *next* step: the
+//!    rate loop's Δθ, set as the body's turn rate over the step, and one
+//!    tyre force through the friction circle ([`no_slip`]). The law's
+//!    formation error (eq. 3) is kept for [`PhysicsPlant::record`]. The law
+//!    and the actuators take sin θ and cos θ straight from the body's
+//!    rotation (a unit complex number, cos θ + i sin θ), not from θ; θ
+//!    itself (one `atan2`) is computed only where it is read.
 //! 4. **Proximity**: minimum surface separation and near pairs
 //!    ([`proximity`]).
 //!
@@ -38,7 +40,32 @@
 //!
 //! # Agreement with the kinematic plant
 //!
-//! Without contacts and limits, the step reproduces eq. (1) held over dt
+//! # What "ideal" grip means under contacts
+//!
+//! The tyre force is set before the engine steps, so within a step the
+//! solver sees an agent as free sideways. In ideal mode the plant then
+//! holds the agent to its rolling path: the part of the step's
+//! displacement across the mid-step heading is taken back and the lateral
+//! velocity removed. An infinitely gripping robot is therefore never moved
+//! sideways, whoever pushes it; it is pushed only along its heading (it
+//! rolls), and what cannot give, a pusher of unbounded mass such as the
+//! kinematic target, overlaps it instead (`min_separation` shows how
+//! deep). The ground takes the lateral impulse, as it does for a real
+//! robot that does not slide. With `friction = μ` nothing is taken back:
+//! the push slides the agent until the tyre's bounded force stops it.
+//!
+//! # Turning
+//!
+//! The rate loop ([`RateLoop`](crate::sim::rate_loop::RateLoop)) gives the
+//! step's Δθ with |dω/dt| bounded throughout; the body is given the turn
+//! rate Δθ/dt for the step (corrected for Rapier's linearised rotation), so
+//! it ends the step turned by exactly Δθ, the same as the kinematic plant.
+//! A contact that spins the body adds to ω, and the loop brings it back with
+//! the same bounded torque.
+//!
+//! # Agreement with the kinematic plant
+//!
+//! Without contacts the step reproduces eq. (1) with the same rate loop,
 //! except for the engine's integrator: Rapier's substeps are symplectic
 //! Euler (velocity first, then position), so a body's position runs ahead
 //! of the held-control solution by a·dt²/(2K) per step (a the step's
@@ -55,7 +82,7 @@ pub mod proximity;
 pub use actuators::{ActuatorLimits, ActuatorSaturation, Drive};
 pub use builder::{AgentBody, BuildError, Obstacle, PhysicsPlantBuilder};
 pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
-pub use no_slip::{GRAVITY, NoSlip};
+pub use no_slip::{GRAVITY, NoSlip, TyreImpulse, tyre_impulse, yaw_grip};
 pub use proximity::Proximity;
 
 use super::metrics::{Headings, StepSink, StepView};
@@ -67,7 +94,7 @@ use crate::geometry::Vec2;
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 /// N agents under the formation law on Rapier bodies (see the module docs).
 pub struct PhysicsPlant {
@@ -112,9 +139,13 @@ struct Agents {
     speed: Vec<f64>,
     /// World velocity V, m/s.
     velocity: Vec<Vec2>,
+    /// ω, rad/s: the rate loop's, plus whatever contacts added.
     turn_rate: Vec<f64>,
-    /// Lateral speed V·n, m/s (signed, left positive).
+    /// Lateral speed over the ground (m/s, signed, left positive): the
+    /// last step's displacement across the mid-step heading, over dt.
     slip: Vec<f64>,
+    /// The last step's displacement over dt, m/s.
+    ground_speed: Vec<f64>,
     /// What the actuators did over the last step.
     applied: Effort,
     /// What the law asks of them over the next step, already set on the bodies.
@@ -135,7 +166,12 @@ struct Effort {
     actuator: Vec<ActuatorSaturation>,
     /// The drive's u, m/s².
     accel: Vec<f64>,
-    skidding: Vec<bool>,
+    /// The rate loop's ω at the step's end, rad/s.
+    turn_rate: Vec<f64>,
+    /// The angular velocity given to the engine for the step, rad/s.
+    engine_rate: Vec<f64>,
+    /// The friction circle cut the tyre force, or the yaw grip the turn.
+    traction_limited: Vec<bool>,
 }
 
 impl Effort {
@@ -143,7 +179,9 @@ impl Effort {
         self.command.push(Command { turn_rate: 0.0, accel: 0.0, case: LawCase::Regular, saturation: Saturation::NONE });
         self.actuator.push(ActuatorSaturation::default());
         self.accel.push(0.0);
-        self.skidding.push(false);
+        self.turn_rate.push(0.0);
+        self.engine_rate.push(0.0);
+        self.traction_limited.push(false);
     }
 }
 
@@ -157,6 +195,16 @@ struct Actuation {
     dt: f64,
     /// h = dt/K, Rapier's substep.
     substep: f64,
+    /// (a, b): a step's velocity change ΔV is given as ΔV·a set on the
+    /// velocity before the step and the force b·m·ΔV/dt over it.
+    ///
+    /// Rapier's substeps are symplectic Euler: under a constant force the
+    /// body's displacement over K substeps is (V₀ + (K+1)/(2K)·ΔV)·dt, ahead
+    /// of the exact (V₀ + ΔV/2)·dt by ΔV·dt/(2K). With a = −1/(K−1) and
+    /// b = K/(K−1), the velocity still ends at V₀ + ΔV and the displacement
+    /// is exactly (V₀ + ΔV/2)·dt: the step moves the body as a constant
+    /// force would in continuous time. (K = 1 leaves it as is: (0, 1).)
+    substep_split: (f64, f64),
 }
 
 /// The kinematic state of one agent as the actuators see it.
@@ -168,32 +216,53 @@ struct Motion {
 }
 
 impl Actuation {
-    /// Sets `body`'s force and turn rate for `command` over the next step:
-    /// returns the drive delivered and whether the grip bound cut the
-    /// no-slip impulse.
-    fn apply(&self, body: &mut RigidBody, command: &Command, motion: &Motion) -> (Drive, bool) {
+    /// Sets `body`'s force and turn rate for `command` over the next step,
+    /// and writes what it did into `effort[i]`.
+    fn apply(&self, body: &mut RigidBody, command: &Command, motion: &Motion, effort: &mut Effort, i: usize) {
         let dt = self.dt;
         let drive = self.limits.drive(command, motion.turn_rate, dt);
-        // h₀ now and h₁ = h₀ rotated by ω·dt.
+        // h₁ = h₀ rotated by the rate loop's Δθ.
         let (sin, cos) = motion.trig;
-        let (sin_w, cos_w) = small_angle::sin_cos(drive.turn_rate * dt);
-        let h0 = Vec2::new(cos, sin);
+        let (sin_w, cos_w) = small_angle::sin_cos(drive.turn.angle);
         let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
-        let (impulse, skidding) =
-            no_slip::constraint_impulse(self.no_slip, self.mass, motion.velocity, (h0, h1), drive.accel, dt);
-        // F = m·u·h₀ + J/dt, constant over the substeps.
-        let force = (self.mass * drive.accel) * h0 + impulse / dt;
+        let speed_next = motion.velocity.x * cos + motion.velocity.y * sin + drive.accel * dt;
+        let tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
+        // The tyre's force D/dt, constant over the step: V₁ = V₀ + D/m, and
+        // the displacement that of a constant force, (V₀ + D/2m)·dt (see
+        // `substep_split`).
+        let (preset, force_scale) = self.substep_split;
         body.reset_forces(false);
-        body.add_force(vector(force), false);
-        // The rate loop's impulse I·Δω, applied as the exact new rate.
-        body.set_angvel(engine_rate(drive.turn_rate, self.substep), false);
-        (drive, skidding)
+        body.add_force(vector(tyre.impulse * (force_scale / dt)), false);
+        body.set_linvel(vector(motion.velocity + tyre.impulse * (preset / self.mass)), false);
+        // Turned by exactly Δθ over the step.
+        let engine = engine_rate(drive.turn.angle / dt, self.substep);
+        body.set_angvel(engine, false);
+        effort.command[i] = *command;
+        effort.actuator[i] = drive.saturation;
+        effort.accel[i] = drive.accel;
+        effort.turn_rate[i] = drive.turn.rate;
+        effort.engine_rate[i] = engine;
+        effort.traction_limited[i] = tyre.on_circle || drive.yaw_grip_limited;
     }
 }
 
-/// Counts collision-start events as the engine reports them.
+/// Collects the collider pairs whose contact started, as the engine
+/// reports them; a pair reported twice in one step (the CCD pass and the
+/// narrow phase) counts once.
 struct ContactCounter {
-    started: AtomicU64,
+    started: Mutex<Vec<(ColliderHandle, ColliderHandle)>>,
+}
+
+impl ContactCounter {
+    /// The distinct pairs that started since the last call.
+    fn take(&self) -> u64 {
+        let mut pairs = self.started.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        pairs.sort_unstable_by_key(|&(a, b)| (a.into_raw_parts(), b.into_raw_parts()));
+        pairs.dedup();
+        let n = pairs.len() as u64;
+        pairs.clear();
+        n
+    }
 }
 
 impl EventHandler for ContactCounter {
@@ -204,8 +273,9 @@ impl EventHandler for ContactCounter {
         event: CollisionEvent,
         _: Option<&ContactPair>,
     ) {
-        if event.started() {
-            self.started.fetch_add(1, Ordering::Relaxed);
+        if let CollisionEvent::Started(a, b, _) = event {
+            let pair = if a.into_raw_parts() <= b.into_raw_parts() { (a, b) } else { (b, a) };
+            self.started.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(pair);
         }
     }
 
@@ -248,6 +318,8 @@ impl PhysicsPlant {
         let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
         world.integration_parameters.dt = b.dt;
         world.integration_parameters.num_solver_iterations = b.substeps;
+        let (friction, restitution) = (b.body.contact_friction, b.body.restitution);
+        let bumper = |c: ColliderBuilder| c.friction(friction).restitution(restitution);
         for o in &b.obstacles {
             let (body, collider) = match *o {
                 Obstacle::Box { center, half_extents, angle } => (
@@ -258,7 +330,7 @@ impl PhysicsPlant {
                     (RigidBodyBuilder::fixed().translation(vector(center)), ColliderBuilder::ball(radius))
                 }
             };
-            world.insert(body, collider);
+            world.insert(body, bumper(collider));
         }
         let target = b.target.map(|(path, radius)| {
             let start = path.at(0.0);
@@ -267,7 +339,7 @@ impl PhysicsPlant {
                 .rotation(start.heading)
                 .can_sleep(false);
             let handle = if radius > 0.0 {
-                world.insert(body, ColliderBuilder::ball(radius)).0
+                world.insert(body, bumper(ColliderBuilder::ball(radius))).0
             } else {
                 world.insert_body(body)
             };
@@ -283,9 +355,11 @@ impl PhysicsPlant {
                 .linvel(vector(velocity))
                 .can_sleep(false)
                 // ω is the controller's, bounded by its limits, not the engine's 45°/step cap.
-                .allow_fast_rotation(true);
-            let collider =
-                ColliderBuilder::ball(b.body.radius).mass(b.body.mass).active_events(ActiveEvents::COLLISION_EVENTS);
+                .allow_fast_rotation(true)
+                .ccd_enabled(b.ccd);
+            let collider = bumper(ColliderBuilder::ball(b.body.radius))
+                .mass(b.body.mass)
+                .active_events(ActiveEvents::COLLISION_EVENTS);
             let (handle, _) = world.insert(body, collider);
             let props = world.bodies[handle].mass_properties().local_mprops;
             (mass, inertia) = (props.mass(), props.principal_inertia());
@@ -300,6 +374,7 @@ impl PhysicsPlant {
             agents.velocity.push(velocity);
             agents.turn_rate.push(0.0);
             agents.slip.push(0.0);
+            agents.ground_speed.push(velocity.norm());
             agents.applied.push_idle();
             agents.planned.push_idle();
             agents.sees_target.push(false);
@@ -309,16 +384,27 @@ impl PhysicsPlant {
         }
         let mut plant = Self {
             world,
-            events: ContactCounter { started: AtomicU64::new(0) },
+            events: ContactCounter { started: Mutex::new(Vec::new()) },
             leaders: b.leaders,
             law: b.law,
             limits: b.limits,
             actuation: Actuation {
-                limits: ActuatorLimits { accel_max: b.limits.accel_max, turn_accel_max: b.body.turn_accel_max },
+                limits: ActuatorLimits {
+                    accel_max: b.limits.accel_max,
+                    turn_accel_max: b.body.turn_accel_max,
+                    // The unicycle's tyre grips at the body's rim: lever = radius.
+                    yaw_grip: yaw_grip(b.no_slip, mass, inertia, b.body.radius),
+                },
                 no_slip: b.no_slip,
                 mass,
                 dt: b.dt,
                 substep: b.dt / b.substeps as f64,
+                substep_split: if b.substeps > 1 {
+                    let k = b.substeps as f64;
+                    (-1.0 / (k - 1.0), k / (k - 1.0))
+                } else {
+                    (0.0, 1.0)
+                },
             },
             body: b.body,
             sensor: b.sensor.as_ref().map(FootprintTest::new),
@@ -333,7 +419,7 @@ impl PhysicsPlant {
             contacts_started: 0,
             contacts_total: 0,
         };
-        plant.observe();
+        plant.observe(false);
         plant
     }
 
@@ -368,11 +454,8 @@ impl PhysicsPlant {
                     };
                     let command = self.limits.saturate(wanted, a.speed[i], dt);
                     let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
-                    let (drive, skidding) =
-                        self.actuation.apply(&mut self.world.bodies[a.handle[i]], &command, &motion);
-                    let e = &mut a.applied;
-                    (e.command[i], e.actuator[i], e.accel[i], e.skidding[i]) =
-                        (command, drive.saturation, drive.accel, skidding);
+                    let body = &mut self.world.bodies[a.handle[i]];
+                    self.actuation.apply(body, &command, &motion, &mut a.applied, i);
                 }
             }
         }
@@ -384,21 +467,21 @@ impl PhysicsPlant {
                 .set_next_kinematic_position(Pose::new(vector(next.position), next.heading));
         }
         // Engine.
-        self.events.started.store(0, Ordering::Relaxed);
         self.world.step_with_events(&(), &self.events);
-        self.contacts_started = self.events.started.load(Ordering::Relaxed);
+        self.contacts_started = self.events.take();
         self.contacts_total += self.contacts_started;
         self.steps += 1;
         self.time = next_time;
-        self.observe();
+        self.observe(true);
     }
 
-    /// Reads the bodies back (projecting in ideal mode), tests footprints,
-    /// plans and sets the law's effort for the next step, and updates
-    /// proximity: steps 3–4 of the module docs.
-    fn observe(&mut self) {
+    /// Reads the bodies back (holding ideal agents to their rolling path
+    /// after a step), tests footprints, plans and sets the law's effort for
+    /// the next step, and updates proximity: steps 3–4 of the module docs.
+    fn observe(&mut self, stepped: bool) {
         let a = &mut self.agents;
         let dt = self.dt;
+        let substep = self.actuation.substep;
         let ideal = self.actuation.no_slip == NoSlip::Ideal;
         let leaders = self.leaders.at(self.time);
         let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
@@ -408,39 +491,56 @@ impl PhysicsPlant {
             let (sin, cos) = (rot.sin(), rot.cos());
             let mut velocity = vec2(body.linvel());
             let speed = velocity.x * cos + velocity.y * sin;
-            if ideal {
-                // V ← (V·h)·h: the ideal constraint takes the lateral part.
-                velocity = Vec2::new(speed * cos, speed * sin);
-                body.set_linvel(vector(velocity), false);
+            let mut p = vec2(body.translation());
+            let mut turn_rate = a.turn_rate[i];
+            if stepped {
+                // The step's displacement against the mid-step heading
+                // (h₀ + h₁ normalised; n its left normal).
+                let (sin0, cos0) = a.trig[i];
+                let mid = Vec2::new(cos0 + cos, sin0 + sin);
+                let mid = if mid.norm_squared() > 1e-12 { mid.normalize() } else { Vec2::new(cos, sin) };
+                let normal = Vec2::new(-mid.y, mid.x);
+                let mut moved = p - Vec2::new(a.x[i], a.y[i]);
+                if ideal {
+                    // Infinite grip: take back the sideways part of the step
+                    // (contacts, and the substeps' chord) and the lateral velocity.
+                    let lateral = moved.dot(&normal);
+                    if lateral != 0.0 {
+                        p -= lateral * normal;
+                        moved -= lateral * normal;
+                        body.set_translation(vector(p), false);
+                    }
+                    velocity = Vec2::new(speed * cos, speed * sin);
+                    body.set_linvel(vector(velocity), false);
+                }
+                a.slip[i] = moved.dot(&normal) / dt;
+                a.ground_speed[i] = moved.norm() / dt;
+                // The rate loop's ω, plus what contacts added to the body's.
+                let e = &a.applied;
+                turn_rate = e.turn_rate[i] + (body_rate(body.angvel(), substep) - body_rate(e.engine_rate[i], substep));
             }
-            let p = body.translation();
-            let turn_rate = body_rate(body.angvel(), self.actuation.substep);
             a.x[i] = p.x;
             a.y[i] = p.y;
             a.trig[i] = (sin, cos);
             a.speed[i] = speed;
             a.velocity[i] = velocity;
             a.turn_rate[i] = turn_rate;
-            a.slip[i] = velocity.y * cos - velocity.x * sin;
             a.sees_target[i] = match (&self.sensor, target) {
-                (Some(sensor), Some(t)) => sensor.contains(t - Vec2::new(p.x, p.y), (sin, cos)),
+                (Some(sensor), Some(t)) => sensor.contains(t - p, (sin, cos)),
                 _ => false,
             };
             // The law for the next step, from the state just read.
             let slot = &a.slot[i];
             // θ as (sin θ, cos θ), straight from the rotation.
-            let state = HeadingVectorState { position: Vec2::new(p.x, p.y), speed, sin_cos: (sin, cos) };
+            let state = HeadingVectorState { position: p, speed, sin_cos: (sin, cos) };
             let (wanted, error) = self.law.evaluate(slot, &state, &leaders);
             (a.distance_error[i], a.angle_error[i]) = match error {
                 Some(e) => (e.distance, e.angle),
                 None => (-slot.distance, std::f64::consts::PI),
             };
             let command = self.limits.saturate(wanted, speed, dt);
-            let (drive, skidding) =
-                self.actuation.apply(body, &command, &Motion { velocity, turn_rate, trig: (sin, cos) });
-            let e = &mut a.planned;
-            (e.command[i], e.actuator[i], e.accel[i], e.skidding[i]) =
-                (command, drive.saturation, drive.accel, skidding);
+            let motion = Motion { velocity, turn_rate, trig: (sin, cos) };
+            self.actuation.apply(body, &command, &motion, &mut a.planned, i);
         }
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
     }
@@ -462,6 +562,8 @@ impl PhysicsPlant {
             sees_target: has_target.then_some(&a.sees_target[..]),
             saturated: &a.saturated,
             slip: &a.slip,
+            ground_speed: &a.ground_speed,
+            traction_limited: (self.actuation.no_slip != NoSlip::Ideal).then_some(&a.applied.traction_limited[..]),
             x: &a.x,
             y: &a.y,
             heading: Headings::SinCos(&a.trig),
@@ -518,7 +620,8 @@ impl PhysicsPlant {
         self.agents.turn_rate[i]
     }
 
-    /// Agent `i`'s lateral speed V·n (m/s, left positive): its slip.
+    /// Agent `i`'s lateral speed over the ground in the last step (m/s, left
+    /// positive): its displacement across the mid-step heading over dt.
     #[must_use]
     pub fn slip(&self, i: usize) -> f64 {
         self.agents.slip[i]
@@ -549,10 +652,25 @@ impl PhysicsPlant {
         self.agents.applied.accel[i]
     }
 
-    /// Whether agent `i`'s grip was exceeded in the last step (friction mode).
+    /// Whether agent `i`'s tyre was on its friction circle in the last step
+    /// (the patch slid or the wheel spun), or its turn was held to the
+    /// yaw grip (friction mode only).
     #[must_use]
-    pub fn skidding(&self, i: usize) -> bool {
-        self.agents.applied.skidding[i]
+    pub fn traction_limited(&self, i: usize) -> bool {
+        self.agents.applied.traction_limited[i]
+    }
+
+    /// Agent `i`'s speed over the ground in the last step (m/s): its
+    /// displacement over dt.
+    #[must_use]
+    pub fn ground_speed(&self, i: usize) -> f64 {
+        self.agents.ground_speed[i]
+    }
+
+    /// Agent `i`'s velocity over the ground now, m/s.
+    #[must_use]
+    pub fn velocity(&self, i: usize) -> Vec2 {
+        self.agents.velocity[i]
     }
 
     /// The slots, by agent index.

@@ -1,66 +1,122 @@
-//! The lateral no-slip constraint of a wheeled robot, as an impulse.
+//! The tyre: the one horizontal force through which the ground drives,
+//! turns and holds a wheeled robot, and its friction circle.
 //!
-//! # How it works
+//! # The force a rolling step needs
 //!
-//! A rolling unicycle's velocity stays along its heading: V = v·h(θ).
-//! Over one step with the body turning at ω and the drive giving u, the
-//! constraint must deliver whatever impulse takes the velocity from V₀ to
-//! the rolling velocity at the step's end, beyond what the drive gives:
+//! A rolling unicycle's velocity stays along its heading: V = v·h(θ). Over
+//! one step the rate loop turns the body from h₀ to h₁ (see
+//! [`RateLoop`](crate::sim::rate_loop::RateLoop)) and the drive asks for
+//! v₁ = v₀ + u·dt, v₀ = V₀·h₀. The ground must then deliver
 //!
 //! ```text
-//! J = m·[(v₀ + u·dt)·h(θ₀ + ω·dt) − V₀] − m·u·dt·h(θ₀),   v₀ = V₀·h(θ₀)
-//!   = m·(v₀ + u·dt)·(h₁ − h₀) − m·(V₀·n₀)·n₀
+//! D = m·(v₁·h₁ − V₀)
+//!   = m·u·dt·h₀            drive
+//!   + m·v₁·(h₁ − h₀)       centripetal: turns the velocity with the body (≈ m·v·ω·dt along n)
+//!   − m·(V₀·n₀)·n₀         removes any lateral (slip) velocity
 //! ```
 //!
-//! the centripetal part (turning the velocity with the body, ≈ m·v·ω·dt
-//! along the left normal n) plus the removal of any lateral velocity. It is
-//! applied as the constant force J/dt together with the drive, before the
-//! engine steps, so the engine's solver sees it alongside the contacts.
+//! applied as the constant force D/dt over the step, before the engine
+//! steps, so the solver sees it alongside the contacts.
 //!
-//! - `Ideal`: J as is. After the step the velocity is also projected onto
-//!   the new heading (V ← (V·h)h), which takes whatever the contacts added
-//!   sideways and leaves the lateral speed at round-off: the constraint's
-//!   infinite grip. The projection changes only the velocity, never the
-//!   pose.
-//! - `Friction { mu }`: a tyre's grip is bounded, |J| ≤ μ·m·g·dt with
-//!   g = 9.81 m/s². An agent asked to turn harder than μg/v allows, or
-//!   pushed sideways by a contact, skids, and rolls again once grip
-//!   suffices.
+//! # Grip
 //!
-//! (Applying only the slip removal, −m(V₀·n₀)n₀, lets the velocity lag the
-//! heading by ω·dt within every step: a lateral speed of v·ω·dt and a
-//! position error of order v·dt. The centripetal term removes both.)
+//! - [`NoSlip::Ideal`]: D as is: infinite grip (the plant also keeps
+//!   contacts from moving the body sideways, see `sim::physics`).
+//! - [`NoSlip::Friction`]: the friction circle. The tyre's whole horizontal
+//!   force, drive and lateral together, is at most μ·m·g. D is the impulse
+//!   that brings the contact patch to rest relative to a wheel rolling at
+//!   v₁ along h₁; when it needs more than μ·m·g·dt the patch slides, and
+//!   Coulomb friction acts against the sliding, at μ·m·g along D. The
+//!   part of the drive the circle does not carry spins the wheel instead of
+//!   pushing the body. (This is the combined-slip friction circle with the
+//!   force along the slip direction: a wheel asked to brake or accelerate
+//!   hard in a turn loses lateral grip in proportion, as a real one does.)
+//!
+//! The body's velocity after the step is V₁ = V₀ + D/m with D scaled by
+//! c ∈ [0, 1]: a point between V₀ and v₁·h₁, so without contacts
+//! |V₁| ≤ max(|V₀|, |v₁|) and no agent ever goes faster over the ground
+//! than its drive alone could take it (|v₁| is within the speed window or
+//! below |v₀| ≤ |V₀|).
 
 use crate::geometry::Vec2;
 
-/// Standard gravity, m/s², for the friction bound μ·m·g.
+/// Standard gravity, m/s², for the grip bound μ·m·g.
 pub const GRAVITY: f64 = 9.81;
 
 pub use crate::world::NoSlip;
 
-/// The constraint impulse (N·s) for one step (see the module docs), and
-/// whether the friction bound cut it.
-///
-/// `headings` are the unit vectors (h₀, h₁) at the step's start and end,
-/// `velocity` is V₀ and `accel` the drive's u.
+/// What the tyre delivers over one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreImpulse {
+    /// N·s, in world axes.
+    pub impulse: Vec2,
+    /// The friction circle cut it (the patch slid or the wheel spun).
+    pub on_circle: bool,
+}
+
+/// The tyre impulse for one step (see the module docs): from velocity V₀
+/// (m/s) to rolling at `speed_next` (m/s) along the unit `heading_next`.
 #[must_use]
-pub fn constraint_impulse(
-    mode: NoSlip,
-    mass: f64,
-    velocity: Vec2,
-    (heading_now, heading_next): (Vec2, Vec2),
-    accel: f64,
-    dt: f64,
-) -> (Vec2, bool) {
-    let speed_next = velocity.dot(&heading_now) + accel * dt;
-    // J = m·(v₁ h₁ − V₀) − m·u·dt·h₀
-    let j = mass * (speed_next * heading_next - velocity - accel * dt * heading_now);
+pub fn tyre_impulse(mode: NoSlip, mass: f64, velocity: Vec2, heading_next: Vec2, speed_next: f64, dt: f64) -> TyreImpulse {
+    let wanted = mass * (speed_next * heading_next - velocity);
     match mode {
-        NoSlip::Ideal => (j, false),
+        NoSlip::Ideal => TyreImpulse { impulse: wanted, on_circle: false },
         NoSlip::Friction { mu } => {
             let grip = mu * mass * GRAVITY * dt;
-            let size = j.norm();
-            if size > grip { (j * (grip / size), true) } else { (j, false) }
+            let size = wanted.norm();
+            if size > grip {
+                TyreImpulse { impulse: wanted * (grip / size), on_circle: true }
+            } else {
+                TyreImpulse { impulse: wanted, on_circle: false }
+            }
+        }
+    }
+}
+
+/// The largest yaw acceleration (rad/s²) the tyres can give a body of
+/// `mass` (kg) and yaw inertia `inertia` (kg·m²): μ·m·g·ℓ/I, the grip
+/// acting at the effective lever `lever` (m) from the body's centre.
+#[must_use]
+pub fn yaw_grip(mode: NoSlip, mass: f64, inertia: f64, lever: f64) -> f64 {
+    match mode {
+        NoSlip::Ideal => f64::INFINITY,
+        NoSlip::Friction { mu } => mu * mass * GRAVITY * lever / inertia,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_circle_bounds_drive_and_lateral_together() {
+        let (m, dt) = (2.0, 0.01);
+        let mode = NoSlip::Friction { mu: 0.5 };
+        // Asked for 20 m/s² straight ahead from rest: the wheel spins, the body gets μg.
+        let t = tyre_impulse(mode, m, Vec2::zeros(), Vec2::new(1.0, 0.0), 0.2, dt);
+        assert!(t.on_circle);
+        assert!((t.impulse.norm() - 0.5 * m * GRAVITY * dt).abs() < 1e-15);
+        assert!(t.impulse.y == 0.0 && t.impulse.x > 0.0);
+        // Within grip, exactly the rolling impulse.
+        let v0 = Vec2::new(1.0, 0.01);
+        let h1 = Vec2::new(0.01f64.cos(), 0.01f64.sin());
+        let t = tyre_impulse(mode, m, v0, h1, 1.01, dt);
+        assert!(!t.on_circle);
+        assert!((v0 + t.impulse / m - 1.01 * h1).norm() < 1e-15);
+        // Ideal grip is never cut.
+        let t = tyre_impulse(NoSlip::Ideal, m, Vec2::new(0.0, 5.0), Vec2::new(1.0, 0.0), 3.0, dt);
+        assert!(!t.on_circle && (t.impulse - m * Vec2::new(3.0, -5.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn the_speed_after_a_cut_step_lies_between_before_and_wanted() {
+        let mode = NoSlip::Friction { mu: 0.1 };
+        let v0 = Vec2::new(0.5, 1.5);
+        for k in 0..64 {
+            let a = f64::from(k) * std::f64::consts::TAU / 64.0;
+            let t = tyre_impulse(mode, 1.0, v0, Vec2::new(a.cos(), a.sin()), 1.2, 0.05);
+            let v1 = v0 + t.impulse;
+            assert!(v1.norm() <= v0.norm().max(1.2) + 1e-15);
         }
     }
 }

@@ -52,7 +52,9 @@ fn friction_skids_on_a_turn_that_ideal_grip_holds() {
         worst
     };
     println!("1 m/s at 0.5 rad/s with μ = 0.8: max slip {gentle:.1e} m/s");
-    assert!(gentle < 1e-9);
+    // Rolling exactly; what is left is the chord of an arc driven at
+    // changing speed against the mid-step heading, u·ω·dt²/12 ≈ 1e-6 m/s.
+    assert!(gentle < 1e-5);
 }
 
 #[test]

@@ -45,7 +45,8 @@ fn fig2(seed: u64) -> (Leaders, Vec<(Slot, AgentState)>) {
 /// both), a step of `dt` and `substeps` substeps.
 fn fig2_plants(seed: u64, dt: f64, substeps: usize, turn_accel_max: f64) -> (KinematicPlant, PhysicsPlant) {
     let (leaders, agents) = fig2(seed);
-    let mut kinematic = KinematicPlant::new(leaders.clone(), Law::default(), Limits::NONE).turn_accel_max(turn_accel_max);
+    let mut kinematic =
+        KinematicPlant::new(leaders.clone(), Law::default(), Limits::NONE).turn_accel_max(turn_accel_max);
     let body = AgentBody { turn_accel_max, ..AgentBody::default() };
     let mut builder = PhysicsPlant::builder(leaders, Law::default(), Limits::NONE)
         .body(body)

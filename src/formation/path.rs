@@ -144,6 +144,16 @@ impl Path {
             Path::Unicycle(track) => track.at(t),
         }
     }
+
+    /// The largest speed along the path, m/s.
+    #[must_use]
+    pub fn speed_bound(&self) -> f64 {
+        match self {
+            Path::Line { velocity, .. } => velocity.norm(),
+            Path::Circle { speed, .. } => speed.abs(),
+            Path::Unicycle(track) => track.arcs.iter().map(|a| a.speed.abs()).fold(0.0, f64::max),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -126,7 +126,8 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
 /// The kinematic plant for a scenario, with the probe that measures it.
 #[must_use]
 pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
-    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits).turn_accel_max(s.agent.turn_accel_max);
+    let mut plant =
+        KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits).turn_accel_max(s.agent.turn_accel_max);
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }

@@ -37,8 +37,8 @@ impl Default for AgentBody {
     }
 }
 
-pub use crate::world::Obstacle;
 use crate::world::AgentSpec;
+pub use crate::world::Obstacle;
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,6 +96,8 @@ pub struct PhysicsPlantBuilder {
     pub(super) dt: f64,
     pub(super) substeps: usize,
     pub(super) ccd: bool,
+    /// m/s: the speed the soft-CCD margin covers in a step (see `build`).
+    pub(super) soft_ccd_speed: f64,
 }
 
 impl PhysicsPlantBuilder {
@@ -113,6 +115,7 @@ impl PhysicsPlantBuilder {
             dt: 0.01,
             substeps: 4,
             ccd: true,
+            soft_ccd_speed: 0.0,
         }
     }
 
@@ -166,6 +169,15 @@ impl PhysicsPlantBuilder {
 
     /// Continuous collision detection on the agents (default: on), so
     /// that no step is long enough for two bodies to pass through each other.
+    ///
+    /// Rapier sweeps a fast body against fixed colliders always, and a
+    /// "bullet" (CCD-enabled) body against kinematic and dynamic ones, but
+    /// not bullets against bullets; agents against agents are held apart by
+    /// soft CCD instead: speculative contacts out to the distance the pair
+    /// can close in a step, so the solver stops them where they meet. The
+    /// margin covers twice the fastest speed in the scenario (speed_max,
+    /// every initial speed, the target's), or the target's and agents'
+    /// actual speeds if they are faster.
     pub fn ccd(mut self, ccd: bool) -> Self {
         self.ccd = ccd;
         self
@@ -209,6 +221,11 @@ impl PhysicsPlantBuilder {
                 return Err(BuildError::Obstacle { index });
             }
         }
-        Ok(PhysicsPlant::from_builder(self))
+        let mut this = self;
+        let fastest_agent = this.agents.iter().map(|(_, s)| s.speed.abs()).fold(0.0, f64::max);
+        let speed_max = if this.limits.speed_max.is_finite() { this.limits.speed_max } else { 0.0 };
+        let target = this.target.as_ref().map_or(0.0, |(path, _)| path.speed_bound());
+        this.soft_ccd_speed = 2.0 * speed_max.max(fastest_agent).max(target);
+        Ok(PhysicsPlant::from_builder(this))
     }
 }

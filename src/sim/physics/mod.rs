@@ -246,22 +246,49 @@ impl Actuation {
     }
 }
 
-/// Collects the collider pairs whose contact started, as the engine
-/// reports them; a pair reported twice in one step (the CCD pass and the
-/// narrow phase) counts once.
+/// Counts contacts from the solver: a contact is one episode of a collider
+/// pair's contact (from the engine's collision start to its stop) in which
+/// the solver pushed the two apart at least once. Speculative contacts that
+/// never pushed (a near miss inside the soft-CCD margin) do not count, and
+/// a pair that stays in contact counts once, however many steps it lasts.
+#[derive(Default)]
 struct ContactCounter {
-    started: Mutex<Vec<(ColliderHandle, ColliderHandle)>>,
+    state: Mutex<ContactEpisodes>,
+}
+
+#[derive(Default)]
+struct ContactEpisodes {
+    /// Pairs in an episode already counted, sorted.
+    counted: Vec<(u64, u64)>,
+    /// Pairs whose episode ended this step.
+    stopped: Vec<(u64, u64)>,
+    started: u64,
+}
+
+fn pair_key(a: ColliderHandle, b: ColliderHandle) -> (u64, u64) {
+    let key = |h: ColliderHandle| {
+        let (index, generation) = h.into_raw_parts();
+        (u64::from(generation) << 32) | u64::from(index)
+    };
+    let (a, b) = (key(a), key(b));
+    if a <= b { (a, b) } else { (b, a) }
 }
 
 impl ContactCounter {
-    /// The distinct pairs that started since the last call.
+    fn lock(&self) -> std::sync::MutexGuard<'_, ContactEpisodes> {
+        self.state.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// Contacts that started in the step just taken.
     fn take(&self) -> u64 {
-        let mut pairs = self.started.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        pairs.sort_unstable_by_key(|&(a, b)| (a.into_raw_parts(), b.into_raw_parts()));
-        pairs.dedup();
-        let n = pairs.len() as u64;
-        pairs.clear();
-        n
+        let mut s = self.lock();
+        let ContactEpisodes { counted, stopped, started } = &mut *s;
+        if !stopped.is_empty() {
+            stopped.sort_unstable();
+            counted.retain(|p| stopped.binary_search(p).is_err());
+            stopped.clear();
+        }
+        std::mem::take(started)
     }
 }
 
@@ -273,13 +300,20 @@ impl EventHandler for ContactCounter {
         event: CollisionEvent,
         _: Option<&ContactPair>,
     ) {
-        if let CollisionEvent::Started(a, b, _) = event {
-            let pair = if a.into_raw_parts() <= b.into_raw_parts() { (a, b) } else { (b, a) };
-            self.started.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(pair);
+        if let CollisionEvent::Stopped(a, b, _) = event {
+            self.lock().stopped.push(pair_key(a, b));
         }
     }
 
-    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, _: &ContactPair, _: Real) {}
+    /// Called for every pair the solver pushed apart this step (force > 0).
+    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, pair: &ContactPair, _: Real) {
+        let key = pair_key(pair.collider1, pair.collider2);
+        let mut s = self.lock();
+        if let Err(at) = s.counted.binary_search(&key) {
+            s.counted.insert(at, key);
+            s.started += 1;
+        }
+    }
 
     fn handle_soft_body_tear_event(&self, _: &SoftBodySet, _: &SoftBodyTearEvent) {}
 }
@@ -339,6 +373,7 @@ impl PhysicsPlant {
                 .rotation(start.heading)
                 .can_sleep(false);
             let handle = if radius > 0.0 {
+                let body = body.soft_ccd_prediction(b.soft_ccd_speed * b.dt);
                 world.insert(body, bumper(ColliderBuilder::ball(radius))).0
             } else {
                 world.insert_body(body)
@@ -356,10 +391,12 @@ impl PhysicsPlant {
                 .can_sleep(false)
                 // ω is the controller's, bounded by its limits, not the engine's 45°/step cap.
                 .allow_fast_rotation(true)
-                .ccd_enabled(b.ccd);
+                .ccd_enabled(b.ccd)
+                .soft_ccd_prediction(if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 });
             let collider = bumper(ColliderBuilder::ball(b.body.radius))
                 .mass(b.body.mass)
-                .active_events(ActiveEvents::COLLISION_EVENTS);
+                .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+                .contact_force_event_threshold(0.0);
             let (handle, _) = world.insert(body, collider);
             let props = world.bodies[handle].mass_properties().local_mprops;
             (mass, inertia) = (props.mass(), props.principal_inertia());
@@ -384,7 +421,7 @@ impl PhysicsPlant {
         }
         let mut plant = Self {
             world,
-            events: ContactCounter { started: Mutex::new(Vec::new()) },
+            events: ContactCounter::default(),
             leaders: b.leaders,
             law: b.law,
             limits: b.limits,

@@ -57,7 +57,14 @@ pub struct TyreImpulse {
 /// The tyre impulse for one step (see the module docs): from velocity V₀
 /// (m/s) to rolling at `speed_next` (m/s) along the unit `heading_next`.
 #[must_use]
-pub fn tyre_impulse(mode: NoSlip, mass: f64, velocity: Vec2, heading_next: Vec2, speed_next: f64, dt: f64) -> TyreImpulse {
+pub fn tyre_impulse(
+    mode: NoSlip,
+    mass: f64,
+    velocity: Vec2,
+    heading_next: Vec2,
+    speed_next: f64,
+    dt: f64,
+) -> TyreImpulse {
     let wanted = mass * (speed_next * heading_next - velocity);
     match mode {
         NoSlip::Ideal => TyreImpulse { impulse: wanted, on_circle: false },

@@ -1,0 +1,280 @@
+//! Grip, turning and contacts on the physics plant, against the bounds a
+//! real wheeled robot has: the friction circle, the yaw grip, a bounded
+//! dω/dt at every dt, ideal grip that no push defeats, and no tunnelling.
+
+use std::f64::consts::{FRAC_PI_3, PI};
+use std::path::Path as FsPath;
+use vigil::formation::{AgentState, Controls, Law, Leaders, Limits, Path, Slot, UnicycleTrack};
+use vigil::geometry::Vec2;
+use vigil::rng::Rng;
+use vigil::sim::physics::{AgentBody, GRAVITY, NoSlip, PhysicsPlant, PhysicsPlantBuilder};
+use vigil::sim::{KinematicPlant, MetricsRecorder};
+
+fn line_leaders() -> Leaders {
+    Leaders { path: Path::Line { start: Vec2::zeros(), velocity: Vec2::new(1.0, 0.5) }, b1: 2.0, phase: 0.0, spin: 0.0 }
+}
+
+fn open_loop(limits: Limits, no_slip: NoSlip, dt: f64) -> PhysicsPlantBuilder {
+    PhysicsPlant::builder(line_leaders(), Law::default(), limits).no_slip(no_slip).dt(dt)
+}
+
+/// Every step of the shipped skid world (μ = 0.1, a ring through ±35°/s
+/// turns), contact-free: the tyre's acceleration from the velocities before
+/// and after the step is within μ·g, and no agent outruns its drive.
+#[test]
+fn the_friction_circle_holds_at_every_step_of_a_skid() {
+    let path = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("worlds/skid.toml");
+    let scenario = vigil::world::load(&path).unwrap();
+    let NoSlip::Friction { mu } = scenario.agent.no_slip else { panic!("skid.toml is not a friction world") };
+    let speed_max = scenario.agent.limits.speed_max;
+    let mut plant = vigil::sim::run::physics_plant(&scenario).unwrap();
+    let n = plant.len();
+    let bound: Vec<f64> = (0..n).map(|i| plant.velocity(i).norm().max(speed_max)).collect();
+    let grip = mu * GRAVITY;
+    let (mut worst_accel, mut worst_speed, mut limited) = (0.0_f64, 0.0_f64, 0u64);
+    let steps = (scenario.duration / scenario.dt).round() as usize;
+    for _ in 0..steps {
+        let before: Vec<Vec2> = (0..n).map(|i| plant.velocity(i)).collect();
+        plant.step();
+        assert_eq!(plant.contacts_started(), 0, "t = {}: a contact", plant.time());
+        for i in 0..n {
+            let accel = (plant.velocity(i) - before[i]).norm() / plant.dt();
+            assert!(accel <= grip * (1.0 + 1e-9), "t = {}, agent {i}: {accel} m/s² > μg = {grip}", plant.time());
+            let speed = plant.velocity(i).norm();
+            assert!(speed <= bound[i] * (1.0 + 1e-12), "t = {}, agent {i}: {speed} m/s over the ground", plant.time());
+            assert!(plant.ground_speed(i) <= bound[i] * (1.0 + 1e-12));
+            worst_accel = worst_accel.max(accel / grip);
+            worst_speed = worst_speed.max(speed);
+            limited += u64::from(plant.traction_limited(i));
+        }
+    }
+    let share = limited as f64 / (steps * n) as f64;
+    println!(
+        "skid: largest tyre acceleration {worst_accel:.12} μg, ground speed {worst_speed:.4} m/s (V_max {speed_max}), {:.2} % of agent-steps on the circle",
+        100.0 * share
+    );
+    assert!(share > 0.01, "the skid world never reached its grip");
+}
+
+/// Asked for 20 m/s² from rest on μ = 0.1, the wheel spins: the body
+/// gains speed at μ·g, and every step counts as traction-limited.
+#[test]
+fn drive_beyond_grip_spins_the_wheel() {
+    let limits = Limits { turn_rate_max: PI, accel_max: 20.0, speed_min: 0.0, speed_max: 10.0 };
+    let mut plant = open_loop(limits, NoSlip::Friction { mu: 0.1 }, 0.01)
+        .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.3, 0.0))
+        .build()
+        .unwrap();
+    let mut recorder = MetricsRecorder::new(plant.dt(), 0.0);
+    for k in 1..=200 {
+        plant.step_with_controls(&[Controls { turn_rate: 0.0, accel: 20.0 }]);
+        plant.record(&mut recorder);
+        let expected = f64::from(k) * 0.1 * GRAVITY * 0.01;
+        assert!((plant.agent(0).speed - expected).abs() < 1e-12, "step {k}: {} m/s", plant.agent(0).speed);
+        assert!(plant.slip(0).abs() < 1e-12);
+        assert!(plant.traction_limited(0));
+    }
+    let summary = recorder.summary();
+    println!("20 m/s² asked on μ = 0.1: {:.4} m/s after 2 s (μg·t = 1.962)", plant.agent(0).speed);
+    assert_eq!(summary.traction_limited, Some(1.0));
+    // With ideal grip the same agent has no circle to be on: null.
+    let mut ideal = open_loop(limits, NoSlip::Ideal, 0.01)
+        .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.3, 0.0))
+        .build()
+        .unwrap();
+    let mut recorder = MetricsRecorder::new(ideal.dt(), 0.0);
+    ideal.step_with_controls(&[Controls { turn_rate: 0.0, accel: 20.0 }]);
+    ideal.record(&mut recorder);
+    assert!((ideal.agent(0).speed - 0.2).abs() < 1e-12);
+    assert_eq!(recorder.summary().traction_limited, None);
+}
+
+/// The tyres turn the body no faster than μ·m·g·r/I allows, whatever the
+/// motor could do.
+#[test]
+fn yaw_beyond_grip_is_not_applied() {
+    let limits = Limits { turn_rate_max: 10.0, accel_max: 3.0, speed_min: 0.0, speed_max: 2.0 };
+    let mut plant = open_loop(limits, NoSlip::Friction { mu: 0.1 }, 0.01)
+        .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.0, 0.0))
+        .build()
+        .unwrap();
+    let (mass, inertia) = plant.mass_properties();
+    let yaw_grip = 0.1 * mass * GRAVITY * plant.agent_body().radius / inertia;
+    assert!(yaw_grip < plant.agent_body().turn_accel_max);
+    let mut last = 0.0;
+    for k in 1..=20 {
+        plant.step_with_controls(&[Controls { turn_rate: 5.0, accel: 0.0 }]);
+        let rate = plant.turn_rate(0);
+        assert!((rate - last - yaw_grip * 0.01).abs() < 1e-9, "step {k}: Δω = {}", rate - last);
+        assert!(plant.traction_limited(0) && !plant.actuator_saturation(0).torque);
+        last = rate;
+    }
+    println!("yaw grip μ·m·g·r/I = {:.1}°/s² (motor {:.0}°/s²)", yaw_grip.to_degrees(), 3600.0);
+}
+
+/// The target drives through an agent at rest from its side: an ideal
+/// agent is not moved sideways (the target overlaps it instead); one with
+/// μ = 0.8 slides, and its slip is what its positions show.
+#[test]
+fn ideal_grip_holds_against_the_target() {
+    let pushed = |no_slip: NoSlip| {
+        let track = UnicycleTrack::new(Vec2::new(0.0, -3.0), PI / 2.0, 2.0, 0.0, &[]);
+        let mut plant = open_loop(Limits::NONE, no_slip, 0.01)
+            .target(Path::Unicycle(track), 0.3)
+            .agent(Slot::new(4.0, 0.0), AgentState::new(0.1, 0.0, 0.0, 0.0))
+            .build()
+            .unwrap();
+        let (mut lateral, mut deepest) = (0.0_f64, f64::INFINITY);
+        let mut last = plant.agent(0);
+        for _ in 0..400 {
+            plant.step_with_controls(&[Controls::default()]);
+            let now = plant.agent(0);
+            // Displacement across the mid-step heading, from positions.
+            let mid = (Vec2::new(last.heading.cos(), last.heading.sin())
+                + Vec2::new(now.heading.cos(), now.heading.sin()))
+            .normalize();
+            let across = (now.position() - last.position()).dot(&Vec2::new(-mid.y, mid.x));
+            assert!((across / plant.dt() - plant.slip(0)).abs() < 1e-9, "slip is not the motion's");
+            lateral += across.abs();
+            let target = plant.target_state().unwrap().position;
+            deepest = deepest.min((target - now.position()).norm() - 0.3 - plant.agent_body().radius);
+            last = now;
+        }
+        (lateral, deepest, plant.contacts_total())
+    };
+    let (ideal, ideal_overlap, contacts) = pushed(NoSlip::Ideal);
+    let (friction, friction_overlap, _) = pushed(NoSlip::Friction { mu: 0.8 });
+    println!(
+        "pushed by the target: ideal moved {ideal:.1e} m sideways (overlap {ideal_overlap:.2} m), μ = 0.8 {friction:.2} m (overlap {friction_overlap:.2} m)"
+    );
+    assert!(contacts >= 1);
+    assert!(ideal < 1e-3, "the ideal agent slid {ideal} m");
+    assert!(friction > 0.5, "the μ = 0.8 agent slid only {friction} m");
+}
+
+/// Two agents head-on at 4–12 m/s each, dt = 0.1 and 0.05, ten start
+/// phases within a step: none passes through the other, and the meeting is
+/// one contact.
+#[test]
+fn head_on_pairs_never_tunnel() {
+    let mut worst_overlap = 0.0_f64;
+    for dt in [0.1, 0.05] {
+        for speed in [4.0, 6.0, 8.0, 10.0, 12.0] {
+            for phase in 0..10 {
+                for no_slip in [NoSlip::Ideal, NoSlip::Friction { mu: 0.8 }] {
+                    let gap = 3.0 + f64::from(phase) / 10.0 * speed * dt;
+                    let mut plant = open_loop(Limits::NONE, no_slip, dt)
+                        .agent(Slot::new(4.0, 0.0), AgentState::new(-gap, 0.0, 0.0, speed))
+                        .agent(Slot::new(4.0, PI), AgentState::new(gap, 0.0, PI, speed))
+                        .build()
+                        .unwrap();
+                    let mut recorder = MetricsRecorder::new(dt, 0.0);
+                    for _ in 0..((3.0 / dt) as usize) {
+                        plant.step_with_controls(&[Controls::default(); 2]);
+                        plant.record(&mut recorder);
+                        let case = format!("dt {dt}, {speed} m/s, phase {phase}, {no_slip:?}");
+                        assert!(plant.agent(0).x < plant.agent(1).x, "{case}: passed through");
+                    }
+                    let s = recorder.summary();
+                    let case = format!("dt {dt}, {speed} m/s, phase {phase}, {no_slip:?}");
+                    assert_eq!(s.contacts, 1, "{case}: {} contacts", s.contacts);
+                    worst_overlap = worst_overlap.max(-s.min_separation.unwrap());
+                }
+            }
+        }
+    }
+    println!("head-on at up to 24 m/s closing: deepest overlap {worst_overlap:.3} m of a 0.5 m diameter");
+    assert!(worst_overlap < 0.25, "overlap {worst_overlap} m");
+}
+
+/// Fig. 2 under realistic limits at dt = 0.01, 0.05 and 0.1: on both plants
+/// ω changes by at most α·dt a step, and at dt = 0.1 the bound changes the run.
+#[test]
+fn the_turn_acceleration_bound_holds_at_every_dt() {
+    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 2.0 };
+    let run = |dt: f64, turn_accel_max: f64| {
+        let mut rng = Rng::new(3);
+        let mut kinematic = KinematicPlant::new(line_leaders(), Law::default(), limits).turn_accel_max(turn_accel_max);
+        let mut builder =
+            open_loop(limits, NoSlip::Ideal, dt).body(AgentBody { turn_accel_max, ..AgentBody::default() }).dt(dt);
+        for k in 0..6 {
+            let state = AgentState::new(rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0), rng.uniform(-PI, PI), 1.0);
+            let slot = Slot::new(4.0, f64::from(k) * FRAC_PI_3);
+            kinematic.add_agent(slot, state);
+            builder = builder.agent(slot, state);
+        }
+        let mut physics = builder.build().unwrap();
+        let (mut worst, mut at_bound) = (0.0_f64, 0usize);
+        let mut last: Vec<(f64, f64)> = vec![(0.0, 0.0); 6];
+        let mut track = Vec::new();
+        for _ in 0..((30.0 / dt) as usize) {
+            kinematic.step(dt);
+            physics.step();
+            track.push(physics.agent(0).position());
+            for (i, last) in last.iter_mut().enumerate() {
+                let (k, p) = (kinematic.turn_rate(i), physics.turn_rate(i));
+                let reach = turn_accel_max * dt + 1e-9;
+                assert!((k - last.0).abs() <= reach, "dt {dt}: kinematic Δω {}", k - last.0);
+                if physics.contacts_started() == 0 {
+                    assert!((p - last.1).abs() <= reach, "dt {dt}: physics Δω {}", p - last.1);
+                }
+                worst = worst.max((p - last.1).abs() / (turn_accel_max * dt));
+                at_bound += usize::from(physics.actuator_saturation(i).torque);
+                *last = (k, p);
+            }
+        }
+        (worst, at_bound, physics.agent(0), kinematic.agent(0), track)
+    };
+    let alpha = 3600f64.to_radians();
+    for dt in [0.01, 0.05, 0.1] {
+        let (worst, at_bound, physics, kinematic, _) = run(dt, alpha);
+        println!(
+            "dt {dt}: largest Δω {worst:.6} of α·dt, {at_bound} agent-steps at the bound; agent 0 apart by {:.2e} m",
+            physics.position().metric_distance(&kinematic.position())
+        );
+        // At dt = 0.1, α·dt = 2·ω_max: ω can swing end to end in one step,
+        // and the bound acts within it (the ramp), not across it.
+        if dt < 0.1 {
+            assert!(at_bound > 0, "dt {dt}: the bound never acted");
+        }
+    }
+    // At dt = 0.1 the bound matters: 3600°/s² against effectively none.
+    let (_, _, _, _, bounded) = run(0.1, alpha);
+    let (_, _, _, _, free) = run(0.1, 1e9);
+    let apart = bounded.iter().zip(&free).map(|(a, b)| a.metric_distance(b)).fold(0.0, f64::max);
+    println!("dt 0.1: α = 3600°/s² vs 1e9: agent 0's paths up to {apart:.3} m apart");
+    assert!(apart > 1e-2);
+}
+
+/// A glancing hit with grippy bumpers spins an agent past its turn-rate
+/// limit; the rate loop brings ω back at the motor's α, and no faster.
+#[test]
+fn spin_from_a_contact_is_brought_back_by_the_actuator() {
+    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.0, speed_max: 20.0 };
+    let body = AgentBody { contact_friction: 1.0, turn_accel_max: 20.0, ..AgentBody::default() };
+    let mut plant = open_loop(limits, NoSlip::Ideal, 0.01)
+        .body(body)
+        .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.0, 0.0))
+        .agent(Slot::new(4.0, PI), AgentState::new(0.4, -3.0, PI / 2.0, 8.0))
+        .build()
+        .unwrap();
+    let controls = [Controls::default(); 2];
+    let mut history = Vec::new();
+    for _ in 0..300 {
+        plant.step_with_controls(&controls);
+        history.push((plant.proximity().min_separation(), plant.turn_rate(0)));
+    }
+    let peak = history.iter().map(|h| h.1.abs()).fold(0.0, f64::max);
+    // Once the two are apart (beyond the engine's contact margins), |ω|
+    // falls by exactly α·dt a step until it reaches the command, 0.
+    let free = history.iter().rposition(|h| h.0 < 0.05).expect("they met") + 1;
+    for k in free + 1..history.len() {
+        let (before, now) = (history[k - 1].1.abs(), history[k].1.abs());
+        let expected = (before - 20.0 * 0.01).max(0.0);
+        assert!((now - expected).abs() < 1e-9, "step {k}: |ω| {now} after {before}");
+    }
+    let last = history[history.len() - 1].1;
+    println!("spun to {:.0}°/s by the hit (limit 180°/s), back to 0 at 20 rad/s²", peak.to_degrees());
+    assert!(peak > PI, "the hit did not spin the agent past its limit: {peak} rad/s");
+    assert!(last.abs() < 1e-12);
+}

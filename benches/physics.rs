@@ -3,6 +3,11 @@
 //! is the ratio of the two in one run), and beside the same bare world with
 //! every body read and written each step (`touched_rapier`): the engine's
 //! cost of being driven at all, the floor under any controller.
+//!
+//! `vigil_step` is the default plant: ideal grip, CCD on. Beside it:
+//! `vigil_step_friction` (the friction circle, `no_slip = { friction = 0.8 }`)
+//! and `vigil_step_no_ccd` (ideal grip, no continuous collision detection),
+//! whose ratios to `vigil_step` are the cost of each.
 
 mod common;
 
@@ -43,10 +48,15 @@ fn layout(n: usize) -> Vec<(Slot, AgentState)> {
 }
 
 fn plant(n: usize) -> PhysicsPlant {
+    plant_with(n, NoSlip::Ideal, true)
+}
+
+fn plant_with(n: usize, no_slip: NoSlip, ccd: bool) -> PhysicsPlant {
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
         .body(AgentBody { radius: 0.25, mass: 1.0, ..AgentBody::default() })
-        .no_slip(NoSlip::Ideal)
+        .no_slip(no_slip)
+        .ccd(ccd)
         .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(leaders().path, 0.0)
         .dt(DT);
@@ -123,6 +133,16 @@ fn physics(c: &mut Criterion) {
         let mut p = None;
         group.bench_with_input(BenchmarkId::new("vigil_step", n), &n, |b, &n| {
             let p = p.get_or_insert_with(|| plant(n));
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_friction", n), &n, |b, &n| {
+            let p = p.get_or_insert_with(|| plant_with(n, NoSlip::Friction { mu: 0.8 }, true));
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_no_ccd", n), &n, |b, &n| {
+            let p = p.get_or_insert_with(|| plant_with(n, NoSlip::Ideal, false));
             b.iter(|| p.step())
         });
         let mut p = None;

@@ -129,11 +129,13 @@ fn ideal_grip_holds_against_the_target() {
         for _ in 0..400 {
             plant.step_with_controls(&[Controls::default()]);
             let now = plant.agent(0);
-            // Displacement across the mid-step heading, from positions.
-            let mid = (Vec2::new(last.heading.cos(), last.heading.sin())
-                + Vec2::new(now.heading.cos(), now.heading.sin()))
-            .normalize();
-            let across = (now.position() - last.position()).dot(&Vec2::new(-mid.y, mid.x));
+            // Displacement across the mid-step heading beyond rolling's
+            // (v₀h₀ + v₁h₁)·dt/2, from positions and speeds.
+            let (h0, h1) =
+                (Vec2::new(last.heading.cos(), last.heading.sin()), Vec2::new(now.heading.cos(), now.heading.sin()));
+            let mid = (h0 + h1).normalize();
+            let rolling = 0.5 * plant.dt() * (last.speed * h0 + now.speed * h1);
+            let across = (now.position() - last.position() - rolling).dot(&Vec2::new(-mid.y, mid.x));
             assert!((across / plant.dt() - plant.slip(0)).abs() < 1e-9, "slip is not the motion's");
             lateral += across.abs();
             let target = plant.target_state().unwrap().position;

@@ -334,6 +334,10 @@ fn body_rate(engine_rate: f64, substep: f64) -> f64 {
 /// rad per substep.
 const MAX_SUBSTEP_TURN: f64 = 1.5;
 
+/// m: an ideal agent's sideways displacement in a step above this is a
+/// contact's and is taken back.
+const IDEAL_LATERAL_TOLERANCE: f64 = 1e-9;
+
 fn vector(v: Vec2) -> Vector {
     Vector::new(v.x, v.y)
 }
@@ -531,26 +535,32 @@ impl PhysicsPlant {
             let mut p = vec2(body.translation());
             let mut turn_rate = a.turn_rate[i];
             if stepped {
-                // The step's displacement against the mid-step heading
-                // (h₀ + h₁ normalised; n its left normal).
+                // Slip: the step's displacement beyond what rolling at its
+                // start and end speeds gives, (v₀h₀ + v₁h₁)·dt/2 (the plant's
+                // displacement is the trapezoid of its velocities, see
+                // `substep_split`), across the mid-step heading h₀ + h₁.
                 let (sin0, cos0) = a.trig[i];
-                let mid = Vec2::new(cos0 + cos, sin0 + sin);
-                let mid = if mid.norm_squared() > 1e-12 { mid.normalize() } else { Vec2::new(cos, sin) };
+                let (h0, h1) = (Vec2::new(cos0, sin0), Vec2::new(cos, sin));
+                let mid = h0 + h1;
+                let mid = if mid.norm_squared() > 1e-12 { mid.normalize() } else { h1 };
                 let normal = Vec2::new(-mid.y, mid.x);
                 let mut moved = p - Vec2::new(a.x[i], a.y[i]);
+                let rolling = (0.5 * dt) * (a.speed[i] * h0 + speed * h1);
+                let mut lateral = (moved - rolling).dot(&normal);
                 if ideal {
-                    // Infinite grip: take back the sideways part of the step
-                    // (contacts, and the substeps' chord) and the lateral velocity.
-                    let lateral = moved.dot(&normal);
-                    if lateral != 0.0 {
+                    // Infinite grip: take back the sideways part of the step,
+                    // and the lateral velocity (set on the body with the next
+                    // step's effort). Without a contact the part is round-off
+                    // (~1e-14 m), left alone so the body is not marked moved.
+                    if lateral.abs() > IDEAL_LATERAL_TOLERANCE {
                         p -= lateral * normal;
                         moved -= lateral * normal;
+                        lateral = 0.0;
                         body.set_translation(vector(p), false);
                     }
                     velocity = Vec2::new(speed * cos, speed * sin);
-                    body.set_linvel(vector(velocity), false);
                 }
-                a.slip[i] = moved.dot(&normal) / dt;
+                a.slip[i] = lateral / dt;
                 a.ground_speed[i] = moved.norm() / dt;
                 // The rate loop's ω, plus what contacts added to the body's.
                 let e = &a.applied;

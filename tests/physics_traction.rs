@@ -7,7 +7,7 @@ use std::path::Path as FsPath;
 use vigil::formation::{AgentState, Controls, Law, Leaders, Limits, Path, Slot, UnicycleTrack};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
-use vigil::sim::physics::{AgentBody, GRAVITY, NoSlip, PhysicsPlant, PhysicsPlantBuilder};
+use vigil::sim::physics::{AgentBody, DriveKind, GRAVITY, NoSlip, PhysicsPlant, PhysicsPlantBuilder};
 use vigil::sim::{KinematicPlant, MetricsRecorder};
 
 fn line_leaders() -> Leaders {
@@ -279,4 +279,44 @@ fn spin_from_a_contact_is_brought_back_by_the_actuator() {
     println!("spun to {:.0}°/s by the hit (limit 180°/s), back to 0 at 20 rad/s²", peak.to_degrees());
     assert!(peak > PI, "the hit did not spin the agent past its limit: {peak} rad/s");
     assert!(last.abs() < 1e-12);
+}
+
+/// The Fig. 2 hexagon on a differential drive (track 0.8 m): on both plants,
+/// after every contact-free step, the outer wheel's speed |v| + |ω|·w/2 is
+/// within V_max, and the hard turns of the transient cost forward speed.
+#[test]
+fn a_differential_drive_never_exceeds_speed_max_on_its_outer_wheel() {
+    let path = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("worlds/hexagon.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("no_slip = \"ideal\"", "no_slip = \"ideal\"\ndrive = { differential = { track = 0.8 } }");
+    let scenario = vigil::world::parse(&text, "hexagon-differential.toml", Default::default()).unwrap();
+    assert_eq!(scenario.agent.drive, DriveKind::Differential { track: 0.8 });
+    let speed_max = scenario.agent.limits.speed_max;
+    let mut physics = vigil::sim::run::physics_plant(&scenario).unwrap();
+    let (mut kinematic, _) = vigil::sim::run::kinematic_plant(&scenario);
+    let (mut worst, mut wheel_limited) = (0.0_f64, 0usize);
+    for _ in 0..((scenario.duration / scenario.dt).round() as usize) {
+        physics.step();
+        kinematic.step(scenario.dt);
+        for i in 0..physics.len() {
+            let k = kinematic.agent(i);
+            let outer = k.speed.abs() + kinematic.turn_rate(i).abs() * 0.4;
+            assert!(outer <= speed_max * (1.0 + 1e-9), "kinematic agent {i}: outer wheel {outer} m/s");
+            if physics.contacts_started() == 0 {
+                let outer = physics.agent(i).speed.abs() + physics.turn_rate(i).abs() * 0.4;
+                assert!(
+                    outer <= speed_max * (1.0 + 1e-9),
+                    "t = {}, agent {i}: outer wheel {outer} m/s",
+                    physics.time()
+                );
+                worst = worst.max(outer);
+            }
+            wheel_limited += usize::from(physics.actuator_saturation(i).wheel_speed);
+        }
+    }
+    println!(
+        "differential hexagon: outer wheel up to {worst:.6} m/s (V_max {speed_max}), {wheel_limited} agent-steps at the wheel bound"
+    );
+    assert!(wheel_limited > 0, "the wheel bound never acted");
 }

@@ -14,14 +14,15 @@
 //! The three headings' sines and cosines come from one `sin_cos` of θ and
 //! one of ωh/2 by the angle-addition formulas.
 //!
-//! With a bound on dω/dt ([`KinematicPlant::turn_accel_max`]) the turn rate
-//! is a state and follows the command through the same [`RateLoop`] as the
-//! physics plant's; θ(t) is then the loop's exact heading, sampled at the
-//! step's start, middle and end (two `sin_cos` where the ramp makes the two
+//! With a drive train ([`KinematicPlant::drive_train`]: a bound on dω/dt, a
+//! differential drive's wheels) the turn rate is a state and follows the
+//! command through the same [`DriveTrain`] and rate loop as the physics
+//! plant's; θ(t) is then the loop's exact heading, sampled at the step's
+//! start, middle and end (two `sin_cos` where the ramp makes the two
 //! half-steps differ). Without one, ω is the command held over the step:
 //! eq. (1) exactly.
 
-use super::rate_loop::RateLoop;
+use super::drive::{ActuatorSaturation, DriveTrain};
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
 use crate::geometry::wrap_angle;
 
@@ -39,7 +40,8 @@ pub struct KinematicPlant {
     /// ω, rad/s, at the end of the last step.
     turn_rate: Vec<f64>,
     commands: Vec<Command>,
-    rate_loop: RateLoop,
+    actuator: Vec<ActuatorSaturation>,
+    train: DriveTrain,
     time: f64,
     time_carry: f64,
     last_dt: f64,
@@ -60,7 +62,8 @@ impl KinematicPlant {
             speed: Vec::new(),
             turn_rate: Vec::new(),
             commands: Vec::new(),
-            rate_loop: RateLoop::UNLIMITED,
+            actuator: Vec::new(),
+            train: DriveTrain::IDEAL,
             time: 0.0,
             time_carry: 0.0,
             last_dt: 0.0,
@@ -71,7 +74,14 @@ impl KinematicPlant {
     /// plant's rate loop); default +∞, ω held as commanded (eq. 1).
     #[must_use]
     pub fn turn_accel_max(mut self, accel_max: f64) -> Self {
-        self.rate_loop = RateLoop { accel_max };
+        self.train.turn_accel_max = accel_max;
+        self
+    }
+
+    /// The agents' drive train (default [`DriveTrain::IDEAL`]: eq. 1).
+    #[must_use]
+    pub fn drive_train(mut self, train: DriveTrain) -> Self {
+        self.train = train;
         self
     }
 
@@ -83,6 +93,7 @@ impl KinematicPlant {
         self.heading.push(state.heading);
         self.speed.push(state.speed);
         self.turn_rate.push(0.0);
+        self.actuator.push(ActuatorSaturation::default());
         self.commands.push(Command {
             turn_rate: 0.0,
             accel: 0.0,
@@ -133,7 +144,14 @@ impl KinematicPlant {
         self.last_dt
     }
 
-    /// The commands applied over the last step (zero before the first).
+    /// Which drive-train bounds each agent's last step hit.
+    #[must_use]
+    pub fn actuator_saturation(&self, i: usize) -> ActuatorSaturation {
+        self.actuator[i]
+    }
+
+    /// The commands applied over the last step (zero before the first), u
+    /// as the drive train delivered it.
     #[must_use]
     pub fn commands(&self) -> &[Command] {
         &self.commands
@@ -157,16 +175,19 @@ impl KinematicPlant {
         let n = self.slots.len();
         let (x, y, heading, speed) = (&mut self.x[..n], &mut self.y[..n], &mut self.heading[..n], &mut self.speed[..n]);
         let (slots, commands, rates) = (&self.slots[..n], &mut self.commands[..n], &mut self.turn_rate[..n]);
+        let actuator = &mut self.actuator[..n];
         let half = 0.5 * dt;
-        let rate_loop = self.rate_loop;
+        let train = self.train;
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
             let command = self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, dt);
-            commands[i] = command;
-            let u = command.accel;
+            let drive = train.step(&command, state.speed, rates[i], dt);
+            commands[i] = Command { accel: drive.accel, ..command };
+            actuator[i] = drive.saturation;
+            let u = drive.accel;
             // Δθ over the first half-step and the whole step.
-            let turn = rate_loop.step(rates[i], command.turn_rate, dt);
-            let first = rate_loop.angle_at(rates[i], command.turn_rate, half);
+            let turn = drive.turn;
+            let first = drive.angle_at(half);
             rates[i] = turn.rate;
             // Headings at the start, middle and end of the step.
             let (s0, c0) = state.heading.sin_cos();

@@ -462,7 +462,7 @@ impl KinematicProbe {
             // Rolling exactly: the ground speed is the speed, at its largest over the step.
             self.ground_speed[i] = z.speed.abs().max((z.speed - command.accel * plant.last_dt()).abs());
             self.accel[i] = command.accel;
-            self.saturated[i] = command.saturation.any();
+            self.saturated[i] = command.saturation.any() || plant.actuator_saturation(i).any();
             self.sees_target[i] = match (&self.sensor, &target) {
                 (Some(s), Some(t)) => s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos()),
                 _ => false,

@@ -4,10 +4,12 @@
 //! | --- | --- |
 //! | [`kinematic`] | eq. (1) integrated exactly (RK4), the ground truth |
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
+//! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
+pub mod drive;
 pub mod kinematic;
 pub mod metrics;
 pub mod physics;

@@ -9,6 +9,7 @@
 use std::fmt;
 
 use super::KinematicPlant;
+use super::drive::DriveTrain;
 use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
 use crate::formation::Path;
@@ -105,6 +106,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
             safety_distance: a.safety_distance,
             contact_friction: a.contact_friction,
             restitution: a.restitution,
+            drive: a.drive,
         })
         .no_slip(a.no_slip)
         .dt(s.dt);
@@ -126,8 +128,18 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
 /// The kinematic plant for a scenario, with the probe that measures it.
 #[must_use]
 pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
-    let mut plant =
-        KinematicPlant::new(s.leaders.clone(), s.law, s.agent.limits).turn_accel_max(s.agent.turn_accel_max);
+    let a = &s.agent;
+    let train = DriveTrain {
+        kind: a.drive,
+        accel_max: a.limits.accel_max,
+        turn_accel_max: a.turn_accel_max,
+        // No tyres in the kinematic model: it rolls exactly.
+        yaw_grip: f64::INFINITY,
+        speed_max: a.limits.speed_max,
+        // A solid disc, as the physics plant's ball collider.
+        gyration_sq: 0.5 * a.radius * a.radius,
+    };
+    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits).drive_train(train);
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }

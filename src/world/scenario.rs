@@ -50,6 +50,7 @@ pub struct AgentSpec {
     pub contact_friction: f64,
     /// Bumper restitution, 0 to 1.
     pub restitution: f64,
+    pub drive: DriveKind,
     pub sensor: Option<Sensor>,
 }
 
@@ -59,6 +60,15 @@ impl AgentSpec {
     pub const BUMPER_FRICTION: f64 = 0.3;
     /// Default bumper restitution: almost no bounce.
     pub const BUMPER_RESTITUTION: f64 = 0.05;
+}
+
+/// How the agent's wheels drive it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DriveKind {
+    /// The paper's unicycle: u and ω bounded separately.
+    Unicycle,
+    /// Two wheels `track` m apart share one speed and force budget.
+    Differential { track: f64 },
 }
 
 /// The lateral no-slip constraint.

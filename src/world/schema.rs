@@ -52,6 +52,8 @@ pub struct AgentSection {
     /// `"ideal"` or `{ friction = μ }`.
     pub no_slip: Option<Spanned<toml::Value>>,
     pub contact_friction: Option<Number>,
+    /// `"unicycle"` or `{ differential = { track = w } }`.
+    pub drive: Option<Spanned<toml::Value>>,
     pub restitution: Option<Number>,
     pub sensor: Option<Spanned<SensorSection>>,
 }

@@ -10,7 +10,9 @@ use toml::Spanned;
 
 use super::error::{Source, WorldError};
 use super::ring;
-use super::scenario::{AgentSpec, Bound, EXPECTABLE_KEYS, Expectation, NoSlip, Obstacle, Scenario, TargetSpec};
+use super::scenario::{
+    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Expectation, NoSlip, Obstacle, Scenario, TargetSpec,
+};
 use super::schema::{self, Number, WorldFile};
 use crate::formation::{AgentState, Gains, Law, Leaders, Limits, Maneuver, Path, Slot, UnicycleTrack};
 use crate::geometry::{Vec2, wrap_angle};
@@ -189,6 +191,10 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
     let restitution = c.or(a.restitution.as_ref(), AgentSpec::BUMPER_RESTITUTION, |v| {
         c.check(v, "agent.restitution", |x| (0.0..=1.0).contains(&x), "0 ≤ restitution ≤ 1")
     })?;
+    let drive = match &a.drive {
+        None => DriveKind::Unicycle,
+        Some(v) => resolve_drive(c, v)?,
+    };
     let sensor = a.sensor.as_ref().map(|s| resolve_sensor(c, s)).transpose()?;
     Ok(AgentSpec {
         radius,
@@ -199,8 +205,34 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
         no_slip,
         contact_friction,
         restitution,
+        drive,
         sensor,
     })
+}
+
+fn resolve_drive(c: &Checker<'_>, value: &Spanned<toml::Value>) -> Result<DriveKind> {
+    let expected = "expected \"unicycle\" or { differential = { track = w } } with w > 0 (m)";
+    let track = match value.get_ref() {
+        toml::Value::String(s) if s == "unicycle" => return Ok(DriveKind::Unicycle),
+        toml::Value::Table(t) if t.len() == 1 => match t.get("differential") {
+            Some(toml::Value::Table(d)) if d.len() == 1 => d.get("track"),
+            _ => None,
+        },
+        _ => None,
+    };
+    let track = match track {
+        Some(toml::Value::Float(w)) => *w,
+        Some(toml::Value::Integer(w)) => *w as f64,
+        Some(other) => {
+            return Err(c.fail(value.span(), "agent.drive.differential.track", format!("{expected}, got {other}")));
+        }
+        None => return Err(c.fail(value.span(), "agent.drive", format!("{expected}, got {}", value.get_ref()))),
+    };
+    if track.is_finite() && (MIN_POSITIVE..=1e3).contains(&track) {
+        Ok(DriveKind::Differential { track })
+    } else {
+        Err(c.fail(value.span(), "agent.drive.differential.track", format!("{expected} (at most 1000), got {track}")))
+    }
 }
 
 fn resolve_no_slip(c: &Checker<'_>, value: &Spanned<toml::Value>) -> Result<NoSlip> {

@@ -22,6 +22,8 @@ pub struct AgentBody {
     pub contact_friction: f64,
     /// Restitution of the bumper, 0 (dead) to 1 (elastic).
     pub restitution: f64,
+    /// The paper's unicycle, or a differential drive.
+    pub drive: DriveKind,
 }
 
 impl Default for AgentBody {
@@ -33,12 +35,13 @@ impl Default for AgentBody {
             safety_distance: 0.3,
             contact_friction: AgentSpec::BUMPER_FRICTION,
             restitution: AgentSpec::BUMPER_RESTITUTION,
+            drive: DriveKind::Unicycle,
         }
     }
 }
 
-use crate::world::AgentSpec;
 pub use crate::world::Obstacle;
+use crate::world::{AgentSpec, DriveKind};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -202,6 +205,10 @@ impl PhysicsPlantBuilder {
         }
         if !(0.0..=1.0).contains(&self.body.restitution) {
             return Err(BuildError::Parameter { name: "restitution", value: self.body.restitution });
+        }
+        if let DriveKind::Differential { track } = self.body.drive {
+            positive("differential track", track)?;
+            positive("speed_max (a differential drive's wheel bound)", self.limits.speed_max)?;
         }
         if let NoSlip::Friction { mu } = self.no_slip {
             positive("friction mu", mu)?;

@@ -18,7 +18,7 @@
 //!    contact added; test the footprint against the target point. Then,
 //!    from the state just read, evaluate the law (eq. 5) against the
 //!    leaders at the new t, clamp it with [`Limits::saturate`], and turn
-//!    (ω, u) into actuator effort ([`actuators`]) for the *next* step: the
+//!    (ω, u) into actuator effort ([`drive`](crate::sim::drive)) for the *next* step: the
 //!    rate loop's Δθ, set as the body's turn rate over the step, and one
 //!    tyre force through the friction circle ([`no_slip`]). The law's
 //!    formation error (eq. 3) is kept for [`PhysicsPlant::record`]. The law
@@ -73,13 +73,12 @@
 //! velocity by dt/(2K), and the closed loop absorbs it; it shrinks linearly
 //! with dt (see `tests/physics_tracking.rs` for the measured bound).
 
-pub mod actuators;
 pub mod builder;
 pub mod footprint;
 pub mod no_slip;
 pub mod proximity;
 
-pub use actuators::{ActuatorLimits, ActuatorSaturation, Drive};
+pub use crate::sim::drive::{ActuatorSaturation, Drive, DriveKind, DriveTrain};
 pub use builder::{AgentBody, BuildError, Obstacle, PhysicsPlantBuilder};
 pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip, TyreImpulse, tyre_impulse, yaw_grip};
@@ -189,7 +188,7 @@ impl Effort {
 /// constraint, the body's mass and the steps.
 #[derive(Debug, Clone, Copy)]
 struct Actuation {
-    limits: ActuatorLimits,
+    train: DriveTrain,
     no_slip: NoSlip,
     mass: f64,
     dt: f64,
@@ -220,12 +219,13 @@ impl Actuation {
     /// and writes what it did into `effort[i]`.
     fn apply(&self, body: &mut RigidBody, command: &Command, motion: &Motion, effort: &mut Effort, i: usize) {
         let dt = self.dt;
-        let drive = self.limits.drive(command, motion.turn_rate, dt);
-        // h₁ = h₀ rotated by the rate loop's Δθ.
         let (sin, cos) = motion.trig;
+        let speed = motion.velocity.x * cos + motion.velocity.y * sin;
+        let drive = self.train.step(command, speed, motion.turn_rate, dt);
+        // h₁ = h₀ rotated by the rate loop's Δθ.
         let (sin_w, cos_w) = small_angle::sin_cos(drive.turn.angle);
         let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
-        let speed_next = motion.velocity.x * cos + motion.velocity.y * sin + drive.accel * dt;
+        let speed_next = speed + drive.accel * dt;
         let tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
         // The tyre's force D/dt, constant over the step: V₁ = V₀ + D/m, and
         // the displacement that of a constant force, (V₀ + D/2m)·dt (see
@@ -430,11 +430,13 @@ impl PhysicsPlant {
             law: b.law,
             limits: b.limits,
             actuation: Actuation {
-                limits: ActuatorLimits {
+                train: DriveTrain {
+                    kind: b.body.drive,
                     accel_max: b.limits.accel_max,
                     turn_accel_max: b.body.turn_accel_max,
-                    // The unicycle's tyre grips at the body's rim: lever = radius.
-                    yaw_grip: yaw_grip(b.no_slip, mass, inertia, b.body.radius),
+                    yaw_grip: yaw_grip(b.no_slip, mass, inertia, DriveTrain::yaw_lever(b.body.drive, b.body.radius)),
+                    speed_max: b.limits.speed_max,
+                    gyration_sq: inertia / mass,
                 },
                 no_slip: b.no_slip,
                 mass,

@@ -320,3 +320,47 @@ fn a_differential_drive_never_exceeds_speed_max_on_its_outer_wheel() {
     );
     assert!(wheel_limited > 0, "the wheel bound never acted");
 }
+
+/// An agent driven into a wall at 50° from its normal: with ideal grip it
+/// never moves across its heading, and it stays where it meets the wall (it
+/// can only roll, and rolling is into the wall; what is left is the contact
+/// solver's push-back against the drive, under a millimetre a second); with
+/// μ = 0.8 the wall's push across its heading stays within the grip, so it
+/// barely creeps.
+#[test]
+fn an_agent_pressed_into_a_wall_does_not_slide_along_it() {
+    let slide = |no_slip: NoSlip| {
+        let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.0, speed_max: 1.0 };
+        let heading = 50f64.to_radians();
+        let mut plant = open_loop(limits, no_slip, 0.01)
+            .obstacle(vigil::world::Obstacle::Box {
+                center: Vec2::new(2.0, 0.0),
+                half_extents: Vec2::new(0.5, 5.0),
+                angle: 0.0,
+            })
+            .agent(Slot::new(4.0, 0.0), AgentState::new(0.8, 0.0, heading, 0.5))
+            .build()
+            .unwrap();
+        for _ in 0..100 {
+            plant.step_with_controls(&[Controls { turn_rate: 0.0, accel: 1.0 }]);
+        }
+        let start = plant.agent(0).position();
+        let mut across = 0.0;
+        for _ in 0..300 {
+            plant.step_with_controls(&[Controls { turn_rate: 0.0, accel: 1.0 }]);
+            assert!(plant.agent(0).x < 1.5 - 0.25 + 0.01, "into the wall: x = {}", plant.agent(0).x);
+            across += plant.slip(0).abs() * plant.dt();
+        }
+        let end = plant.agent(0).position();
+        ((end.y - start.y) / 3.0, across, plant.contacts_total())
+    };
+    let (ideal, across, contacts) = slide(NoSlip::Ideal);
+    let (friction, _, _) = slide(NoSlip::Friction { mu: 0.8 });
+    println!(
+        "pressed into a wall at 50°: along it at {ideal:.1e} m/s (ideal, {across:.1e} m across its heading), {friction:.1e} m/s (μ = 0.8)"
+    );
+    assert_eq!(contacts, 1);
+    assert!(across < 1e-9, "ideal: moved {across} m across its heading");
+    assert!(ideal.abs() < 1e-3, "ideal: {ideal} m/s along the wall");
+    assert!(friction.abs() < 1e-2, "μ = 0.8: {friction} m/s along the wall");
+}

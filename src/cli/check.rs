@@ -25,7 +25,7 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     );
     let l = &s.agent.limits;
     println!(
-        "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, no-slip {:?})",
+        "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, |dω/dt| ≤ {:.0}°/s², no-slip {:?}, drive {:?})",
         s.slots.len(),
         s.agent.radius,
         s.agent.mass,
@@ -33,8 +33,11 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         l.speed_max,
         l.accel_max,
         l.turn_rate_max.to_degrees(),
-        s.agent.no_slip
+        s.agent.turn_accel_max.to_degrees(),
+        s.agent.no_slip,
+        s.agent.drive
     );
+    println!("  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
     if let Some(sensor) = &s.agent.sensor {
         println!(
             "  sensor: fov {:.1}°, range [{}, {}] m, axis {:.1}°",

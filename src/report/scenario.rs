@@ -4,7 +4,7 @@
 use serde_json::{Value, json};
 
 use crate::formation::Path;
-use crate::world::{NoSlip, Obstacle, Scenario};
+use crate::world::{DriveKind, NoSlip, Obstacle, Scenario};
 
 fn pair(v: crate::geometry::Vec2) -> Value {
     json!([v.x, v.y])
@@ -74,6 +74,12 @@ pub fn scenario_json(s: &Scenario) -> Value {
             "turn_accel_max_deg_s2": a.turn_accel_max.to_degrees(),
             "safety_distance": a.safety_distance,
             "no_slip": no_slip,
+            "drive": match a.drive {
+                DriveKind::Unicycle => json!("unicycle"),
+                DriveKind::Differential { track } => json!({ "differential": { "track": track } }),
+            },
+            "contact_friction": a.contact_friction,
+            "restitution": a.restitution,
             "sensor": sensor,
         },
         "controller": {

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Throughput of navground (https://github.com/idsia-robotics/navground) as a
+"""Throughput of navground (PyPI: navground) as a
 peer to Vigil's physics plant (`cargo bench --bench physics`): agent-steps per
 second for N agents, measured in one run on the same machine.
 

@@ -81,18 +81,8 @@ pub struct Drive {
     pub saturation: ActuatorSaturation,
     /// The rate loop ramped at the tyres' yaw grip, below the motor's bound.
     pub yaw_grip_limited: bool,
-    /// The loop that ran, from ω₀ toward the turn command it was given.
-    rate_loop: RateLoop,
-    from: f64,
-    toward: f64,
-}
-
-impl Drive {
-    /// Δθ after `t` (s) of the step, 0 ≤ t ≤ dt: the heading along the ramp.
-    #[must_use]
-    pub fn angle_at(&self, t: f64) -> f64 {
-        self.rate_loop.angle_at(self.from, self.toward, t)
-    }
+    /// The bound the rate loop ramped at, rad/s².
+    pub turn_accel: f64,
 }
 
 impl DriveTrain {
@@ -120,6 +110,7 @@ impl DriveTrain {
     /// The step for `command` on an agent at speed `speed` (m/s) turning at
     /// `turn_rate` (rad/s), over `dt` (s).
     #[must_use]
+    #[inline]
     pub fn step(&self, command: &Command, speed: f64, turn_rate: f64, dt: f64) -> Drive {
         match self.kind {
             DriveKind::Unicycle => self.unicycle(command, turn_rate, dt),
@@ -127,15 +118,14 @@ impl DriveTrain {
         }
     }
 
+    #[inline]
     fn unicycle(&self, command: &Command, turn_rate: f64, dt: f64) -> Drive {
         let accel = command.accel.clamp(-self.accel_max, self.accel_max);
         let grip_bound = self.yaw_grip < self.turn_accel_max;
         let rate_loop = RateLoop { accel_max: self.turn_accel_max.min(self.yaw_grip) };
         let turn = rate_loop.step(turn_rate, command.turn_rate, dt);
         Drive {
-            rate_loop,
-            from: turn_rate,
-            toward: command.turn_rate,
+            turn_accel: rate_loop.accel_max,
             accel,
             turn,
             saturation: ActuatorSaturation {
@@ -201,9 +191,7 @@ impl DriveTrain {
                 wheel_speed,
             },
             yaw_grip_limited: turn.limited && grip_bound,
-            rate_loop,
-            from: turn_rate,
-            toward: turn_command,
+            turn_accel: rate_loop.accel_max,
         }
     }
 }
@@ -276,7 +264,7 @@ mod tests {
                     // Wheel forces while ramping at the loop's α (the average
                     // Δω/dt is a lower bound of it): |m·u/2| + I·α/w ≤ m·u_max/2.
                     if d.turn.rate != rate {
-                        let ramp = d.rate_loop.accel_max;
+                        let ramp = d.turn_accel;
                         let per_wheel = 0.5 * d.accel.abs() + train.gyration_sq * ramp / (2.0 * half);
                         assert!(per_wheel <= 0.5 * train.accel_max + 1e-12, "wheel force {per_wheel}");
                         assert!((d.turn.rate - rate).abs() / dt <= ramp + 1e-9);

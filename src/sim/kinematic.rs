@@ -187,7 +187,7 @@ impl KinematicPlant {
             let u = drive.accel;
             // Δθ over the first half-step and the whole step.
             let turn = drive.turn;
-            let first = drive.angle_at(half);
+            let first = turn.half_angle;
             rates[i] = turn.rate;
             // Headings at the start, middle and end of the step.
             let (s0, c0) = state.heading.sin_cos();

@@ -32,6 +32,9 @@ pub struct RateStep {
     pub rate: f64,
     /// Δθ over the step, rad.
     pub angle: f64,
+    /// Δθ over the first half of the step, rad (for the kinematic plant's
+    /// mid-step heading).
+    pub half_angle: f64,
     /// The loop spent the whole step ramping (ω_c not reached).
     pub limited: bool,
 }
@@ -42,16 +45,22 @@ impl RateLoop {
 
     /// The loop's step from turn rate `rate` toward `command` (rad/s) over `dt` (s).
     #[must_use]
+    #[inline]
     pub fn step(&self, rate: f64, command: f64, dt: f64) -> RateStep {
         let change = command - rate;
         let reach = self.accel_max * dt;
+        let half = 0.5 * dt;
+        // Δθ after t while still ramping: ω₀·t + ½·(±α)·t².
+        let ramping = |t: f64| rate * t + 0.5 * (self.accel_max * t).copysign(change) * t;
         if change.abs() <= reach {
             // Reached at t* = |Δ|/α ≤ dt (t* = 0 when α = ∞).
-            let ramp = if self.accel_max.is_finite() { change.abs() / self.accel_max } else { 0.0 };
-            RateStep { rate: command, angle: command * dt - 0.5 * change * ramp, limited: false }
+            let ramp = if change == 0.0 { 0.0 } else { change.abs() / self.accel_max };
+            let deficit = 0.5 * change * ramp;
+            let half_angle = if ramp <= half { command * half - deficit } else { ramping(half) };
+            RateStep { rate: command, angle: command * dt - deficit, half_angle, limited: false }
         } else {
             let end = rate + reach.copysign(change);
-            RateStep { rate: end, angle: 0.5 * (rate + end) * dt, limited: true }
+            RateStep { rate: end, angle: 0.5 * (rate + end) * dt, half_angle: ramping(half), limited: true }
         }
     }
 
@@ -91,6 +100,8 @@ mod tests {
             assert!((step.angle - angle).abs() < 1e-9, "{rate} → {command}: Δθ {} vs {angle}", step.angle);
             assert!((step.rate - rate).abs() <= rate_loop.accel_max * dt + 1e-12);
             assert_eq!(step.limited, (command - rate).abs() > rate_loop.accel_max * dt);
+            let (_, half) = integrate(rate_loop, rate, command, 0.5 * dt);
+            assert!((step.half_angle - half).abs() < 1e-9, "{rate} → {command}: half Δθ {} vs {half}", step.half_angle);
         }
     }
 
@@ -99,6 +110,16 @@ mod tests {
         for &(rate, command, dt) in &[(0.3, -1.7, 0.01), (0.0, 0.1, 0.1), (-2.0, 5.0, 1e-3)] {
             let step = RateLoop::UNLIMITED.step(rate, command, dt);
             assert_eq!((step.rate, step.angle, step.limited), (command, command * dt, false));
+            assert_eq!(step.half_angle, command * (0.5 * dt));
+        }
+    }
+
+    #[test]
+    fn a_loop_that_cannot_turn_holds_the_rate() {
+        let frozen = RateLoop { accel_max: 0.0 };
+        for (rate, command) in [(0.5, 0.5), (0.5, 2.0), (-1.0, 0.0)] {
+            let step = frozen.step(rate, command, 0.1);
+            assert_eq!((step.rate, step.angle, step.half_angle), (rate, rate * 0.1, rate * 0.05));
         }
     }
 

@@ -11,7 +11,7 @@
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
-//! | [`sim`] | the kinematic and Rapier plants, the step loop, metrics |
+//! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!

@@ -52,9 +52,9 @@ fn friction_skids_on_a_turn_that_ideal_grip_holds() {
         worst
     };
     println!("1 m/s at 0.5 rad/s with μ = 0.8: max slip {gentle:.1e} m/s");
-    // Rolling exactly; what is left is the chord of an arc driven at
-    // changing speed against the mid-step heading, u·ω·dt²/12 ≈ 1e-6 m/s.
-    assert!(gentle < 1e-5);
+    // Rolling exactly: the step's displacement is (v₀h₀ + v₁h₁)·dt/2, the
+    // rolling term itself, so what is left is round-off.
+    assert!(gentle < 1e-9);
 }
 
 #[test]

@@ -8,7 +8,7 @@
 //! trapezoid of the step's end velocities), and turns the body by exactly
 //! the rate loop's Δθ. What is left is the trapezoid against the exact arc,
 //! O(dt³) a step: the gap is second order in dt and the same for any K.
-//! At dt = 0.01 it is 0.5–1.1 mm on these seeds (it was 1.6–2.7 cm
+//! At dt = 0.01 it is 0.5–2.3 mm on these seeds (it was 1.6–2.7 cm
 //! before the split, and fell only as 1/K).
 
 use std::f64::consts::{FRAC_PI_3, PI};

@@ -101,13 +101,20 @@ fn yaw_beyond_grip_is_not_applied() {
     let (mass, inertia) = plant.mass_properties();
     let yaw_grip = 0.1 * mass * GRAVITY * plant.agent_body().radius / inertia;
     assert!(yaw_grip < plant.agent_body().turn_accel_max);
-    let mut last = 0.0;
+    let (mut last, mut heading) = (0.0, plant.agent(0).heading);
     for k in 1..=20 {
         plant.step_with_controls(&[Controls { turn_rate: 5.0, accel: 0.0 }]);
         let rate = plant.turn_rate(0);
         assert!((rate - last - yaw_grip * 0.01).abs() < 1e-9, "step {k}: Δω = {}", rate - last);
         assert!(plant.traction_limited(0) && !plant.actuator_saturation(0).torque);
-        last = rate;
+        // The body itself turned along the ramp: Δθ = (ω₀ + ω₁)·dt/2.
+        let body = plant.world().bodies[plant.body_handle(0)].rotation().angle();
+        assert!(
+            (body - heading - 0.5 * (last + rate) * 0.01).abs() < 1e-12,
+            "step {k}: the body turned {}",
+            body - heading
+        );
+        (last, heading) = (rate, body);
     }
     println!("yaw grip μ·m·g·r/I = {:.1}°/s² (motor {:.0}°/s²)", yaw_grip.to_degrees(), 3600.0);
 }
@@ -363,4 +370,104 @@ fn an_agent_pressed_into_a_wall_does_not_slide_along_it() {
     assert!(across < 1e-9, "ideal: moved {across} m across its heading");
     assert!(ideal.abs() < 1e-3, "ideal: {ideal} m/s along the wall");
     assert!(friction.abs() < 1e-2, "μ = 0.8: {friction} m/s along the wall");
+}
+
+/// Two ideal agents on paths converging at ±5°, ±10° and ±20°: their
+/// contact is resolved by the engine (a push across the heading, seen in
+/// max_slip), and they never overlap more than a few millimetres.
+#[test]
+fn ideal_agents_meeting_at_a_glancing_angle_do_not_pass_through() {
+    for half_angle in [5.0f64, 10.0, 20.0] {
+        for no_slip in [NoSlip::Ideal, NoSlip::Friction { mu: 0.8 }] {
+            let a = half_angle.to_radians();
+            let mut plant = open_loop(Limits::NONE, no_slip, 0.01)
+                .agent(Slot::new(4.0, 0.0), AgentState::new(-3.0 * a.cos(), -3.0 * a.sin(), a, 1.0))
+                .agent(Slot::new(4.0, PI), AgentState::new(-3.0 * a.cos(), 3.0 * a.sin(), -a, 1.0))
+                .build()
+                .unwrap();
+            let mut recorder = MetricsRecorder::new(0.01, 0.0);
+            for _ in 0..600 {
+                plant.step_with_controls(&[Controls { turn_rate: 0.0, accel: 0.5 }; 2]);
+                plant.record(&mut recorder);
+                assert!(plant.agent(0).y <= plant.agent(1).y + 1e-9, "±{half_angle}°, {no_slip:?}: crossed");
+            }
+            let s = recorder.summary();
+            let overlap = -s.min_separation.unwrap();
+            println!(
+                "±{half_angle}°, {no_slip:?}: deepest overlap {overlap:.4} m, max slip {:.3} m/s, {} contact(s)",
+                s.max_slip, s.contacts
+            );
+            assert!(overlap < 0.01, "±{half_angle}°, {no_slip:?}: overlap {overlap} m");
+            assert!(s.contacts >= 1);
+        }
+    }
+}
+
+/// An agent driven into a wall from 0° to 80° off its normal, in both
+/// modes: one meeting, one contact, however long it presses.
+#[test]
+fn pressing_into_a_wall_is_one_contact() {
+    for incidence in [0.0f64, 10.0, 20.0, 30.0, 45.0, 60.0, 75.0, 80.0] {
+        for no_slip in [NoSlip::Ideal, NoSlip::Friction { mu: 0.8 }] {
+            let heading = (90.0 - incidence).to_radians();
+            let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.0, speed_max: 1.0 };
+            let wall = vigil::world::Obstacle::Box {
+                center: Vec2::new(0.0, 2.0),
+                half_extents: Vec2::new(20.0, 0.5),
+                angle: 0.0,
+            };
+            let mut plant = open_loop(limits, no_slip, 0.01)
+                .obstacle(wall)
+                .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, heading, 0.5))
+                .build()
+                .unwrap();
+            for _ in 0..1500 {
+                plant.step_with_controls(&[Controls { turn_rate: 0.0, accel: 1.0 }]);
+            }
+            assert_eq!(plant.contacts_total(), 1, "{incidence}° off the normal, {no_slip:?}");
+        }
+    }
+}
+
+/// With no speed bound to size the CCD margin from, agents that start at
+/// rest and accelerate hard at each other still meet: the margin follows
+/// each body's speed.
+#[test]
+fn agents_accelerating_without_a_speed_bound_do_not_tunnel() {
+    for accel in [20.0, 40.0, 80.0] {
+        for phase in 0..10 {
+            let gap = 3.0 + 0.1 * f64::from(phase);
+            let mut plant = open_loop(Limits::NONE, NoSlip::Ideal, 0.05)
+                .agent(Slot::new(4.0, 0.0), AgentState::new(-gap, 0.0, 0.0, 0.0))
+                .agent(Slot::new(4.0, PI), AgentState::new(gap, 0.0, PI, 0.0))
+                .build()
+                .unwrap();
+            for _ in 0..40 {
+                plant.step_with_controls(&[Controls { turn_rate: 0.0, accel }; 2]);
+                assert!(plant.agent(0).x < plant.agent(1).x, "{accel} m/s², phase {phase}: passed through");
+            }
+            assert!(plant.contacts_total() >= 1, "{accel} m/s², phase {phase}: no contact");
+        }
+    }
+}
+
+/// With a single Rapier substep (no velocity split), an agent rolling
+/// within its grip reads no slip: rolling is measured with the integrator's
+/// own weights.
+#[test]
+fn one_substep_rolls_without_slip() {
+    for no_slip in [NoSlip::Ideal, NoSlip::Friction { mu: 0.8 }] {
+        let mut plant = open_loop(Limits::NONE, no_slip, 0.01)
+            .substeps(1)
+            .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.0, 2.5))
+            .build()
+            .unwrap();
+        let mut worst = 0.0_f64;
+        for _ in 0..300 {
+            plant.step_with_controls(&[Controls { turn_rate: 1.0, accel: 0.1 }]);
+            worst = worst.max(plant.slip(0).abs());
+        }
+        println!("one substep, {no_slip:?}: max slip {worst:.1e} m/s");
+        assert!(worst < 1e-9, "{no_slip:?}: slip {worst} m/s");
+    }
 }

@@ -27,9 +27,10 @@
 //! 4. the speed at the step's end is held to |v₁| ≤ V_max − |ω₁|·w/2, the
 //!    outer wheel at V_max.
 //!
-//! If even braking at the bound cannot bring the outer wheel within V_max
-//! (a state reached only by a contact), the turn command is reduced to what
-//! the wheels allow and the loop re-run.
+//! If braking cannot make room for the turn, the ramp is slowed (by
+//! bisection) until it can. From a state already outside the envelope (a
+//! contact spun or pushed the agent there) the loop turns toward the
+//! command at the full ramp when that lowers |ω|, and the drive brakes.
 
 use super::rate_loop::{RateLoop, RateStep};
 use crate::formation::Command;
@@ -172,11 +173,15 @@ impl DriveTrain {
             }
             (rate_loop, turn, force, low, high) = allowed(feasible);
             if low > high {
-                // Outside the wheels' envelope already (a contact): brake hard.
-                (low, high) = (-force, -force);
-                if speed < 0.0 {
-                    (low, high) = (force, force);
+                // Outside the wheels' envelope already (a contact spun or
+                // pushed it): turn toward the command at the full ramp if
+                // that lowers |ω|, and brake with what is left.
+                let toward = allowed(1.0);
+                if toward.1.rate.abs() < turn_rate.abs() {
+                    (rate_loop, turn, force) = (toward.0, toward.1, toward.2);
                 }
+                let brake = if speed < 0.0 { force } else { -force };
+                (low, high) = (brake, brake);
             }
         }
         let accel = command.accel.clamp(low, high);
@@ -279,5 +284,25 @@ mod tests {
         let d = train.step(&cmd(8.0, 0.0), 2.0, 0.0, dt);
         assert!(d.accel < 0.0 && d.turn.rate > 0.0 && d.saturation.wheel_speed, "{d:?}");
         assert!((2.0 + d.accel * dt + d.turn.rate * half - 2.0).abs() < 1e-9);
+    }
+
+    /// Spun past its wheels' limit (v = 1.5, ω = 15, ω·w/2 = 3 > V_max),
+    /// the drive brings ω down at its full ramp while braking, step after
+    /// step, until the outer wheel is within V_max again.
+    #[test]
+    fn differential_spun_outside_its_envelope_spins_down() {
+        let train = DriveTrain { kind: DriveKind::Differential { track: 0.4 }, turn_accel_max: 100.0, ..UNICYCLE };
+        let (mut speed, mut rate, dt): (f64, f64, f64) = (1.5, 15.0, 0.02);
+        let ramp = 100f64.min(train.accel_max * 0.2 / train.gyration_sq);
+        let mut steps = 0;
+        while speed.abs() + rate.abs() * 0.2 > train.speed_max + 1e-12 {
+            let d = train.step(&cmd(0.0, 0.0), speed, rate, dt);
+            assert!((rate - d.turn.rate - ramp * dt).abs() < 1e-9, "ω {rate} → {}", d.turn.rate);
+            assert!(d.accel <= 0.0);
+            (speed, rate) = (speed + d.accel * dt, d.turn.rate);
+            steps += 1;
+            assert!(steps < 100, "still outside after {steps} steps: v {speed}, ω {rate}");
+        }
+        assert!(steps > 1);
     }
 }

@@ -47,6 +47,9 @@ impl RateLoop {
     #[must_use]
     #[inline]
     pub fn step(&self, rate: f64, command: f64, dt: f64) -> RateStep {
+        if dt <= 0.0 {
+            return RateStep { rate, angle: 0.0, half_angle: 0.0, limited: false };
+        }
         let change = command - rate;
         let reach = self.accel_max * dt;
         let half = 0.5 * dt;
@@ -111,6 +114,15 @@ mod tests {
             let step = RateLoop::UNLIMITED.step(rate, command, dt);
             assert_eq!((step.rate, step.angle, step.limited), (command, command * dt, false));
             assert_eq!(step.half_angle, command * (0.5 * dt));
+        }
+    }
+
+    #[test]
+    fn a_step_of_no_time_turns_nothing() {
+        for rate_loop in [RateLoop::UNLIMITED, RateLoop { accel_max: 3.0 }] {
+            let step = rate_loop.step(0.5, 2.0, 0.0);
+            assert_eq!((step.rate, step.angle, step.half_angle), (0.5, 0.0, 0.0));
+            assert_eq!(rate_loop.angle_at(0.5, 2.0, 0.0), 0.0);
         }
     }
 

@@ -209,6 +209,7 @@ impl PhysicsPlantBuilder {
         if let DriveKind::Differential { track } = self.body.drive {
             positive("differential track", track)?;
             positive("speed_max (a differential drive's wheel bound)", self.limits.speed_max)?;
+            positive("accel_max (a differential drive's wheel force bound)", self.limits.accel_max)?;
         }
         if let NoSlip::Friction { mu } = self.no_slip {
             positive("friction mu", mu)?;

@@ -35,24 +35,32 @@
 //! [`step_with_controls`](PhysicsPlant::step_with_controls) replaces the
 //! planned effort with its own before the engine steps.
 //!
-//! Nothing in the loop allocates once the plant is built. Results are
-//! deterministic: the same inputs give bit-identical trajectories.
-//!
-//! # Agreement with the kinematic plant
+//! Nothing in the loop allocates once the plant is built (the contact
+//! counter's list of touching pairs grows to the most pairs ever in touch,
+//! then is reused). Results are deterministic: the same inputs give
+//! bit-identical trajectories.
 //!
 //! # What "ideal" grip means under contacts
 //!
 //! The tyre force is set before the engine steps, so within a step the
-//! solver sees an agent as free sideways. In ideal mode the plant then
-//! holds the agent to its rolling path: the part of the step's
-//! displacement across the mid-step heading is taken back and the lateral
-//! velocity removed. An infinitely gripping robot is therefore never moved
-//! sideways, whoever pushes it; it is pushed only along its heading (it
-//! rolls), and what cannot give, a pusher of unbounded mass such as the
-//! kinematic target, overlaps it instead (`min_separation` shows how
-//! deep). The ground takes the lateral impulse, as it does for a real
-//! robot that does not slide. With `friction = μ` nothing is taken back:
-//! the push slides the agent until the tyre's bounded force stops it.
+//! solver sees an agent as free sideways. In ideal mode the lateral velocity
+//! is removed after every step, and:
+//!
+//! - **pushed by an obstacle or the target only**, bodies that do not give,
+//!   the agent is held to its rolling path: the part of the step's
+//!   displacement across the mid-step heading beyond rolling is taken back.
+//!   It is pushed only along its heading (it rolls, or stalls against a
+//!   wall), and the target, which cannot give either, overlaps it instead
+//!   (`min_separation` shows how deep);
+//! - **touching another agent**, the engine's resolution of the contact
+//!   stands, sideways part included, so two agents never pass through each
+//!   other; `max_slip` shows the push. (An infinitely gripping pair would
+//!   stall, its contact force growing until it cancels the drives; a solver
+//!   that sees the agents as free sideways cannot give that, and holding
+//!   both to their paths would let them overlap without bound.)
+//!
+//! With `friction = μ` nothing is taken back: a push slides the agent until
+//! the tyre's bounded force stops it.
 //!
 //! # Turning
 //!
@@ -65,13 +73,15 @@
 //!
 //! # Agreement with the kinematic plant
 //!
-//! Without contacts the step reproduces eq. (1) with the same rate loop,
-//! except for the engine's integrator: Rapier's substeps are symplectic
-//! Euler (velocity first, then position), so a body's position runs ahead
-//! of the held-control solution by a·dt²/(2K) per step (a the step's
-//! acceleration). The error does not accumulate: it is a time shift of the
-//! velocity by dt/(2K), and the closed loop absorbs it; it shrinks linearly
-//! with dt (see `tests/physics_tracking.rs` for the measured bound).
+//! Without contacts the step reproduces eq. (1) with the same drive train
+//! and rate loop. Rapier's K substeps are symplectic Euler, which would put
+//! a body under a step's constant force ΔV·dt/(2K) ahead of the exact
+//! motion; the velocity change is split so that the displacement is the
+//! exact (V₀ + V₁)·dt/2 (see `Actuation::substep_split`; with K = 1 it is
+//! V₁·dt). What is left is the trapezoid of the step's end velocities
+//! against the exact arc, O(dt³) a step: the gap to the kinematic plant is
+//! second order in dt and the same for any K ≥ 2 (measured in
+//! `tests/physics_tracking.rs`).
 
 pub mod builder;
 pub mod footprint;
@@ -127,6 +137,7 @@ struct Target {
 #[derive(Default)]
 struct Agents {
     handle: Vec<RigidBodyHandle>,
+    collider: Vec<ColliderHandle>,
     slot: Vec<Slot>,
     slot_distance: Vec<f64>,
     x: Vec<f64>,
@@ -204,6 +215,12 @@ struct Actuation {
     /// is exactly (V₀ + ΔV/2)·dt: the step moves the body as a constant
     /// force would in continuous time. (K = 1 leaves it as is: (0, 1).)
     substep_split: (f64, f64),
+    /// (w₀, w₁): the step's displacement is (w₀·V₀ + w₁·V₁)·dt, (½, ½) with
+    /// the split and (0, 1) with one substep; slip is measured against
+    /// rolling with the same weights.
+    rolling_weights: (f64, f64),
+    /// Soft-CCD margin at least, m (0: CCD off).
+    ccd_margin: Option<f64>,
 }
 
 /// The kinematic state of one agent as the actuators see it.
@@ -222,9 +239,7 @@ impl Actuation {
         let (sin, cos) = motion.trig;
         let speed = motion.velocity.x * cos + motion.velocity.y * sin;
         let drive = self.train.step(command, speed, motion.turn_rate, dt);
-        // h₁ = h₀ rotated by the rate loop's Δθ.
-        let (sin_w, cos_w) = small_angle::sin_cos(drive.turn.angle);
-        let h1 = Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w);
+        let h1 = rotated(motion.trig, drive.turn.angle);
         let speed_next = speed + drive.accel * dt;
         let tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
         // The tyre's force D/dt, constant over the step: V₁ = V₀ + D/m, and
@@ -234,6 +249,11 @@ impl Actuation {
         body.reset_forces(false);
         body.add_force(vector(tyre.impulse * (force_scale / dt)), false);
         body.set_linvel(vector(motion.velocity + tyre.impulse * (preset / self.mass)), false);
+        if let Some(margin) = self.ccd_margin {
+            // Speculative contacts out to where the body can be at the step's end.
+            let reach = (motion.velocity.norm() + tyre.impulse.norm() / self.mass) * dt;
+            body.set_soft_ccd_prediction(margin.max(1.5 * reach));
+        }
         // Turned by exactly Δθ over the step.
         let engine = engine_rate(drive.turn.angle / dt, self.substep);
         body.set_angvel(engine, false);
@@ -246,22 +266,29 @@ impl Actuation {
     }
 }
 
-/// Counts contacts from the solver: a contact is one episode of a collider
-/// pair's contact (from the engine's collision start to its stop) in which
-/// the solver pushed the two apart at least once. Speculative contacts that
-/// never pushed (a near miss inside the soft-CCD margin) do not count, and
-/// a pair that stays in contact counts once, however many steps it lasts.
+/// Counts contacts from the solver: a contact is one meeting of a collider
+/// pair in which the solver pushed the two apart at least once. Speculative
+/// contacts that never pushed (a near miss inside the soft-CCD margin) do
+/// not count, and a pair that stays in contact counts once, however many
+/// steps it lasts. A meeting ends when the engine reports the pair apart
+/// and the solver has not pushed it for [`CONTACT_GAP_STEPS`] steps: the
+/// engine's broad phase can drop and re-find a touching pair within a step
+/// or two (soft CCD reads the velocity the plant presets), which is one
+/// meeting, not two.
 #[derive(Default)]
 struct ContactCounter {
     state: Mutex<ContactEpisodes>,
 }
 
+/// Steps without a push, after the engine reports a pair apart, that end its meeting.
+const CONTACT_GAP_STEPS: u64 = 3;
+
 #[derive(Default)]
 struct ContactEpisodes {
-    /// Pairs in an episode already counted, sorted.
-    counted: Vec<(u64, u64)>,
-    /// Pairs whose episode ended this step.
-    stopped: Vec<(u64, u64)>,
+    /// Pairs in a counted meeting, sorted by key: (key, last step pushed, reported apart).
+    counted: Vec<((u64, u64), u64, bool)>,
+    /// The step being taken.
+    step: u64,
     started: u64,
 }
 
@@ -282,13 +309,10 @@ impl ContactCounter {
     /// Contacts that started in the step just taken.
     fn take(&self) -> u64 {
         let mut s = self.lock();
-        let ContactEpisodes { counted, stopped, started } = &mut *s;
-        if !stopped.is_empty() {
-            stopped.sort_unstable();
-            counted.retain(|p| stopped.binary_search(p).is_err());
-            stopped.clear();
-        }
-        std::mem::take(started)
+        let step = s.step;
+        s.counted.retain(|&(_, pushed, apart)| !apart || step < pushed + CONTACT_GAP_STEPS);
+        s.step += 1;
+        std::mem::take(&mut s.started)
     }
 }
 
@@ -300,8 +324,14 @@ impl EventHandler for ContactCounter {
         event: CollisionEvent,
         _: Option<&ContactPair>,
     ) {
-        if let CollisionEvent::Stopped(a, b, _) = event {
-            self.lock().stopped.push(pair_key(a, b));
+        let (a, b, apart) = match event {
+            CollisionEvent::Started(a, b, _) => (a, b, false),
+            CollisionEvent::Stopped(a, b, _) => (a, b, true),
+        };
+        let key = pair_key(a, b);
+        let mut s = self.lock();
+        if let Ok(at) = s.counted.binary_search_by_key(&key, |e| e.0) {
+            s.counted[at].2 = apart;
         }
     }
 
@@ -309,9 +339,13 @@ impl EventHandler for ContactCounter {
     fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, pair: &ContactPair, _: Real) {
         let key = pair_key(pair.collider1, pair.collider2);
         let mut s = self.lock();
-        if let Err(at) = s.counted.binary_search(&key) {
-            s.counted.insert(at, key);
-            s.started += 1;
+        let step = s.step;
+        match s.counted.binary_search_by_key(&key, |e| e.0) {
+            Ok(at) => s.counted[at] = (key, step, false),
+            Err(at) => {
+                s.counted.insert(at, (key, step, false));
+                s.started += 1;
+            }
         }
     }
 
@@ -333,6 +367,23 @@ fn body_rate(engine_rate: f64, substep: f64) -> f64 {
 
 /// rad per substep.
 const MAX_SUBSTEP_TURN: f64 = 1.5;
+
+/// The unit heading (sin θ, cos θ) = `trig` turned by `angle` (rad, small).
+fn rotated((sin, cos): (f64, f64), angle: f64) -> Vec2 {
+    let (sin_w, cos_w) = small_angle::sin_cos(angle);
+    Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w)
+}
+
+/// `user_data` of an agent's collider.
+const AGENT_COLLIDER: u128 = 1;
+
+/// Whether `collider` is in contact with another agent's collider.
+fn touches_agent(narrow_phase: &NarrowPhase, colliders: &ColliderSet, collider: ColliderHandle) -> bool {
+    narrow_phase.contact_pairs_with(collider).any(|pair| {
+        let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
+        pair.has_any_active_contact() && colliders.get(other).is_some_and(|c| c.user_data == AGENT_COLLIDER)
+    })
+}
 
 /// m: an ideal agent's sideways displacement in a step above this is a
 /// contact's and is taken back.
@@ -400,8 +451,10 @@ impl PhysicsPlant {
             let collider = bumper(ColliderBuilder::ball(b.body.radius))
                 .mass(b.body.mass)
                 .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
-                .contact_force_event_threshold(0.0);
-            let (handle, _) = world.insert(body, collider);
+                .contact_force_event_threshold(0.0)
+                .user_data(AGENT_COLLIDER);
+            let (handle, collider) = world.insert(body, collider);
+            agents.collider.push(collider);
             let props = world.bodies[handle].mass_properties().local_mprops;
             (mass, inertia) = (props.mass(), props.principal_inertia());
             agents.handle.push(handle);
@@ -448,6 +501,8 @@ impl PhysicsPlant {
                 } else {
                     (0.0, 1.0)
                 },
+                rolling_weights: if b.substeps > 1 { (0.5, 0.5) } else { (0.0, 1.0) },
+                ccd_margin: b.ccd.then_some(b.soft_ccd_speed * b.dt),
             },
             body: b.body,
             sensor: b.sensor.as_ref().map(FootprintTest::new),
@@ -528,8 +583,10 @@ impl PhysicsPlant {
         let ideal = self.actuation.no_slip == NoSlip::Ideal;
         let leaders = self.leaders.at(self.time);
         let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
+        let PhysicsWorld { bodies, narrow_phase, colliders, .. } = &mut self.world;
+        let (w0, w1) = self.actuation.rolling_weights;
         for i in 0..a.handle.len() {
-            let body = &mut self.world.bodies[a.handle[i]];
+            let body = &mut bodies[a.handle[i]];
             let rot = *body.rotation();
             let (sin, cos) = (rot.sin(), rot.cos());
             let mut velocity = vec2(body.linvel());
@@ -547,14 +604,17 @@ impl PhysicsPlant {
                 let mid = if mid.norm_squared() > 1e-12 { mid.normalize() } else { h1 };
                 let normal = Vec2::new(-mid.y, mid.x);
                 let mut moved = p - Vec2::new(a.x[i], a.y[i]);
-                let rolling = (0.5 * dt) * (a.speed[i] * h0 + speed * h1);
+                let rolling = dt * (w0 * a.speed[i] * h0 + w1 * speed * h1);
                 let mut lateral = (moved - rolling).dot(&normal);
                 if ideal {
-                    // Infinite grip: take back the sideways part of the step,
-                    // and the lateral velocity (set on the body with the next
-                    // step's effort). Without a contact the part is round-off
-                    // (~1e-14 m), left alone so the body is not marked moved.
-                    if lateral.abs() > IDEAL_LATERAL_TOLERANCE {
+                    // Infinite grip: take back the sideways part of a step in
+                    // which only obstacles or the target pushed the body (see
+                    // the module docs), and the lateral velocity (set on the
+                    // body with the next step's effort). Without a contact
+                    // the part is round-off (~1e-14 m), left alone so the body
+                    // is not marked moved.
+                    if lateral.abs() > IDEAL_LATERAL_TOLERANCE && !touches_agent(narrow_phase, colliders, a.collider[i])
+                    {
                         p -= lateral * normal;
                         moved -= lateral * normal;
                         lateral = 0.0;

@@ -31,6 +31,12 @@
 //!   pushing the body. (This is the combined-slip friction circle with the
 //!   force along the slip direction: a wheel asked to brake or accelerate
 //!   hard in a turn loses lateral grip in proportion, as a real one does.)
+//! - The yaw torque the tyres transmit is bounded on its own, at μ·m·g·ℓ
+//!   ([`yaw_grip`]); force and yaw torque do not share one grip. (A shared
+//!   friction ellipse starves the law's turns on low grip, since the law
+//!   does not know its grip: measured on `skid.toml`, coverage_settled
+//!   0.983 with separate bounds, 0.50 with the yaw torque served first and
+//!   0.0 with the force served first.)
 //!
 //! The body's velocity after the step is V₁ = V₀ + D/m with D scaled by
 //! c ∈ [0, 1]: a point between V₀ and v₁·h₁, so without contacts

@@ -109,6 +109,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(vigil::cli::CliError::OutputClosed) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("vigil: {e}");
             ExitCode::from(e.status())

@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use super::CliError;
+use super::{CliError, say};
 use crate::report::scenario::scenario_json;
 use crate::world;
 
@@ -11,11 +11,13 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     let s = world::load(path)?;
     if json {
         let text = serde_json::to_string_pretty(&scenario_json(&s)).map_err(|e| CliError::Failed(e.to_string()))?;
-        println!("{text}");
+        super::emit(&format!("{text}\n"))?;
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{}: ok — {}", path.display(), s.name);
-    println!(
+    let mut out = String::new();
+    say!(out, "{}: ok — {}", path.display(), s.name);
+    say!(
+        out,
         "  {} s at dt = {} s ({} steps), seed {}, settled from {} s",
         s.duration,
         s.dt,
@@ -24,7 +26,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         s.settle_time
     );
     let l = &s.agent.limits;
-    println!(
+    say!(
+        out,
         "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, |dω/dt| ≤ {:.0}°/s², no-slip {:?}, drive {:?})",
         s.slots.len(),
         s.agent.radius,
@@ -37,9 +40,10 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         s.agent.no_slip,
         s.agent.drive
     );
-    println!("  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
+    say!(out, "  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
     if let Some(sensor) = &s.agent.sensor {
-        println!(
+        say!(
+            out,
             "  sensor: fov {:.1}°, range [{}, {}] m, axis {:.1}°",
             sensor.fov_rad.to_degrees(),
             sensor.range_min,
@@ -48,7 +52,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         );
     }
     if let Some(t) = &s.target {
-        println!(
+        say!(
+            out,
             "  target: from ({}, {}) heading {:.1}° at {} m/s, turning {:.2}°/s, {} maneuvers",
             t.position.x,
             t.position.y,
@@ -59,7 +64,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         );
     }
     if let Some(r) = &s.ring {
-        println!(
+        say!(
+            out,
             "  ring: {} agents by rule `{}`, spacing {:.2}°{}",
             r.agents,
             r.rule,
@@ -67,7 +73,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
             r.case.as_ref().map_or(String::new(), |c| format!(", case {c}"))
         );
     }
-    println!(
+    say!(
+        out,
         "  slots (d m, α°): {}",
         s.slots
             .iter()
@@ -77,11 +84,12 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
             .join(" ")
     );
     if s.slots.len() > 12 {
-        println!("  … and {} more", s.slots.len() - 12);
+        say!(out, "  … and {} more", s.slots.len() - 12);
     }
-    println!("  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
+    say!(out, "  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
     for warning in s.unreachable_slots() {
-        println!("  warning: {warning}");
+        say!(out, "  warning: {warning}");
     }
+    super::emit(&out)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -5,6 +5,7 @@ pub mod plan;
 pub mod run;
 
 use std::fmt;
+use std::io::{self, Write};
 
 /// A command's failure, with its exit status.
 #[derive(Debug)]
@@ -13,6 +14,9 @@ pub enum CliError {
     Input(String),
     /// The run failed or an expectation was not met (exit 1).
     Failed(String),
+    /// Standard output was closed by its reader (a pipe to `head`): the
+    /// command ends quietly, as Unix tools do (exit 0).
+    OutputClosed,
 }
 
 impl CliError {
@@ -20,6 +24,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Failed(_) => 1,
+            CliError::OutputClosed => 0,
         }
     }
 }
@@ -28,9 +33,31 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Input(m) | CliError::Failed(m) => f.write_str(m),
+            CliError::OutputClosed => f.write_str("standard output was closed"),
         }
     }
 }
+
+/// Writes `text` to standard output: a closed pipe is
+/// [`CliError::OutputClosed`], any other failure (a full disk) an error
+/// with exit 1. Never a panic.
+pub fn emit(text: &str) -> Result<(), CliError> {
+    let mut out = io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Err(CliError::OutputClosed),
+        Err(e) => Err(CliError::Failed(format!("cannot write to standard output: {e}"))),
+    }
+}
+
+/// Appends one formatted line to a `String` (which cannot fail).
+macro_rules! say {
+    ($out:expr, $($arg:tt)*) => {{
+        $out.push_str(&format!($($arg)*));
+        $out.push('\n');
+    }};
+}
+pub(crate) use say;
 
 impl From<crate::world::WorldError> for CliError {
     fn from(e: crate::world::WorldError) -> Self {

@@ -66,9 +66,9 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
     let plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
     if json {
         let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
-        println!("{text}");
+        super::emit(&format!("{text}\n"))?;
     } else {
-        print!("{plan}");
+        super::emit(&plan.to_string())?;
     }
     Ok(ExitCode::SUCCESS)
 }

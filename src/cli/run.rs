@@ -120,12 +120,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         }
     }
     if args.json {
-        print!("{text}");
+        super::emit(&text)?;
     } else if !args.quiet {
-        print_summary(&scenario.name, plant, &metrics_json(&summary));
+        let mut out = summary_text(&scenario.name, plant, &metrics_json(&summary));
         for c in &checked {
-            println!("  expect {}", c.describe());
+            super::say!(out, "  expect {}", c.describe());
         }
+        super::emit(&out)?;
     }
     let unmet: Vec<String> = checked.iter().filter(|c| !c.met).map(|c| c.describe()).collect();
     if unmet.is_empty() {
@@ -135,13 +136,15 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
 }
 
-fn print_summary(name: &str, plant: PlantKind, metrics: &serde_json::Map<String, serde_json::Value>) {
-    println!("{name} — {} plant", plant.name());
+fn summary_text(name: &str, plant: PlantKind, metrics: &serde_json::Map<String, serde_json::Value>) -> String {
+    let mut out = String::new();
+    super::say!(out, "{name} — {} plant", plant.name());
     for (key, value) in metrics {
         let shown = match value.as_f64() {
             Some(v) if value.is_f64() => format!("{v:.6}"),
             _ => value.to_string(),
         };
-        println!("  {key:<22} {shown}");
+        super::say!(out, "  {key:<22} {shown}");
     }
+    out
 }

@@ -46,14 +46,15 @@ pub fn load(path: &std::path::Path) -> Result<Scenario, WorldError> {
 pub fn load_with(path: &std::path::Path, overrides: Overrides) -> Result<Scenario, WorldError> {
     let file = path.display().to_string();
     let fail = |message: String| WorldError { file: file.clone(), line: 0, column: 0, key: String::new(), message };
-    let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
-    if meta.len() > MAX_WORLD_BYTES as u64 {
-        return Err(fail(format!(
-            "the file is {} bytes; world files are limited to {MAX_WORLD_BYTES} bytes",
-            meta.len()
-        )));
+    // Read at most one byte past the limit, whatever the file claims to be
+    // (a device, a pipe, a file growing while read).
+    let reader = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::Read::take(reader, MAX_WORLD_BYTES as u64 + 1), &mut bytes)
+        .map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+    if bytes.len() > MAX_WORLD_BYTES {
+        return Err(fail(format!("the file is larger than {MAX_WORLD_BYTES} bytes, the limit for world files")));
     }
-    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
     parse_bytes(&bytes, &file, overrides)
 }
 

@@ -1,0 +1,105 @@
+//! The command line against an adversarial user: bounded reads, and
+//! standard output that is closed or full.
+
+use std::io::{Read, Write};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn vigil() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vigil"))
+}
+
+fn world(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds").join(name).display().to_string()
+}
+
+/// `/dev/zero` claims no size and never ends: read at most 16 MiB + 1 byte,
+/// then refuse.
+#[test]
+fn an_endless_device_is_refused_after_the_limit() {
+    let start = Instant::now();
+    let out = vigil().args(["check", "/dev/zero"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("larger than 16777216 bytes"), "{stderr}");
+    assert!(start.elapsed() < Duration::from_secs(20), "took {:?}", start.elapsed());
+}
+
+/// A pipe that keeps writing is cut at the limit too.
+#[test]
+fn an_endless_pipe_is_refused_after_the_limit() {
+    let mut child = vigil()
+        .args(["check", "/dev/stdin"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let chunk = "x = 1\n".repeat(10_000);
+        // Up to 64 MiB; stops as soon as vigil closes its end.
+        for _ in 0..(64 << 20) / chunk.len() {
+            if stdin.write_all(chunk.as_bytes()).is_err() {
+                return true;
+            }
+        }
+        false
+    });
+    let mut stderr = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    let status = child.wait().unwrap();
+    assert!(writer.join().unwrap(), "vigil read the whole 64 MiB");
+    assert_eq!(status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("larger than 16777216 bytes"), "{stderr}");
+}
+
+/// `vigil check … --json | head -1`: the reader goes away; vigil ends
+/// quietly, exit 0, no panic.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    for args in [vec!["check", "--json"], vec!["run", "--json", "--quiet", "--duration", "1"]] {
+        let mut child = vigil()
+            .args(&args)
+            .arg(world("swarm-1000.toml"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read one byte, then close the pipe.
+        let mut stdout = child.stdout.take().unwrap();
+        let mut byte = [0u8; 1];
+        let _ = stdout.read(&mut byte);
+        drop(stdout);
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}
+
+/// A full disk on standard output is an error with exit 1, never a panic.
+#[test]
+fn a_full_stdout_is_an_error() {
+    if !Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let cases = [
+        (vec!["check"], "hexagon.toml"),
+        (vec!["check", "--json"], "hexagon.toml"),
+        (vec!["run", "--json", "--quiet"], "hexagon.toml"),
+        (vec!["run"], "hexagon.toml"),
+        (vec!["plan"], "ring-paper.toml"),
+        (vec!["plan", "--json"], "ring-paper.toml"),
+    ];
+    for (args, name) in cases {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let out = vigil().args(&args).arg(world(name)).stdout(full).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains("cannot write to standard output"), "{args:?}: {stderr}");
+    }
+}

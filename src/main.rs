@@ -111,7 +111,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(vigil::cli::CliError::OutputClosed) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("vigil: {e}");
+            vigil::cli::warn(&format!("vigil: {e}"));
             ExitCode::from(e.status())
         }
     }

@@ -103,3 +103,37 @@ fn a_full_stdout_is_an_error() {
         assert!(stderr.contains("cannot write to standard output"), "{args:?}: {stderr}");
     }
 }
+
+/// A world named with a control character: plot.svg stays valid XML (no
+/// character XML 1.0 refuses), and the terminal sees an escape, not a bell.
+#[test]
+fn control_characters_in_a_name_reach_no_output_raw() {
+    let dir = std::env::temp_dir().join(format!("vigil-bell-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(world("hexagon.toml")).unwrap();
+    let text = text.replacen("[world]\n", "[world]\nname = \"ring \\u0007 bell \\u001b[31m red\"\n", 1);
+    // Without its [expect] block: a 2 s run cannot meet it.
+    let text = text
+        .lines()
+        .filter(|l| !l.starts_with("name = \"Fig"))
+        .take_while(|l| *l != "[expect]")
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.join("bell.toml");
+    std::fs::write(&path, &text).unwrap();
+    let out_dir = dir.join("out");
+    let out = vigil().args(["run", "--duration", "2"]).arg(&path).arg("--out").arg(&out_dir).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!stdout.contains('\u{7}') && !stdout.contains('\u{1b}'), "raw control characters on stdout: {stdout:?}");
+    assert!(stdout.contains("\\u{7}"), "{stdout}");
+    let svg = std::fs::read_to_string(out_dir.join("plot.svg")).unwrap();
+    assert!(
+        svg.chars().all(|c| !c.is_control() || matches!(c, '\t' | '\n' | '\r')),
+        "plot.svg holds a control character"
+    );
+    let check = vigil().arg("check").arg(&path).output().unwrap();
+    assert!(!String::from_utf8_lossy(&check.stdout).contains('\u{7}'));
+    let _ = std::fs::remove_dir_all(&dir);
+}

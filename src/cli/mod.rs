@@ -38,12 +38,37 @@ impl fmt::Display for CliError {
     }
 }
 
+/// `text` with every control character but newline and tab written as an
+/// escape (`\u{7}`), so that nothing a world file holds can drive the
+/// terminal.
+#[must_use]
+pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if c.is_control() && c != '\n' && c != '\t' {
+            out.push_str(&c.escape_unicode().to_string());
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// Prints one message line on standard error, [`printable`].
+pub fn warn(text: &str) {
+    let mut err = io::stderr().lock();
+    let _ = writeln!(err, "{}", printable(text));
+}
+
 /// Writes `text` to standard output: a closed pipe is
 /// [`CliError::OutputClosed`], any other failure (a full disk) an error
 /// with exit 1. Never a panic.
 pub fn emit(text: &str) -> Result<(), CliError> {
     let mut out = io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    match out.write_all(printable(text).as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Err(CliError::OutputClosed),
         Err(e) => Err(CliError::Failed(format!("cannot write to standard output: {e}"))),

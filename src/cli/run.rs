@@ -83,7 +83,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     if !args.quiet {
         for warning in scenario.unreachable_slots() {
-            eprintln!("vigil: warning: {}: {warning}", args.world.display());
+            super::warn(&format!("vigil: warning: {}: {warning}", args.world.display()));
         }
     }
     let mut outputs = match &args.out {

@@ -107,7 +107,7 @@ fn a_50_mb_world_is_refused_quickly_without_a_panic() {
         let out = vigil(&args);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{stderr}");
-        assert!(stderr.contains(world) && stderr.contains("limited to"), "{stderr}");
+        assert!(stderr.contains(world) && stderr.contains("the limit for world files"), "{stderr}");
         assert!(!stderr.contains("panicked"));
         assert!(started.elapsed().as_secs() < 10);
     }

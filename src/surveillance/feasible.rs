@@ -89,14 +89,14 @@ impl fmt::Display for Infeasible {
                 write!(f, "target speed must not be negative, got {v_t}")
             }
             Self::TooSlow { slowest, v_min } => {
-                write!(f, "the slowest ring agent would move at {slowest:.4} m/s, below speed_min {v_min}")
+                write!(f, "the slowest ring agent would move at {slowest} m/s, below speed_min {v_min}")
             }
             Self::TooFast { fastest, v_max } => {
-                write!(f, "the fastest ring agent would move at {fastest:.4} m/s, above speed_max {v_max}")
+                write!(f, "the fastest ring agent would move at {fastest} m/s, above speed_max {v_max}")
             }
             Self::TooSlowAndTooFast { slowest, v_min, fastest, v_max } => write!(
                 f,
-                "ring agents would move between {slowest:.4} and {fastest:.4} m/s, \
+                "ring agents would move between {slowest} and {fastest} m/s, \
                  outside [{v_min}, {v_max}]"
             ),
         }
@@ -157,7 +157,9 @@ impl SpeedLimits {
     }
 
     /// Eq. (10): the region (V_t, φ̇d) lies in, or why it lies in neither.
-    /// Points on a region's boundary are feasible.
+    /// Points on a region's boundary are feasible, up to a relative
+    /// [`BOUNDARY_TOLERANCE`] (a speed written in degrees per second and
+    /// converted to radians lands a few ulps off the boundary it was meant for).
     pub fn classify(&self, v_t: f64, spin_d: f64) -> Result<Case, Infeasible> {
         if !v_t.is_finite() || !spin_d.is_finite() {
             return Err(Infeasible::NotFinite);
@@ -167,7 +169,9 @@ impl SpeedLimits {
         }
         let (slowest, fastest) = ring_speed_range(v_t, spin_d);
         // Eq. (10): (V_t − |φ̇|d)² ≥ V_min², (V_t + |φ̇|d)² ≤ V_max².
-        match (slowest >= self.v_min, fastest <= self.v_max) {
+        let slow_enough = slowest >= self.v_min * (1.0 - BOUNDARY_TOLERANCE);
+        let fast_enough = fastest <= self.v_max * (1.0 + BOUNDARY_TOLERANCE);
+        match (slow_enough, fast_enough) {
             (true, true) if v_t >= spin_d.abs() => Ok(Case::I),
             (true, true) => Ok(Case::II),
             (false, true) => Err(Infeasible::TooSlow { slowest, v_min: self.v_min }),
@@ -178,6 +182,9 @@ impl SpeedLimits {
         }
     }
 }
+
+/// Relative tolerance of eq. (10)'s bounds.
+pub const BOUNDARY_TOLERANCE: f64 = 1e-9;
 
 /// Eq. (9) over all κ: the slowest and fastest ring speeds,
 /// |V_t − |φ̇d|| and V_t + |φ̇d|.
@@ -224,11 +231,18 @@ mod tests {
         let (v, w) = l.apex(Case::I);
         assert_eq!((v, w), (1.5, 0.5));
         assert_eq!(l.classify(v, w), Ok(Case::I));
-        assert!(l.classify(v, w + 1e-9).is_err());
+        assert!(l.classify(v, w + 1e-8).is_err());
+        // On the boundary up to round-off: 0.5 + 17.188733853925°/s · 5 m.
+        let spin_d = 17.188733853925f64.to_radians() * 5.0;
+        assert!(0.5 + spin_d > 2.0);
+        assert_eq!(l.classify(0.5, spin_d), Ok(Case::II));
+        // A refusal shows the numbers it compares in full.
+        let e = l.classify(v, w + 1e-8).unwrap_err().to_string();
+        assert!(e.contains("2.00000001"), "{e}");
         let (v, w) = l.apex(Case::II);
         assert_eq!((v, w), (0.5, 1.5));
         assert_eq!(l.classify(v, w), Ok(Case::II));
-        assert!(l.classify(v + 1e-9, w).is_err());
+        assert!(l.classify(v + 1e-8, w).is_err());
         assert!((l.apex_ratio() - 1.0 / 3.0).abs() < 1e-15);
     }
 }

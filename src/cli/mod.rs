@@ -17,6 +17,8 @@ pub enum CliError {
     /// Standard output was closed by its reader (a pipe to `head`): the
     /// command ends quietly, as Unix tools do (exit 0).
     OutputClosed,
+    /// SIGINT or SIGTERM ended the run: exit 128 + the signal (130, 143).
+    Interrupted { signal: i32 },
 }
 
 impl CliError {
@@ -25,6 +27,7 @@ impl CliError {
             CliError::Input(_) => 2,
             CliError::Failed(_) => 1,
             CliError::OutputClosed => 0,
+            CliError::Interrupted { signal } => u8::try_from(128 + signal).unwrap_or(1),
         }
     }
 }
@@ -34,6 +37,7 @@ impl fmt::Display for CliError {
         match self {
             CliError::Input(m) | CliError::Failed(m) => f.write_str(m),
             CliError::OutputClosed => f.write_str("standard output was closed"),
+            CliError::Interrupted { signal } => write!(f, "interrupted by signal {signal}; no outputs were written"),
         }
     }
 }

@@ -8,14 +8,18 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
-use crate::report::atomic::prepare;
+use crate::report::atomic::{OutputDir, OutputDirError, prepare};
 use crate::report::csv::TrajectoryCsv;
 use crate::report::figure::render;
 use crate::report::figure_recorder::FigureRecorder;
 use crate::report::summary::{check_expectations, metrics_json, summary_json};
+use crate::sim::run::RunError;
 use crate::sim::run::run as run_scenario;
 use crate::sim::{Observer, PlantKind, StepView};
 use crate::world::{self, Overrides};
+use signal_hook::consts::{SIGINT, SIGTERM};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub struct RunArgs {
     pub world: PathBuf,
@@ -44,19 +48,25 @@ impl Observer for Outputs {
 /// and only when stderr is a terminal.
 struct Progress {
     started: Instant,
+    last: Instant,
     enabled: bool,
     bar: Option<ProgressBar>,
 }
 
 impl Progress {
     fn new(enabled: bool) -> Self {
-        Self { started: Instant::now(), enabled: enabled && std::io::stderr().is_terminal(), bar: None }
+        let now = Instant::now();
+        Self { started: now, last: now, enabled: enabled && std::io::stderr().is_terminal(), bar: None }
     }
 
     fn update(&mut self, fraction: f64) {
         if !self.enabled || self.started.elapsed() < Duration::from_secs(1) {
             return;
         }
+        if self.bar.is_some() && fraction < 1.0 && self.last.elapsed() < Duration::from_millis(100) {
+            return;
+        }
+        self.last = Instant::now();
         let bar = self.bar.get_or_insert_with(|| {
             let bar = ProgressBar::new(1000);
             if let Ok(style) = ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed} / ~{duration}") {
@@ -74,6 +84,24 @@ impl Progress {
     }
 }
 
+/// The files a run with `--out` writes.
+const OUTPUT_FILES: [&str; 3] = ["trajectory.csv", "plot.svg", "summary.json"];
+
+fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
+    let message = format!("cannot write the outputs to {}: {e}", dir.display());
+    match e {
+        OutputDirError::Io(_) => CliError::Failed(message),
+        _ => CliError::Input(message),
+    }
+}
+
+/// Locks `dir` for this run and checks its outputs can be put in place.
+fn lock_output_dir(dir: &Path) -> Result<OutputDir, CliError> {
+    let locked = OutputDir::lock(dir).map_err(|e| output_dir_error(dir, e))?;
+    locked.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
+    Ok(locked)
+}
+
 fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
     CliError::Failed(format!("cannot write {what} {}: {e}", path.display()))
 }
@@ -86,37 +114,62 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             super::warn(&format!("vigil: warning: {}: {warning}", args.world.display()));
         }
     }
-    let mut outputs = match &args.out {
+    // The output folder is this run's until it ends: locked, and checked
+    // that every output can be put in place before the run starts.
+    let out_dir = match &args.out {
+        Some(dir) => Some(lock_output_dir(dir)?),
+        None => None,
+    };
+    let mut outputs = match &out_dir {
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| io_error("the output folder", dir, e))?;
-            let path = dir.join("trajectory.csv");
+            let path = dir.path().join("trajectory.csv");
             let csv = TrajectoryCsv::create(&path).map_err(|e| io_error("the trajectory", &path, e))?;
             Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
         }
         None => None,
     };
+    // SIGINT and SIGTERM stop the run between steps; the outputs' temporary
+    // files are then dropped, and so removed.
+    let signal = Arc::new(AtomicUsize::new(0));
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_usize(sig, Arc::clone(&signal), sig as usize)
+            .map_err(|e| CliError::Failed(format!("cannot watch for signal {sig}: {e}")))?;
+    }
     let mut progress = Progress::new(!args.quiet);
+    let mut tick = |f: f64| {
+        progress.update(f);
+        signal.load(Ordering::Relaxed) == 0
+    };
     let result = match outputs.as_mut() {
-        Some(o) => run_scenario(&scenario, plant, o, &mut |f| progress.update(f)),
-        None => run_scenario(&scenario, plant, &mut crate::sim::run::NoObserver, &mut |f| progress.update(f)),
+        Some(o) => run_scenario(&scenario, plant, o, &mut tick),
+        None => run_scenario(&scenario, plant, &mut crate::sim::run::NoObserver, &mut tick),
     };
     progress.finish();
-    let summary = result.map_err(|e| CliError::Failed(format!("{}: the run failed: {e}", args.world.display())))?;
+    let summary = match result {
+        Err(RunError::Stopped { .. }) => {
+            drop(outputs);
+            return Err(CliError::Interrupted { signal: signal.load(Ordering::Relaxed) as i32 });
+        }
+        r => r.map_err(|e| CliError::Failed(format!("{}: the run failed: {e}", args.world.display())))?,
+    };
     let checked = check_expectations(&summary, &scenario.expect);
     let document = summary_json(&summary, &scenario, plant, &checked);
     let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
-    if let (Some(dir), Some(o)) = (&args.out, outputs) {
+    if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
+        let dir = out_dir.path();
+        out_dir.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
         // All three are written and synced before any is renamed into place, and
         // summary.json goes last: a summary beside a trajectory and a figure
         // means those two are from its run. (Three renames are not one atomic
         // step; a rename failing midway is reported and leaves no temporary file.)
         let svg = render(&o.figure.finish());
-        let plot = prepare(&dir.join("plot.svg"), svg.as_bytes()).map_err(|e| io_error("the figure", dir, e))?;
-        let summary =
-            prepare(&dir.join("summary.json"), text.as_bytes()).map_err(|e| io_error("the summary", dir, e))?;
-        let trajectory = o.csv.finish().map_err(|e| io_error("the trajectory", dir, e))?;
+        let (plot_path, summary_path) = (dir.join("plot.svg"), dir.join("summary.json"));
+        let plot = prepare(&plot_path, svg.as_bytes()).map_err(|e| io_error("the figure", &plot_path, e))?;
+        let summary = prepare(&summary_path, text.as_bytes()).map_err(|e| io_error("the summary", &summary_path, e))?;
+        let trajectory = o.csv.finish().map_err(|e| io_error("the trajectory", &dir.join("trajectory.csv"), e))?;
         for file in [trajectory, plot, summary] {
-            file.commit().map_err(|e| io_error("the outputs in", dir, e))?;
+            let path = file.path().to_owned();
+            file.commit().map_err(|e| io_error("the output", &path, e))?;
         }
     }
     if args.json {

@@ -1,50 +1,65 @@
-//! Files written whole or not at all: write to a temporary file beside the
-//! destination, flush and sync it (seal), then rename it into place
-//! (commit). A temporary file that is dropped before its rename is removed.
+//! Files written whole or not at all, and an output folder that one run
+//! owns at a time.
+//!
+//! A file is written to a temporary file beside its destination, flushed
+//! and synced (sealed), then renamed into place (committed). Temporary
+//! files are created exclusively, with unpredictable names
+//! (`.trajectory.csv.<pid>.<random>.vigil-tmp`, by the `tempfile` crate: a
+//! planted file or symlink is never followed or overwritten), and removed
+//! when dropped before their rename.
+//!
+//! [`OutputDir::lock`] takes an exclusive lock on a folder (`.vigil.lock`
+//! in it) for as long as a run writes there: a second run refuses at once.
+//! Holding the lock, it removes temporary files of this naming pattern that
+//! a killed run left behind.
 
+use std::ffi::OsString;
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Distinguishes temporary files made by one process (threads included).
-static NEXT_TEMP: AtomicU64 = AtomicU64::new(0);
+/// The suffix of every temporary file.
+pub const TEMP_SUFFIX: &str = ".vigil-tmp";
+/// The lock file in an output folder.
+pub const LOCK_FILE: &str = ".vigil.lock";
 
 /// A file being written; it appears at its path only on [`Sealed::commit`].
 pub struct AtomicFile {
     path: PathBuf,
-    temp: PathBuf,
-    writer: Option<BufWriter<File>>,
+    writer: BufWriter<tempfile::NamedTempFile>,
 }
 
 /// A complete, synced temporary file waiting to be renamed into place.
 /// Dropped without a commit, it is removed.
 pub struct Sealed {
     path: PathBuf,
-    temp: PathBuf,
-    renamed: bool,
+    temp: tempfile::TempPath,
+}
+
+fn temp_prefix(path: &Path) -> OsString {
+    let mut prefix = OsString::from(".");
+    prefix.push(path.file_name().unwrap_or_default());
+    prefix.push(format!(".{}.", std::process::id()));
+    prefix
 }
 
 impl AtomicFile {
-    /// Starts writing `path`, through `path.<pid>-<n>.tmp` beside it.
+    /// Starts writing `path`, through an exclusive temporary file beside it.
     pub fn create(path: &Path) -> io::Result<Self> {
-        let mut name = path.file_name().unwrap_or_default().to_os_string();
-        name.push(format!(".{}-{}.tmp", std::process::id(), NEXT_TEMP.fetch_add(1, Ordering::Relaxed)));
-        let temp = path.with_file_name(name);
-        let file = File::create(&temp)?;
-        Ok(Self { path: path.to_owned(), temp, writer: Some(BufWriter::with_capacity(1 << 16, file)) })
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let file = tempfile::Builder::new().prefix(&temp_prefix(path)).suffix(TEMP_SUFFIX).tempfile_in(dir)?;
+        Ok(Self { path: path.to_owned(), writer: BufWriter::with_capacity(1 << 16, file) })
     }
 
     /// Flushes and syncs the temporary file; nothing is in place yet.
-    pub fn seal(mut self) -> io::Result<Sealed> {
-        let sealed = Sealed { path: self.path.clone(), temp: self.temp.clone(), renamed: false };
-        // From here on `sealed` owns the temporary file (and removes it on failure).
-        let writer = self.writer.take();
-        if let Some(writer) = writer {
-            let file = writer.into_inner().map_err(io::IntoInnerError::into_error)?;
-            file.sync_all()?;
-        }
-        Ok(sealed)
+    pub fn seal(self) -> io::Result<Sealed> {
+        let file = self.writer.into_inner().map_err(io::IntoInnerError::into_error)?;
+        // On an error here `file` is dropped, and with it the temporary file.
+        file.as_file().sync_all()?;
+        Ok(Sealed { path: self.path, temp: file.into_temp_path() })
     }
 
     /// Seals and renames the file into place.
@@ -54,37 +69,26 @@ impl AtomicFile {
 }
 
 impl Sealed {
-    /// Renames the file into place.
-    pub fn commit(mut self) -> io::Result<()> {
-        fs::rename(&self.temp, &self.path)?;
-        self.renamed = true;
-        Ok(())
+    /// The destination.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-}
 
-impl Drop for Sealed {
-    fn drop(&mut self) {
-        if !self.renamed {
-            let _ = fs::remove_file(&self.temp);
-        }
+    /// Renames the file into place (a symlink at the destination is
+    /// replaced, never followed). On failure the temporary file is removed.
+    pub fn commit(self) -> io::Result<()> {
+        self.temp.persist(&self.path).map_err(|e| e.error)
     }
 }
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer.as_mut().map_or(Ok(0), |w| w.write(buf))
+        self.writer.write(buf)
     }
 
     fn flush(&mut self) -> io::Result<()> {
-        self.writer.as_mut().map_or(Ok(()), Write::flush)
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.writer.take().is_some() {
-            let _ = fs::remove_file(&self.temp);
-        }
+        self.writer.flush()
     }
 }
 
@@ -100,14 +104,104 @@ pub fn write_file(path: &Path, contents: &[u8]) -> io::Result<()> {
     prepare(path, contents)?.commit()
 }
 
+/// Why a folder cannot take a run's outputs.
+#[derive(Debug)]
+pub enum OutputDirError {
+    /// The path exists and is not a folder.
+    NotAFolder,
+    /// Another process holds the folder's lock.
+    Busy,
+    /// A destination exists and cannot be replaced by a file (a folder).
+    Blocked(PathBuf),
+    Io(io::Error),
+}
+
+impl std::fmt::Display for OutputDirError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotAFolder => f.write_str("it is a file, not a folder"),
+            Self::Busy => f.write_str("another vigil run is writing there (it holds .vigil.lock)"),
+            Self::Blocked(p) => write!(f, "{} is in the way: it is not a file, so it cannot be replaced", p.display()),
+            Self::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl From<io::Error> for OutputDirError {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
+    }
+}
+
+/// An output folder locked for one run.
+pub struct OutputDir {
+    path: PathBuf,
+    _lock: File,
+}
+
+impl OutputDir {
+    /// Creates `path` if needed, takes its lock (or fails at once with
+    /// [`OutputDirError::Busy`]), and removes stale temporary files.
+    pub fn lock(path: &Path) -> Result<Self, OutputDirError> {
+        if path.exists() && !path.is_dir() {
+            return Err(OutputDirError::NotAFolder);
+        }
+        fs::create_dir_all(path)?;
+        let lock = fs::OpenOptions::new().create(true).truncate(false).write(true).open(path.join(LOCK_FILE))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => return Err(OutputDirError::Busy),
+            Err(fs::TryLockError::Error(e)) => return Err(e.into()),
+        }
+        // Holding the lock, no other run writes here: any temporary file of
+        // ours is a killed run's.
+        for entry in fs::read_dir(path)? {
+            let entry = entry?;
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            if name.starts_with('.') && name.ends_with(TEMP_SUFFIX) && entry.file_type()?.is_file() {
+                let _ = fs::remove_file(entry.path());
+            }
+        }
+        Ok(Self { path: path.to_owned(), _lock: lock })
+    }
+
+    /// The folder.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Checks that each of `names` can be replaced by a file: absent, a
+    /// file, or a symlink (replaced, not followed).
+    pub fn check_replaceable(&self, names: &[&str]) -> Result<(), OutputDirError> {
+        for name in names {
+            let dest = self.path.join(name);
+            match fs::symlink_metadata(&dest) {
+                Ok(meta) if meta.is_dir() => return Err(OutputDirError::Blocked(dest)),
+                Ok(_) => {}
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(e) => return Err(e.into()),
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn scratch(tag: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("vigil-atomic-{tag}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     #[test]
     fn nothing_appears_until_commit_and_failures_leave_nothing_behind() {
-        let dir = std::env::temp_dir().join(format!("vigil-atomic-{}", std::process::id()));
-        fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("commit");
         let path = dir.join("a.txt");
         {
             let mut f = AtomicFile::create(&path).unwrap();
@@ -128,6 +222,26 @@ mod tests {
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 1, "only the blocking folder should remain");
         write_file(&path, b"whole").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"whole");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_folder_is_locked_for_one_run_and_stale_temporaries_go() {
+        let dir = scratch("lock");
+        let stale = dir.join(format!(".trajectory.csv.1.abcdef{TEMP_SUFFIX}"));
+        fs::write(&stale, b"left by a killed run").unwrap();
+        let first = OutputDir::lock(&dir).unwrap();
+        assert!(!stale.exists(), "a stale temporary file stayed");
+        assert!(matches!(OutputDir::lock(&dir), Err(OutputDirError::Busy)));
+        drop(first);
+        let again = OutputDir::lock(&dir).unwrap();
+        fs::create_dir_all(dir.join("plot.svg")).unwrap();
+        assert!(matches!(again.check_replaceable(&["trajectory.csv", "plot.svg"]), Err(OutputDirError::Blocked(_))));
+        drop(again);
+        assert!(matches!(
+            OutputDir::lock(&dir.join("plot.svg").join("..").join(LOCK_FILE)),
+            Err(OutputDirError::NotAFolder)
+        ));
         fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -58,6 +58,8 @@ pub enum RunError {
     Observer(String),
     /// A state became NaN or infinite at time t (s).
     Diverged { time: f64 },
+    /// The progress callback asked to stop, at time t (s).
+    Stopped { time: f64 },
 }
 
 impl fmt::Display for RunError {
@@ -66,6 +68,7 @@ impl fmt::Display for RunError {
             RunError::Build(e) => write!(f, "cannot build the plant: {e}"),
             RunError::Observer(e) => write!(f, "{e}"),
             RunError::Diverged { time } => write!(f, "the simulation diverged (non-finite state) at t = {time:.3} s"),
+            RunError::Stopped { time } => write!(f, "stopped at t = {time:.3} s"),
         }
     }
 }
@@ -153,6 +156,9 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     (plant, probe)
 }
 
+/// Steps between two calls of a run's progress callback.
+pub const PROGRESS_EVERY: u64 = 64;
+
 /// Number of steps a scenario runs.
 #[must_use]
 pub fn step_count(s: &Scenario) -> u64 {
@@ -160,12 +166,13 @@ pub fn step_count(s: &Scenario) -> u64 {
 }
 
 /// Runs `scenario` on `kind`, reporting progress in [0, 1] to `progress`
-/// about a hundred times.
+/// every [`PROGRESS_EVERY`] steps (and at the end); the run stops with
+/// [`RunError::Stopped`] when it returns false.
 pub fn run(
     scenario: &Scenario,
     kind: PlantKind,
     observer: &mut dyn Observer,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Summary, RunError> {
     let steps = step_count(scenario);
     let mut sink = Fanout {
@@ -177,7 +184,7 @@ pub fn run(
         error: None,
         finite: true,
     };
-    let tick = (steps / 100).max(1);
+    let tick = PROGRESS_EVERY;
     let mut step_once: Box<dyn FnMut(&mut Fanout<'_>)> = match kind {
         PlantKind::Physics => {
             let mut plant = physics_plant(scenario).map_err(RunError::Build)?;
@@ -203,8 +210,8 @@ pub fn run(
         if !sink.finite {
             return Err(RunError::Diverged { time: k as f64 * scenario.dt });
         }
-        if k % tick == 0 {
-            progress(k as f64 / steps as f64);
+        if (k % tick == 0 || k == steps) && !progress(k as f64 / steps as f64) {
+            return Err(RunError::Stopped { time: k as f64 * scenario.dt });
         }
     }
     Ok(sink.recorder.summary())

@@ -124,3 +124,36 @@ fn the_kinematic_plant_feeds_the_same_recorder() {
     assert!(s.min_separation.unwrap() < 3.5 + 1e-3);
     assert_eq!(s.steps, 3000);
 }
+
+/// The kinematic plant resolves no contact, but counts overlaps as
+/// contacts with the physics plant's definition (a pair that starts
+/// touching): agents started at one point, agents crossing an obstacle,
+/// and the target running into an agent.
+#[test]
+fn the_kinematic_plant_counts_overlaps_as_contacts() {
+    // Three agents on one point: three pairs touching from the first step.
+    let mut plant = KinematicPlant::new(line_leaders(), Law::default(), Limits::NONE);
+    for k in 0..3 {
+        plant.add_agent(Slot::new(4.0, f64::from(k) * 2.0), AgentState::new(0.0, 0.0, 0.0, 1.0));
+    }
+    let mut probe = KinematicProbe::new(0.25, 0.3);
+    let mut recorder = MetricsRecorder::new(0.01, 0.0);
+    plant.step(0.01);
+    probe.record(&plant, &mut recorder);
+    let s = recorder.summary();
+    assert_eq!(s.contacts, 3);
+    assert!(s.min_separation.unwrap() < -0.4);
+    // obstacles.toml: the hexagon runs through a circle and a wall; on the
+    // kinematic plant the agents pass through, each crossing one contact.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/obstacles.toml");
+    let scenario = vigil::world::load(&path).unwrap();
+    let summary = vigil::sim::run::run(
+        &scenario,
+        vigil::sim::PlantKind::Kinematic,
+        &mut vigil::sim::run::NoObserver,
+        &mut |_| true,
+    )
+    .unwrap();
+    println!("obstacles.toml, kinematic: {} contacts, min separation {:?}", summary.contacts, summary.min_separation);
+    assert!(summary.contacts >= 2, "{} contacts", summary.contacts);
+}

@@ -25,6 +25,7 @@ use super::physics::proximity::Proximity;
 use crate::formation::{AgentState, Path, PointState, formation_error};
 use crate::geometry::Vec2;
 use crate::surveillance::{FootprintTest, Sensor};
+use crate::world::Obstacle;
 use serde::Serialize;
 use std::collections::BTreeSet;
 use std::time::Instant;
@@ -360,13 +361,22 @@ impl MetricsRecorder {
 
 /// Feeds a [`MetricsRecorder`] from the [`KinematicPlant`]: the exact sector
 /// test against the target's track, proximity by the same grid as the
-/// physics plant, no contacts and no slip.
+/// physics plant, no slip. The kinematic plant resolves no contact: bodies
+/// pass through each other. The probe counts overlaps as contacts, with the
+/// physics plant's definition (a pair that starts touching: agent–agent,
+/// agent–obstacle, agent–target).
 #[derive(Debug, Clone)]
 pub struct KinematicProbe {
     radius: f64,
     safety_distance: f64,
     sensor: Option<FootprintTest>,
     target: Option<Path>,
+    target_radius: f64,
+    obstacles: Vec<Obstacle>,
+    /// Pairs touching at the last record, sorted: (agent, other), other an
+    /// agent index, `OBSTACLE + k`, or `TARGET`.
+    touching: Vec<(u32, u32)>,
+    touching_now: Vec<(u32, u32)>,
     proximity: Proximity,
     slot_distance: Vec<f64>,
     distance_error: Vec<f64>,
@@ -392,6 +402,10 @@ impl KinematicProbe {
             safety_distance,
             sensor: None,
             target: None,
+            target_radius: 0.0,
+            obstacles: Vec::new(),
+            touching: Vec::new(),
+            touching_now: Vec::new(),
             proximity: Proximity::new(),
             slot_distance: Vec::new(),
             distance_error: Vec::new(),
@@ -419,6 +433,50 @@ impl KinematicProbe {
     pub fn target(mut self, path: Path) -> Self {
         self.target = Some(path);
         self
+    }
+
+    /// The target's disc radius, m, for contacts (default 0: a point).
+    #[must_use]
+    pub fn target_radius(mut self, radius: f64) -> Self {
+        self.target_radius = radius;
+        self
+    }
+
+    /// Obstacles the agents may overlap (counted as contacts, not resolved).
+    #[must_use]
+    pub fn obstacles(mut self, obstacles: &[Obstacle]) -> Self {
+        self.obstacles = obstacles.to_vec();
+        self
+    }
+
+    /// The pairs touching now, into `touching_now`; returns how many started.
+    fn contacts(&mut self, target: Option<Vec2>) -> u64 {
+        let (x, y, r) = (&self.x, &self.y, self.radius);
+        let now = &mut self.touching_now;
+        now.clear();
+        for &(i, j) in self.proximity.near_pairs() {
+            let (i, j) = (i as usize, j as usize);
+            if (x[i] - x[j]).hypot(y[i] - y[j]) <= 2.0 * r {
+                now.push((i as u32, j as u32));
+            }
+        }
+        for i in 0..x.len() {
+            let p = Vec2::new(x[i], y[i]);
+            for (k, o) in self.obstacles.iter().enumerate() {
+                if obstacle_distance(o, p) <= r {
+                    now.push((i as u32, OBSTACLE + k as u32));
+                }
+            }
+            if let Some(t) = target
+                && (t - p).norm() <= r + self.target_radius
+            {
+                now.push((i as u32, TARGET));
+            }
+        }
+        now.sort_unstable();
+        let started = now.iter().filter(|p| self.touching.binary_search(p).is_err()).count() as u64;
+        std::mem::swap(&mut self.touching, &mut self.touching_now);
+        started
     }
 
     /// Feeds the plant's state now (after its last step) to `recorder`.
@@ -469,6 +527,7 @@ impl KinematicProbe {
             };
         }
         self.proximity.update(&self.x, &self.y, self.radius, self.safety_distance);
+        let contacts_started = self.contacts(target.map(|t| t.position));
         let has_target = self.sensor.is_some() && target.is_some();
         recorder.record(&StepView {
             time: plant.time(),
@@ -489,8 +548,27 @@ impl KinematicProbe {
             target,
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
-            contacts_started: 0,
+            contacts_started,
         });
+    }
+}
+
+/// Other-body codes of [`KinematicProbe`]'s touching pairs.
+const OBSTACLE: u32 = 1 << 31;
+const TARGET: u32 = u32::MAX;
+
+/// Distance from `p` to obstacle `o`'s surface (0 inside), m.
+fn obstacle_distance(o: &Obstacle, p: Vec2) -> f64 {
+    match *o {
+        Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
+        Obstacle::Box { center, half_extents, angle } => {
+            let (sin, cos) = angle.sin_cos();
+            let d = p - center;
+            let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
+            let outside =
+                Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0));
+            outside.norm()
+        }
     }
 }
 

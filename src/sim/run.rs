@@ -151,9 +151,9 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         probe = probe.sensor(sensor);
     }
     if let Some(t) = &s.target {
-        probe = probe.target(Path::Unicycle(t.track.clone()));
+        probe = probe.target(Path::Unicycle(t.track.clone())).target_radius(t.radius);
     }
-    (plant, probe)
+    (plant, probe.obstacles(&s.obstacles))
 }
 
 /// Steps between two calls of a run's progress callback.

@@ -65,13 +65,13 @@ enum Command {
         #[arg(long, value_name = "B", required_unless_present = "world", conflicts_with = "world")]
         speed_max: Option<f64>,
         /// Sensor axis from the heading [90].
-        #[arg(long, value_name = "Q", conflicts_with = "world")]
+        #[arg(long, value_name = "Q", allow_negative_numbers = true, conflicts_with = "world")]
         axis_deg: Option<f64>,
         /// Size for one operating point: ring radius d (with --spin-deg-s and --target-speed).
         #[arg(long, value_name = "D", requires_all = ["spin_deg_s", "target_speed"], conflicts_with = "world")]
         radius: Option<f64>,
         /// φ̇, the ring's spin, °/s (signed, counter-clockwise > 0).
-        #[arg(long, value_name = "W", allow_hyphen_values = true, requires = "radius", conflicts_with = "world")]
+        #[arg(long, value_name = "W", allow_negative_numbers = true, requires = "radius", conflicts_with = "world")]
         spin_deg_s: Option<f64>,
         /// V_t, the target's speed, m/s.
         #[arg(long, value_name = "V", requires = "radius", conflicts_with = "world")]

@@ -137,3 +137,39 @@ fn control_characters_in_a_name_reach_no_output_raw() {
     assert!(!String::from_utf8_lossy(&check.stdout).contains('\u{7}'));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `vigil plan`'s flags obey the world file's rules, and take negative numbers.
+#[test]
+fn plan_flags_are_checked_like_world_keys() {
+    let base = ["plan", "--fov-deg", "90", "--speed-min", "1", "--speed-max", "2"];
+    for (extra, flag) in [
+        (vec!["--radius", "0", "--spin-deg-s", "4", "--target-speed", "1.5"], "--radius"),
+        (vec!["--radius=-5", "--spin-deg-s", "4", "--target-speed", "1.5"], "--radius"),
+        (vec!["--radius", "5", "--spin-deg-s", "4", "--target-speed", "1e300"], "--target-speed"),
+    ] {
+        let out = vigil().args(base).args(&extra).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {stderr}");
+        assert!(stderr.contains(&format!("`{flag}`")), "{extra:?}: {stderr}");
+    }
+    let out = vigil().args(["plan", "--fov-deg", "1e-300", "--speed-min", "1", "--speed-max", "2"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr.contains("0.01 ≤ fov_deg ≤ 360"), "{stderr}");
+    for axis in ["-90", "-45.5"] {
+        let out = vigil().args(base).args(["--axis-deg", axis]).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "--axis-deg {axis}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out =
+        vigil().args(base).args(["--radius", "5", "--spin-deg-s", "-4", "--target-speed", "1.5"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// A `--duration` that makes too many steps names the flag, not the file's dt.
+#[test]
+fn a_duration_override_is_blamed_on_the_flag() {
+    let out = vigil().args(["run", "--quiet", "--duration", "1e9"]).arg(world("hexagon.toml")).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("`--duration`") && !stderr.contains("world.dt"), "{stderr}");
+}

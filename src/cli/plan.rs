@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use super::CliError;
 use crate::surveillance::{Envelope, Plan, PlanRequest};
 use crate::world;
+use crate::world::validate::Rule;
 
 /// The sizing flags of `vigil plan` (degrees and m/s, as typed).
 #[derive(Debug, Clone, Copy)]
@@ -42,17 +43,24 @@ fn request_from_world(path: &Path) -> Result<PlanRequest, CliError> {
 }
 
 fn request_from_flags(f: &PlanFlags) -> Result<PlanRequest, CliError> {
-    let need =
-        |v: Option<f64>, flag: &str| v.ok_or_else(|| CliError::Input(format!("plan needs --{flag} (or a world file)")));
+    // The flags obey the world file's rules for the same quantities.
+    let check = |v: f64, flag: &str, rule: Rule| rule.check(v).map_err(|m| CliError::Input(format!("`--{flag}`: {m}")));
+    let need = |v: Option<f64>, flag: &str, rule: Rule| {
+        let v = v.ok_or_else(|| CliError::Input(format!("plan needs --{flag} (or a world file)")))?;
+        check(v, flag, rule)
+    };
     let mut request = PlanRequest::new(
-        need(f.fov_deg, "fov-deg")?.to_radians(),
-        need(f.speed_min, "speed-min")?,
-        need(f.speed_max, "speed-max")?,
+        need(f.fov_deg, "fov-deg", Rule::FovDeg)?.to_radians(),
+        need(f.speed_min, "speed-min", Rule::Positive)?,
+        need(f.speed_max, "speed-max", Rule::Positive)?,
     );
     if let Some(axis) = f.axis_deg {
-        request = request.axis(axis.to_radians());
+        request = request.axis(check(axis, "axis-deg", Rule::Finite)?.to_radians());
     }
     if let (Some(d), Some(spin), Some(v_t)) = (f.radius, f.spin_deg_s, f.target_speed) {
+        let d = check(d, "radius", Rule::Positive)?;
+        let spin = check(spin, "spin-deg-s", Rule::Finite)?;
+        let v_t = check(v_t, "target-speed", Rule::Positive)?;
         request = request.ring(d, spin.to_radians(), v_t);
     }
     Ok(request)

@@ -131,6 +131,14 @@ pub fn parse(text: &str, file: &str, overrides: Overrides) -> Result<Scenario, W
         if duration > validate::MAX_MAGNITUDE {
             return Err(fail(format!("expected a duration ≤ {:e} s, got {duration:e}", validate::MAX_MAGNITUDE)));
         }
+        let dt = *raw.world.dt.get_ref();
+        if duration / dt > validate::MAX_STEPS {
+            return Err(fail(format!(
+                "expected at most 10⁸ steps of the world's dt = {dt} s (a duration ≤ {} s), got {:.3e} steps",
+                validate::MAX_STEPS * dt,
+                duration / dt
+            )));
+        }
         raw.world.duration = toml::Spanned::new(raw.world.duration.span(), duration);
     }
     // A run cut short by --duration may end before settle_time: its settled

@@ -26,8 +26,46 @@ type Result<T> = std::result::Result<T, WorldError>;
 pub const MAX_MAGNITUDE: f64 = 1e9;
 /// Smallest value of a quantity that must be positive.
 pub const MIN_POSITIVE: f64 = 1e-9;
+/// The most steps a run may take.
+pub const MAX_STEPS: f64 = 1e8;
 /// Most agents a world may have (explicit slots or `agents = N`).
 pub const MAX_AGENTS: usize = 100_000;
+
+/// Smallest sensor field of view, degrees: narrower is no sensor a ring
+/// could be sized for.
+pub const MIN_FOV_DEG: f64 = 0.01;
+
+/// The rules every number obeys, in a world file and on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rule {
+    /// Finite, magnitude at most [`MAX_MAGNITUDE`].
+    Finite,
+    /// Finite and at least [`MIN_POSITIVE`].
+    Positive,
+    /// Finite and ≥ 0.
+    NonNegative,
+    /// A field of view: [`MIN_FOV_DEG`] ≤ γ ≤ 360.
+    FovDeg,
+}
+
+impl Rule {
+    /// `v` if it obeys the rule, else what was expected and what came.
+    pub fn check(self, v: f64) -> std::result::Result<f64, String> {
+        if !v.is_finite() {
+            return Err(format!("expected a finite number, got {v}"));
+        }
+        if v.abs() > MAX_MAGNITUDE {
+            return Err(format!("expected a number of magnitude ≤ {MAX_MAGNITUDE:e}, got {v:e}"));
+        }
+        let (ok, expected) = match self {
+            Rule::Finite => (true, ""),
+            Rule::Positive => (v >= MIN_POSITIVE, "a number > 0 (at least 1e-9)"),
+            Rule::NonNegative => (v >= 0.0, "a number ≥ 0"),
+            Rule::FovDeg => ((MIN_FOV_DEG..=360.0).contains(&v), "0.01 ≤ fov_deg ≤ 360"),
+        };
+        if ok { Ok(v) } else { Err(format!("expected {expected}, got {}", show(v))) }
+    }
+}
 
 /// Checks values against the source they came from.
 struct Checker<'a> {
@@ -41,14 +79,11 @@ impl Checker<'_> {
 
     /// A finite number of at most [`MAX_MAGNITUDE`] (so squares and products stay finite).
     fn finite(&self, value: &Number, key: &str) -> Result<f64> {
-        let v = *value.get_ref();
-        if !v.is_finite() {
-            Err(self.fail(value.span(), key, format!("expected a finite number, got {v}")))
-        } else if v.abs() > MAX_MAGNITUDE {
-            Err(self.fail(value.span(), key, format!("expected a number of magnitude ≤ {MAX_MAGNITUDE:e}, got {v:e}")))
-        } else {
-            Ok(v)
-        }
+        self.rule(value, key, Rule::Finite)
+    }
+
+    fn rule(&self, value: &Number, key: &str, rule: Rule) -> Result<f64> {
+        rule.check(*value.get_ref()).map_err(|m| self.fail(value.span(), key, m))
     }
 
     /// A finite number satisfying `ok`, else `expected`.
@@ -58,11 +93,25 @@ impl Checker<'_> {
     }
 
     fn positive(&self, value: &Number, key: &str) -> Result<f64> {
-        self.check(value, key, |v| v >= MIN_POSITIVE, "a number > 0 (at least 1e-9)")
+        self.rule(value, key, Rule::Positive)
     }
 
     fn non_negative(&self, value: &Number, key: &str) -> Result<f64> {
-        self.check(value, key, |v| v >= 0.0, "a number ≥ 0")
+        self.rule(value, key, Rule::NonNegative)
+    }
+
+    /// Two numbers, each at least [`MIN_POSITIVE`].
+    fn positive_pair(&self, value: &Spanned<[f64; 2]>, key: &str, what: &str) -> Result<Vec2> {
+        let p = self.pair(value, key)?;
+        if p.x >= MIN_POSITIVE && p.y >= MIN_POSITIVE {
+            Ok(p)
+        } else {
+            Err(self.fail(
+                value.span(),
+                key,
+                format!("expected {what} > 0 (at least 1e-9), got [{}, {}]", show(p.x), show(p.y)),
+            ))
+        }
     }
 
     fn or(&self, value: Option<&Number>, default: f64, f: impl Fn(&Number) -> Result<f64>) -> Result<f64> {
@@ -107,7 +156,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     if dt > duration {
         return Err(c.fail(w.dt.span(), "world.dt", format!("expected 0 < dt ≤ duration ({duration} s), got {dt}")));
     }
-    if duration / dt > 1e8 {
+    if duration / dt > MAX_STEPS {
         return Err(c.fail(w.dt.span(), "world.dt", format!("expected at most 10⁸ steps, got {:.3e}", duration / dt)));
     }
     let seed = match &w.seed {
@@ -133,7 +182,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     };
 
     let agent = resolve_agent(&c, &file.agent)?;
-    let law = resolve_controller(&c, &file.controller)?;
+    let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
     let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
     let formation = file.formation.get_ref();
     let (leaders, slots, ring) = resolve_formation(&c, &file.formation, target.as_ref(), &agent)?;
@@ -240,8 +289,14 @@ fn resolve_no_slip(c: &Checker<'_>, value: &Spanned<toml::Value>) -> Result<NoSl
     match value.get_ref() {
         toml::Value::String(s) if s == "ideal" => Ok(NoSlip::Ideal),
         toml::Value::Table(t) if t.len() == 1 => match t.get("friction") {
-            Some(toml::Value::Float(mu)) if mu.is_finite() && *mu > 0.0 => Ok(NoSlip::Friction { mu: *mu }),
-            Some(toml::Value::Integer(mu)) if *mu > 0 => Ok(NoSlip::Friction { mu: *mu as f64 }),
+            Some(toml::Value::Float(mu)) => Rule::Positive
+                .check(*mu)
+                .map(|mu| NoSlip::Friction { mu })
+                .map_err(|m| c.fail(value.span(), "agent.no_slip.friction", m)),
+            Some(toml::Value::Integer(mu)) => Rule::Positive
+                .check(*mu as f64)
+                .map(|mu| NoSlip::Friction { mu })
+                .map_err(|m| c.fail(value.span(), "agent.no_slip.friction", m)),
             Some(other) => Err(c.fail(value.span(), "agent.no_slip.friction", format!("{expected}, got {other}"))),
             None => Err(c.fail(value.span(), "agent.no_slip", format!("{expected}, got {}", value.get_ref()))),
         },
@@ -251,7 +306,7 @@ fn resolve_no_slip(c: &Checker<'_>, value: &Spanned<toml::Value>) -> Result<NoSl
 
 fn resolve_sensor(c: &Checker<'_>, s: &Spanned<schema::SensorSection>) -> Result<Sensor> {
     let s = s.get_ref();
-    let fov = c.check(&s.fov_deg, "agent.sensor.fov_deg", |v| v > 0.0 && v <= 360.0, "0 < fov_deg ≤ 360")?;
+    let fov = c.rule(&s.fov_deg, "agent.sensor.fov_deg", Rule::FovDeg)?;
     let range_min = c.or(s.range_min.as_ref(), 0.0, |v| c.non_negative(v, "agent.sensor.range_min"))?;
     let range_max = c.check(&s.range_max, "agent.sensor.range_max", |v| v > range_min, "range_max > range_min")?;
     let axis = c.or(s.axis_deg.as_ref(), 90.0, |v| c.finite(v, "agent.sensor.axis_deg"))?;
@@ -259,14 +314,10 @@ fn resolve_sensor(c: &Checker<'_>, s: &Spanned<schema::SensorSection>) -> Result
         .map_err(|e| c.fail(s.fov_deg.span(), "agent.sensor", e.to_string()))
 }
 
-fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection) -> Result<Law> {
+fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection, speed_max: f64) -> Result<Law> {
     let positive_pair = |v: &Spanned<[f64; 2]>, key: &str| -> Result<[f64; 2]> {
-        let p = c.pair(v, key)?;
-        if p.x > 0.0 && p.y > 0.0 {
-            Ok([p.x, p.y])
-        } else {
-            Err(c.fail(v.span(), key, format!("expected two gains > 0, got [{}, {}]", p.x, p.y)))
-        }
+        let p = c.positive_pair(v, key, "two gains")?;
+        Ok([p.x, p.y])
     };
     let [lambda_distance, lambda_angle] =
         s.lambda.as_ref().map_or(Ok([1.0, 1.0]), |v| positive_pair(v, "controller.lambda"))?;
@@ -274,6 +325,13 @@ fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection) -> Result<
         s.gamma.as_ref().map_or(Ok([2.0, 2.0]), |v| positive_pair(v, "controller.gamma"))?;
     let mut law = Law::new(Gains { lambda_distance, lambda_angle, gamma_distance, gamma_angle });
     law.speed_floor = c.or(s.speed_floor.as_ref(), law.speed_floor, |v| c.positive(v, "controller.speed_floor"))?;
+    if let Some(v) = s.speed_floor.as_ref().filter(|_| law.speed_floor >= speed_max) {
+        return Err(c.fail(
+            v.span(),
+            "controller.speed_floor",
+            format!("expected a speed floor below speed_max ({speed_max} m/s), got {}", show(law.speed_floor)),
+        ));
+    }
     law.leader_clearance = c.or(s.leader_clearance.as_ref(), law.leader_clearance, |v| {
         c.check(v, "controller.leader_clearance", |x| x > 0.0 && x < 1.0, "0 < leader_clearance < 1")
     })?;
@@ -590,14 +648,7 @@ fn resolve_obstacle(c: &Checker<'_>, spanned: &Spanned<schema::ObstacleSection>,
     match o.shape.get_ref().as_str() {
         "box" => {
             let size = c.required(o.size.as_ref(), o.shape.span(), &key("size"), "a box needs [width, height]")?;
-            let s = c.pair(size, &key("size"))?;
-            if s.x <= 0.0 || s.y <= 0.0 {
-                return Err(c.fail(
-                    size.span(),
-                    &key("size"),
-                    format!("expected a width and height > 0, got [{}, {}]", s.x, s.y),
-                ));
-            }
+            let s = c.positive_pair(size, &key("size"), "a width and height")?;
             if let Some(r) = &o.radius {
                 return Err(c.fail(r.span(), &key("radius"), "a box takes `size`, not `radius`"));
             }
@@ -635,6 +686,16 @@ fn resolve_expect(c: &Checker<'_>, table: &Spanned<toml::Table>) -> Result<Vec<E
         } else {
             return Err(c.fail(table.span(), &key, "expected a summary key ending in _min or _max"));
         };
+        if metric == "wall_s" || metric == "agent_steps_per_s" {
+            return Err(c.fail(
+                table.span(),
+                &key,
+                format!(
+                    "`{metric}` is a timing key: it measures the machine, not the run (the same world and seed \
+                     give the same result at any speed), so it cannot be expected; benchmark speed with `cargo bench`"
+                ),
+            ));
+        }
         if !EXPECTABLE_KEYS.contains(&metric) {
             return Err(c.fail(
                 table.span(),
@@ -643,10 +704,11 @@ fn resolve_expect(c: &Checker<'_>, table: &Spanned<toml::Table>) -> Result<Vec<E
             ));
         }
         let v = match value {
-            toml::Value::Float(f) if f.is_finite() => *f,
+            toml::Value::Float(f) => *f,
             toml::Value::Integer(i) => *i as f64,
             other => return Err(c.fail(table.span(), &key, format!("expected a finite number, got {other}"))),
         };
+        let v = Rule::Finite.check(v).map_err(|m| c.fail(table.span(), &key, m))?;
         out.push(Expectation { key: metric.to_owned(), bound, value: v });
     }
     Ok(out)

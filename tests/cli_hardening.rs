@@ -173,3 +173,29 @@ fn a_duration_override_is_blamed_on_the_flag() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("`--duration`") && !stderr.contains("world.dt"), "{stderr}");
 }
+
+/// trajectory.csv starts at t = 0, prints times as k·dt without binary
+/// noise, and keeps the target's heading within (−180°, 180°].
+#[test]
+fn trajectory_times_and_headings_are_clean() {
+    let dir = std::env::temp_dir().join(format!("vigil-csv-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = vigil()
+        .args(["run", "--quiet", "--duration", "30"])
+        .arg(world("skid.toml"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows[0][0], "0", "the first row is not t = 0");
+    for r in &rows {
+        assert!(r[0].len() <= 8, "time printed with noise: {}", r[0]);
+        let heading: f64 = r[4].parse().unwrap();
+        assert!(heading > -180.0 - 1e-9 && heading <= 180.0 + 1e-9, "{}: heading {heading}", r[1]);
+    }
+    assert!(rows.iter().any(|r| r[0] == "0.9"), "no row at t = 0.9");
+    let _ = std::fs::remove_dir_all(&dir);
+}

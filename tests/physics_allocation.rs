@@ -62,16 +62,23 @@ fn bare_rapier_allocations(agents: &[(Slot, AgentState)], warm_up: usize, steps:
     let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
     let mut handles = Vec::new();
     for (_, s) in agents {
+        // The plant's engine set-up: CCD (bullet and soft), contact events.
         let body = RigidBodyBuilder::dynamic()
             .translation(Vector::new(s.x, s.y))
             .linvel(Vector::new(s.speed * s.heading.cos(), s.speed * s.heading.sin()))
-            .can_sleep(false);
-        handles.push(
-            world.insert(body, ColliderBuilder::ball(0.25).mass(1.0).active_events(ActiveEvents::COLLISION_EVENTS)).0,
-        );
+            .can_sleep(false)
+            .ccd_enabled(true)
+            .soft_ccd_prediction(0.06);
+        let collider = ColliderBuilder::ball(0.25)
+            .mass(1.0)
+            .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+            .contact_force_event_threshold(0.0);
+        handles.push(world.insert(body, collider).0);
     }
     // The target: a kinematic ball moved every step, as in the plant.
-    let target = world.insert(RigidBodyBuilder::kinematic_position_based(), ColliderBuilder::ball(0.3)).0;
+    let target = world
+        .insert(RigidBodyBuilder::kinematic_position_based().soft_ccd_prediction(0.06), ColliderBuilder::ball(0.3))
+        .0;
     // Any controller touches its bodies every step; Rapier records each
     // mutably borrowed body for its change tracking.
     let step = |world: &mut PhysicsWorld, k: usize| {
@@ -81,6 +88,7 @@ fn bare_rapier_allocations(agents: &[(Slot, AgentState)], warm_up: usize, steps:
             let body = &mut world.bodies[h];
             body.reset_forces(false);
             body.add_force(Vector::new(0.1, 0.0), false);
+            body.set_soft_ccd_prediction(0.06);
         }
         world.step_with_events(&(), &());
     };

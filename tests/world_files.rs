@@ -29,7 +29,9 @@ fn shipped(name: &str) -> std::path::PathBuf {
 #[test]
 fn a_minimal_world_takes_the_documented_defaults() {
     let s = world::parse(MINIMAL, "minimal.toml", Overrides::default()).unwrap();
-    assert_eq!(s.name, "minimal.toml");
+    // The file stem, not the path as typed.
+    assert_eq!(s.name, "minimal");
+    assert_eq!(world::parse(MINIMAL, "some/dir/minimal.toml", Overrides::default()).unwrap().name, "minimal");
     assert_eq!((s.seed, s.settle_time, s.record_every), (0, 0.0, 10));
     assert_eq!((s.agent.radius, s.agent.mass, s.agent.safety_distance), (0.25, 1.0, 0.3));
     assert_eq!((s.agent.limits.speed_min, s.agent.limits.speed_max, s.agent.limits.accel_max), (1.0, 2.0, 3.0));

@@ -28,7 +28,7 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     let l = &s.agent.limits;
     say!(
         out,
-        "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, |dω/dt| ≤ {:.0}°/s², no-slip {:?}, drive {:?})",
+        "  agents: {} × (r = {} m, m = {} kg, v ∈ [{}, {}] m/s, |u| ≤ {} m/s², |ω| ≤ {:.1}°/s, |dω/dt| ≤ {:.0}°/s², no-slip {}, drive {})",
         s.slots.len(),
         s.agent.radius,
         s.agent.mass,
@@ -37,8 +37,14 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         l.accel_max,
         l.turn_rate_max.to_degrees(),
         s.agent.turn_accel_max.to_degrees(),
-        s.agent.no_slip,
-        s.agent.drive
+        match s.agent.no_slip {
+            world::NoSlip::Ideal => "ideal".to_owned(),
+            world::NoSlip::Friction { mu } => format!("friction μ = {mu}"),
+        },
+        match s.agent.drive {
+            world::DriveKind::Unicycle => "unicycle".to_owned(),
+            world::DriveKind::Differential { track } => format!("differential, track {track} m"),
+        }
     );
     say!(out, "  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
     if let Some(sensor) = &s.agent.sensor {
@@ -79,7 +85,7 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         s.slots
             .iter()
             .take(12)
-            .map(|sl| format!("({}, {:.1})", sl.distance, sl.alpha.to_degrees()))
+            .map(|sl| format!("({}, {})", sl.distance, angle_deg(sl.alpha)))
             .collect::<Vec<_>>()
             .join(" ")
     );
@@ -92,4 +98,13 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     }
     super::emit(&out)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// An angle in degrees with as many digits as it takes (at most 12
+/// significant), so that distinct slots never print alike.
+fn angle_deg(rad: f64) -> String {
+    let deg = rad.to_degrees();
+    let rounded = format!("{deg:.10}");
+    let trimmed = rounded.trim_end_matches('0').trim_end_matches('.');
+    if trimmed == "-0" { "0".to_owned() } else { trimmed.to_owned() }
 }

@@ -20,13 +20,19 @@ pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_
 pub struct TrajectoryCsv {
     file: AtomicFile,
     line: String,
+    /// Decimals that hold a multiple of the step exactly.
+    decimals: usize,
 }
 
 impl TrajectoryCsv {
-    pub fn create(path: &Path) -> std::io::Result<Self> {
+    /// Starts `path` for a run with steps of `dt` (s).
+    pub fn create(path: &Path, dt: f64) -> std::io::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         file.write_all(HEADER.as_bytes())?;
-        Ok(Self { file, line: String::with_capacity(256) })
+        // dt's own decimals and three more: k·dt printed without the noise
+        // of its binary product (0.8999999999999999 for 90 × 0.01).
+        let decimals = ((-dt.log10()).ceil().max(0.0) as usize + 3).min(17);
+        Ok(Self { file, line: String::with_capacity(256), decimals })
     }
 
     /// The complete file, synced, ready to be renamed into place.
@@ -35,10 +41,16 @@ impl TrajectoryCsv {
     }
 }
 
+/// `t` (s) with `decimals` decimals, trailing zeros dropped.
+fn time_text(t: f64, decimals: usize) -> String {
+    let text = format!("{t:.decimals$}");
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+}
+
 impl Observer for TrajectoryCsv {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         use std::fmt::Write as _;
-        let t = v.time;
+        let t = time_text(v.time, self.decimals);
         for i in 0..v.x.len() {
             self.line.clear();
             let sees = v.sees_target.map_or("", |s| if s[i] { "1" } else { "0" });
@@ -66,7 +78,7 @@ impl Observer for TrajectoryCsv {
                 "{t},target,{},{},{},{speed},{},0,,,",
                 target.position.x,
                 target.position.y,
-                target.heading.to_degrees(),
+                crate::geometry::wrap_angle(target.heading).to_degrees(),
                 turn_rate.to_degrees(),
             );
             self.file.write_all(self.line.as_bytes()).map_err(|e| format!("cannot write trajectory.csv: {e}"))?;

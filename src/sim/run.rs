@@ -3,7 +3,8 @@
 //! `record_every`-th step to an [`Observer`] (the outputs), and return the
 //! summary.
 //!
-//! The loop per step is `plant.step()` then one [`StepView`] handed to the
+//! The observer sees the state at t = 0 first (the metrics do not). The
+//! loop per step is `plant.step()` then one [`StepView`] handed to the
 //! recorder and, when due, the observer. Nothing in the loop allocates.
 
 use std::fmt;
@@ -98,6 +99,19 @@ impl StepSink for Fanout<'_> {
     }
 }
 
+/// Hands one view to the observer only (the metrics never see it): the
+/// state at t = 0, before the first step.
+struct ObserveOnly<'a, 'b> {
+    observer: &'a mut &'b mut dyn Observer,
+    error: Option<String>,
+}
+
+impl StepSink for ObserveOnly<'_, '_> {
+    fn record(&mut self, view: &StepView<'_>) {
+        self.error = self.observer.observe(view).err();
+    }
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
@@ -188,6 +202,11 @@ pub fn run(
     let mut step_once: Box<dyn FnMut(&mut Fanout<'_>)> = match kind {
         PlantKind::Physics => {
             let mut plant = physics_plant(scenario).map_err(RunError::Build)?;
+            let mut initial = ObserveOnly { observer: &mut sink.observer, error: None };
+            plant.record(&mut initial);
+            if let Some(e) = initial.error {
+                return Err(RunError::Observer(e));
+            }
             Box::new(move |sink| {
                 plant.step();
                 plant.record(sink);
@@ -195,6 +214,13 @@ pub fn run(
         }
         PlantKind::Kinematic => {
             let (mut plant, mut probe) = kinematic_plant(scenario);
+            // A copy records t = 0, so the probe's own contact bookkeeping
+            // starts with the first step, as the physics plant's does.
+            let mut initial = ObserveOnly { observer: &mut sink.observer, error: None };
+            probe.clone().record(&plant, &mut initial);
+            if let Some(e) = initial.error {
+                return Err(RunError::Observer(e));
+            }
             let dt = scenario.dt;
             Box::new(move |sink| {
                 plant.step(dt);

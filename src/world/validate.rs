@@ -193,7 +193,10 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     Ok(Scenario {
-        name: w.name.clone().unwrap_or_else(|| src.file.to_owned()),
+        name: w.name.clone().unwrap_or_else(|| {
+            let stem = std::path::Path::new(src.file).file_stem().map(|s| s.to_string_lossy().into_owned());
+            stem.filter(|s| !s.is_empty()).unwrap_or_else(|| src.file.to_owned())
+        }),
         duration,
         dt,
         seed,

@@ -138,3 +138,57 @@ fn slots_the_speed_window_cannot_hold_are_reported() {
         assert!((lo - (w - 1.5).abs()).abs() < 1e-3 && (hi - (w + 1.5)).abs() < 1e-3, "slot {i}: {lo}..{hi}");
     }
 }
+
+/// Legal but absurd worlds are said so (check prints these; run warns on
+/// stderr); a run beyond the work bound is refused with the estimate.
+#[test]
+fn absurd_worlds_are_warned_about_or_refused() {
+    let with = |world_extra: &str, formation: &str, extra: &str| {
+        format!(
+            "[world]\nduration = 10.0\ndt = 0.01\n{world_extra}\n[formation]\nleader = \"path\"\n{formation}\n\
+             [formation.path]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.5]\n{extra}"
+        )
+    };
+    let two = "slots = [ { d = 4.0, alpha_deg = 30.0 }, { d = 4.0, alpha_deg = 90.0 } ]";
+    let warns = |text: &str, needle: &str| {
+        let s = world::parse(text, "absurd.toml", Overrides::default()).unwrap();
+        let w = s.warnings();
+        assert!(w.iter().any(|m| m.contains(needle)), "no warning with {needle:?} in {w:?}");
+    };
+    warns(&with("", "slots = [ { d = 4.0, alpha_deg = 30.0 }, { d = 4.0, alpha_deg = 30.0 } ]", ""), "coincide");
+    warns(
+        &with("", "slots = [ { d = 4.0, alpha_deg = 30.0 }, { d = 4.0, alpha_deg = 31.0 } ]", ""),
+        "closer than two agent radii",
+    );
+    warns(
+        &with(
+            "",
+            two,
+            "[initial]\nposes = [ { x = 0.0, y = 0.0, heading_deg = 0.0, speed = 1.0 }, { x = 0.1, y = 0.0, heading_deg = 0.0, speed = 1.0 } ]\n",
+        ),
+        "start overlapping",
+    );
+    warns(
+        &with("", two, "[[obstacle]]\nshape = \"circle\"\ncenter = [0.0, 0.0]\nradius = 100.0\n"),
+        "inside or touching obstacle 0",
+    );
+    warns(&with("", two, "").replace("dt = 0.01", "dt = 5.0"), "coarse");
+    warns(&with("", two, "").replace("dt = 0.01", "dt = 1e-5"), "the run will be long");
+    warns(
+        &with("", two, "").replace("duration = 10.0", "duration = 10.005").replace("dt = 0.01", "dt = 0.01"),
+        "not a whole number of steps",
+    );
+    // 9,945 agents on a 5 m ring: closer than two radii.
+    warns(&with("", "radius = 5.0\nagents = 9945", ""), "closer than two agent radii");
+    // The work bound: 10,000 agents × 10⁶ steps.
+    let huge = with("", "radius = 2000.0\nagents = 10000", "").replace("duration = 10.0", "duration = 10000.0");
+    let e = world::parse(&huge, "absurd.toml", Overrides::default()).unwrap_err().to_string();
+    assert!(e.contains("agent-steps") && e.contains("10000 agents × 1000000 steps"), "{e}");
+    // Shipped worlds: none of these but the swarm's few overlapping starts.
+    for name in
+        ["hexagon.toml", "ring-paper.toml", "ring-naive.toml", "ring-slow-target.toml", "skid.toml", "obstacles.toml"]
+    {
+        let s = world::load(&shipped(name)).unwrap();
+        assert!(s.warnings().is_empty(), "{name}: {:?}", s.warnings());
+    }
+}

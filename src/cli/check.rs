@@ -93,7 +93,7 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         say!(out, "  … and {} more", s.slots.len() - 12);
     }
     say!(out, "  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
-    for warning in s.unreachable_slots() {
+    for warning in s.warnings() {
         say!(out, "  warning: {warning}");
     }
     super::emit(&out)?;

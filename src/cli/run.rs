@@ -110,7 +110,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     if !args.quiet {
-        for warning in scenario.unreachable_slots() {
+        for warning in scenario.warnings() {
             super::warn(&format!("vigil: warning: {}: {warning}", args.world.display()));
         }
     }

@@ -180,6 +180,66 @@ impl Scenario {
         range.into_iter().enumerate().map(|(i, (lo, hi))| (i, lo, hi)).collect()
     }
 
+    /// Everything legal but likely unintended, one message each: slots the
+    /// speed window cannot hold, a step far outside the tested range, a
+    /// duration that is not a whole number of steps, slots that coincide or
+    /// overlap, agents that start overlapping, agents or the target that
+    /// start inside an obstacle.
+    #[must_use]
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = self.unreachable_slots();
+        let steps = (self.duration / self.dt).round().max(1.0);
+        if self.dt > 0.1 {
+            out.push(format!("dt = {} s is coarse: the law and the engine are tested up to dt = 0.1 s", self.dt));
+        }
+        if self.dt < 1e-4 {
+            out.push(format!("dt = {} s makes {steps:e} steps: the run will be long", self.dt));
+        }
+        if ((self.duration / self.dt) - steps).abs() > 1e-9 * steps {
+            out.push(format!(
+                "duration {} s is not a whole number of steps of dt = {} s: the run takes {steps} steps, {} s",
+                self.duration,
+                self.dt,
+                steps * self.dt
+            ));
+        }
+        let r = self.agent.radius;
+        let leaders = self.leaders.at(0.0);
+        let slot_points: Vec<Vec2> =
+            self.slots.iter().map(|s| leaders.first.position + s.offset(leaders.frame_angle())).collect();
+        let (same, close) = close_pairs(&slot_points, 2.0 * r);
+        if same > 0 {
+            out.push(format!("{same} pair(s) of slots coincide: their agents would sit on each other"));
+        }
+        if close > same {
+            out.push(format!(
+                "{} pair(s) of slots are closer than two agent radii ({} m): their agents would overlap",
+                close - same,
+                2.0 * r
+            ));
+        }
+        let starts: Vec<Vec2> = self.initial.iter().map(|z| Vec2::new(z.x, z.y)).collect();
+        let (_, overlapping) = close_pairs(&starts, 2.0 * r);
+        if overlapping > 0 {
+            out.push(format!(
+                "{overlapping} pair(s) of agents start overlapping{}: expect heavy contact at the start",
+                if overlapping >= CLOSE_PAIRS_COUNTED { " (at least)" } else { "" }
+            ));
+        }
+        for (k, o) in self.obstacles.iter().enumerate() {
+            let inside = starts.iter().filter(|&&p| obstacle_gap(o, p) < r).count();
+            if inside > 0 {
+                out.push(format!("{inside} agent(s) start inside or touching obstacle {k}"));
+            }
+            if let Some(t) = &self.target
+                && obstacle_gap(o, t.position) < t.radius
+            {
+                out.push(format!("the target starts inside or touching obstacle {k}"));
+            }
+        }
+        out
+    }
+
     /// Slots whose zero-error speed leaves the speed window the law keeps
     /// (max(V_min, speed floor) to V_max): agents there cannot settle.
     #[must_use]
@@ -193,5 +253,40 @@ impl Scenario {
                 format!("slot {i} needs speeds from {lo:.3} to {hi:.3} m/s, outside [{low}, {high}]: its agent cannot settle")
             })
             .collect()
+    }
+}
+
+/// Counting close pairs stops here (a dense start can hold billions).
+const CLOSE_PAIRS_COUNTED: usize = 10_000;
+
+/// (pairs at the same point, pairs closer than `within`) among `points`,
+/// by a sweep along x; counts stop at [`CLOSE_PAIRS_COUNTED`].
+fn close_pairs(points: &[Vec2], within: f64) -> (usize, usize) {
+    let mut sorted: Vec<Vec2> = points.iter().copied().filter(|p| p.x.is_finite() && p.y.is_finite()).collect();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let (mut same, mut close) = (0, 0);
+    for i in 0..sorted.len() {
+        for j in i + 1..sorted.len() {
+            if sorted[j].x - sorted[i].x >= within || close >= CLOSE_PAIRS_COUNTED {
+                break;
+            }
+            let d = (sorted[j] - sorted[i]).norm();
+            same += usize::from(d < 1e-9);
+            close += usize::from(d < within);
+        }
+    }
+    (same, close)
+}
+
+/// Distance from `p` to obstacle `o`'s surface, 0 inside, m.
+fn obstacle_gap(o: &Obstacle, p: Vec2) -> f64 {
+    match *o {
+        Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
+        Obstacle::Box { center, half_extents, angle } => {
+            let (sin, cos) = angle.sin_cos();
+            let d = p - center;
+            let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
+            Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0)).norm()
+        }
     }
 }

@@ -28,6 +28,8 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 pub const MIN_POSITIVE: f64 = 1e-9;
 /// The most steps a run may take.
 pub const MAX_STEPS: f64 = 1e8;
+/// The most agent-steps a run may take (about 17 minutes at 2 M agent-steps/s).
+pub const MAX_AGENT_STEPS: f64 = 2e9;
 /// Most agents a world may have (explicit slots or `agents = N`).
 pub const MAX_AGENTS: usize = 100_000;
 
@@ -192,6 +194,21 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     let initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
+    // Bound the work: agents × steps.
+    let work = slots.len() as f64 * (duration / dt).round().max(1.0);
+    if work > MAX_AGENT_STEPS {
+        return Err(c.fail(
+            w.duration.span(),
+            "world.duration",
+            format!(
+                "expected at most {MAX_AGENT_STEPS:e} agent-steps, got {} agents × {} steps = {work:.3e} \
+                 (about {:.0} min at 2 M agent-steps/s): shorten the run, lengthen dt or use fewer agents",
+                slots.len(),
+                (duration / dt).round(),
+                work / 2e6 / 60.0
+            ),
+        ));
+    }
     Ok(Scenario {
         name: w.name.clone().unwrap_or_else(|| {
             let stem = std::path::Path::new(src.file).file_stem().map(|s| s.to_string_lossy().into_owned());

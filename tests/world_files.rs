@@ -174,10 +174,7 @@ fn absurd_worlds_are_warned_about_or_refused() {
     );
     warns(&with("", two, "").replace("dt = 0.01", "dt = 5.0"), "coarse");
     warns(&with("", two, "").replace("dt = 0.01", "dt = 1e-5"), "the run will be long");
-    warns(
-        &with("", two, "").replace("duration = 10.0", "duration = 10.005").replace("dt = 0.01", "dt = 0.01"),
-        "not a whole number of steps",
-    );
+    warns(&with("", two, "").replace("duration = 10.0", "duration = 10.005"), "not a whole number of steps");
     // 9,945 agents on a 5 m ring: closer than two radii.
     warns(&with("", "radius = 5.0\nagents = 9945", ""), "closer than two agent radii");
     // The work bound: 10,000 agents × 10⁶ steps.

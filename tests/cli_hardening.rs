@@ -199,3 +199,27 @@ fn trajectory_times_and_headings_are_clean() {
     assert!(rows.iter().any(|r| r[0] == "0.9"), "no row at t = 0.9");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `check` speaks plainly: no Rust debug formatting, and slots a few
+/// thousandths of a degree apart print apart.
+#[test]
+fn check_prints_plain_values() {
+    let out = vigil().arg("check").arg(world("skid.toml")).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("no-slip friction μ = 0.1") && stdout.contains("drive unicycle"), "{stdout}");
+    assert!(!stdout.contains("Friction {") && !stdout.contains("Unicycle"), "{stdout}");
+    let dir = std::env::temp_dir().join(format!("vigil-slots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("close-slots.toml");
+    std::fs::write(
+        &path,
+        "[world]\nduration = 1.0\ndt = 0.01\n[formation]\nleader = \"path\"\n\
+         slots = [ { d = 2000.0, alpha_deg = 0.0 }, { d = 2000.0, alpha_deg = 0.0036 }, { d = 2000.0, alpha_deg = 0.0072 } ]\n\
+         [formation.path]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.5]\n",
+    )
+    .unwrap();
+    let out = vigil().arg("check").arg(&path).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("(2000, 0) (2000, 0.0036) (2000, 0.0072)"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

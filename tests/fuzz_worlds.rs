@@ -60,7 +60,7 @@ fn mutate(rng: &mut Rng, text: &str) -> String {
     let n = lines.len();
     let at = (rng.next_u64() % n as u64) as usize;
     match rng.next_u64() % 7 {
-        0 | 1 | 2 => {
+        0..=2 => {
             // A number (or a value) replaced by an extreme.
             let line = &lines[at];
             if let Some(eq) = line.find('=') {
@@ -102,7 +102,7 @@ fn mutate(rng: &mut Rng, text: &str) -> String {
         }
     }
     let mut out = lines.join("\n");
-    if rng.next_u64() % 13 == 0 {
+    if rng.next_u64().is_multiple_of(13) {
         // Cut at a random byte (on a character boundary).
         let cut = (rng.next_u64() % (out.len() as u64 + 1)) as usize;
         let cut = (0..=cut).rev().find(|&i| out.is_char_boundary(i)).unwrap_or(0);

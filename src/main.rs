@@ -34,7 +34,7 @@ enum Command {
         #[arg(long, value_name = "N")]
         seed: Option<u64>,
         /// Replaces the world's duration, s.
-        #[arg(long, value_name = "S")]
+        #[arg(long, value_name = "S", allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
@@ -56,25 +56,49 @@ enum Command {
         /// Take sensor, speeds and ring from this world.
         world: Option<PathBuf>,
         /// Sensor field of view γ, degrees.
-        #[arg(long, value_name = "G", required_unless_present = "world", conflicts_with = "world")]
+        #[arg(
+            long,
+            value_name = "G",
+            allow_negative_numbers = true,
+            required_unless_present = "world",
+            conflicts_with = "world"
+        )]
         fov_deg: Option<f64>,
         /// V_min, m/s.
-        #[arg(long, value_name = "A", required_unless_present = "world", conflicts_with = "world")]
+        #[arg(
+            long,
+            value_name = "A",
+            allow_negative_numbers = true,
+            required_unless_present = "world",
+            conflicts_with = "world"
+        )]
         speed_min: Option<f64>,
         /// V_max, m/s.
-        #[arg(long, value_name = "B", required_unless_present = "world", conflicts_with = "world")]
+        #[arg(
+            long,
+            value_name = "B",
+            allow_negative_numbers = true,
+            required_unless_present = "world",
+            conflicts_with = "world"
+        )]
         speed_max: Option<f64>,
         /// Sensor axis from the heading [90].
         #[arg(long, value_name = "Q", allow_negative_numbers = true, conflicts_with = "world")]
         axis_deg: Option<f64>,
         /// Size for one operating point: ring radius d (with --spin-deg-s and --target-speed).
-        #[arg(long, value_name = "D", requires_all = ["spin_deg_s", "target_speed"], conflicts_with = "world")]
+        #[arg(
+            long,
+            value_name = "D",
+            allow_negative_numbers = true,
+            requires_all = ["spin_deg_s", "target_speed"],
+            conflicts_with = "world"
+        )]
         radius: Option<f64>,
         /// φ̇, the ring's spin, °/s (signed, counter-clockwise > 0).
         #[arg(long, value_name = "W", allow_negative_numbers = true, requires = "radius", conflicts_with = "world")]
         spin_deg_s: Option<f64>,
         /// V_t, the target's speed, m/s.
-        #[arg(long, value_name = "V", requires = "radius", conflicts_with = "world")]
+        #[arg(long, value_name = "V", allow_negative_numbers = true, requires = "radius", conflicts_with = "world")]
         target_speed: Option<f64>,
         /// Print the plan as JSON.
         #[arg(long)]
@@ -89,7 +113,25 @@ enum PlantArg {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => {
+            // Usage errors (exit 2) and --help/--version (exit 0), with
+            // whatever the user typed escaped.
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                vigil::cli::warn(text.trim_end());
+                return ExitCode::from(2);
+            }
+            return match vigil::cli::emit(&text) {
+                Ok(()) | Err(vigil::cli::CliError::OutputClosed) => ExitCode::SUCCESS,
+                Err(e) => {
+                    vigil::cli::warn(&format!("vigil: {e}"));
+                    ExitCode::from(e.status())
+                }
+            };
+        }
+    };
     let result = match args.command {
         Command::Run { world, out, plant, seed, duration, json, quiet } => cli::run::run(&cli::run::RunArgs {
             world,
@@ -110,6 +152,13 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(vigil::cli::CliError::OutputClosed) => ExitCode::SUCCESS,
+        Err(vigil::cli::CliError::Interrupted { signal }) => {
+            vigil::cli::warn(&format!("vigil: interrupted by signal {signal}; no outputs were written"));
+            // End as the signal would have, so a calling shell loop stops too;
+            // 128 + the signal if that cannot be done.
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            ExitCode::from(u8::try_from(128 + signal).unwrap_or(1))
+        }
         Err(e) => {
             vigil::cli::warn(&format!("vigil: {e}"));
             ExitCode::from(e.status())

@@ -56,7 +56,7 @@ fn an_endless_pipe_is_refused_after_the_limit() {
 }
 
 /// `vigil check … --json | head -1`: the reader goes away; vigil ends
-/// quietly, exit 0, no panic.
+/// quietly, no panic, with the exit status of its outcome.
 #[test]
 fn a_closed_pipe_ends_quietly() {
     for args in [vec!["check", "--json"], vec!["run", "--json", "--quiet", "--duration", "1"]] {
@@ -75,7 +75,10 @@ fn a_closed_pipe_ends_quietly() {
         let out = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
-        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        // A closed pipe hides no outcome: the 1 s swarm run misses its
+        // [expect] and says so (exit 1); check succeeds (exit 0).
+        let expected = if args[0] == "run" { 1 } else { 0 };
+        assert_eq!(out.status.code(), Some(expected), "{args:?}: {stderr}");
     }
 }
 

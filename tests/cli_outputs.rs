@@ -138,8 +138,9 @@ fn a_blocked_destination_leaves_the_previous_set() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// SIGINT and SIGTERM at random moments of a run: exit 130 or 143, no
-/// temporary file, the previous set intact. SIGKILL leaves a temporary
+/// SIGINT and SIGTERM at random moments of a run: the run ends by the
+/// signal (status 130 or 143 to a shell), no temporary file, the previous
+/// set intact. SIGKILL leaves a temporary
 /// file, which the next run removes.
 #[test]
 fn killed_runs_leave_the_previous_set_whole() {
@@ -147,9 +148,8 @@ fn killed_runs_leave_the_previous_set_whole() {
     assert!(short_run(&dir, "1").status.success());
     let previous = outputs(&dir);
     let mut rng = 0x2545_f491_4f6c_dd1du64;
-    for (signal, code) in
-        [("INT", Some(130)), ("TERM", Some(143)), ("KILL", None), ("INT", Some(130)), ("TERM", Some(143))]
-    {
+    use std::os::unix::process::ExitStatusExt;
+    for (signal, number) in [("INT", 2), ("TERM", 15), ("KILL", 9), ("INT", 2), ("TERM", 15)] {
         rng ^= rng << 13;
         rng ^= rng >> 7;
         rng ^= rng << 17;
@@ -160,8 +160,12 @@ fn killed_runs_leave_the_previous_set_whole() {
         let out = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!stderr.contains("panicked"), "{stderr}");
-        assert_eq!(out.status.code(), code, "SIG{signal}: {stderr}");
-        if code.is_some() {
+        // Ended by the signal itself (as a shell sees: 128 + n), so that a
+        // calling loop stops too.
+        let ended = out.status.signal() == Some(number) || out.status.code() == Some(128 + number);
+        assert!(ended, "SIG{signal}: {:?}, {stderr}", out.status);
+        if number != 9 {
+            assert!(stderr.contains("no outputs were written"), "SIG{signal}: {stderr}");
             assert_eq!(listing(&dir), SET, "SIG{signal}: temporary files left");
         }
         assert_eq!(outputs(&dir), previous, "SIG{signal}: the previous set changed");

@@ -146,8 +146,14 @@ fn mutated_worlds_load_or_are_refused_without_panic() {
                 // What check accepts, run must not refuse: build the plant
                 // (small worlds; the swarm's 1,000 bodies cost too long per try).
                 if scenario.slots.len() <= 64 {
-                    let build =
-                        catch_unwind(AssertUnwindSafe(|| vigil::sim::run::physics_plant(&scenario).map(|_| ())));
+                    // Built, and stepped a few times.
+                    let build = catch_unwind(AssertUnwindSafe(|| {
+                        vigil::sim::run::physics_plant(&scenario).map(|mut plant| {
+                            for _ in 0..3 {
+                                plant.step();
+                            }
+                        })
+                    }));
                     match build {
                         Ok(Ok(())) => built += 1,
                         Ok(Err(e)) => panic!("check accepted a mutation of {name} that run refuses ({e}):\n{text}"),

@@ -127,8 +127,8 @@ fn the_kinematic_plant_feeds_the_same_recorder() {
 
 /// The kinematic plant resolves no contact, but counts overlaps as
 /// contacts with the physics plant's definition (a pair that starts
-/// touching): agents started at one point, agents crossing an obstacle,
-/// and the target running into an agent.
+/// touching): agents started at one point, and the hexagon of
+/// obstacles.toml driving through its circle and wall.
 #[test]
 fn the_kinematic_plant_counts_overlaps_as_contacts() {
     // Three agents on one point: three pairs touching from the first step.

@@ -11,7 +11,7 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     let s = world::load(path)?;
     if json {
         let text = serde_json::to_string_pretty(&scenario_json(&s)).map_err(|e| CliError::Failed(e.to_string()))?;
-        super::emit(&format!("{text}\n"))?;
+        super::emit_json(&format!("{text}\n"))?;
         return Ok(ExitCode::SUCCESS);
     }
     let mut out = String::new();
@@ -50,11 +50,11 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     if let Some(sensor) = &s.agent.sensor {
         say!(
             out,
-            "  sensor: fov {:.1}°, range [{}, {}] m, axis {:.1}°",
-            sensor.fov_rad.to_degrees(),
+            "  sensor: fov {}°, range [{}, {}] m, axis {}°",
+            angle_deg(sensor.fov_rad),
             sensor.range_min,
             sensor.range_max,
-            sensor.axis_rad.to_degrees()
+            angle_deg(sensor.axis_rad)
         );
     }
     if let Some(t) = &s.target {
@@ -100,8 +100,8 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// An angle in degrees with as many digits as it takes (at most 12
-/// significant), so that distinct slots never print alike.
+/// An angle in degrees with as many decimals as it takes (at most 10), so
+/// that distinct slots never print alike.
 fn angle_deg(rad: f64) -> String {
     let deg = rad.to_degrees();
     let rounded = format!("{deg:.10}");

@@ -47,12 +47,16 @@ impl fmt::Display for CliError {
 /// terminal.
 #[must_use]
 pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
-    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+    // Controls, and the bidirectional overrides that reorder what a terminal shows.
+    let unsafe_char = |c: char| {
+        (c.is_control() && c != '\n' && c != '\t') || matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
+    };
+    if !text.chars().any(unsafe_char) {
         return std::borrow::Cow::Borrowed(text);
     }
     let mut out = String::with_capacity(text.len() + 8);
     for c in text.chars() {
-        if c.is_control() && c != '\n' && c != '\t' {
+        if unsafe_char(c) {
             out.push_str(&c.escape_unicode().to_string());
         } else {
             out.push(c);
@@ -67,12 +71,22 @@ pub fn warn(text: &str) {
     let _ = writeln!(err, "{}", printable(text));
 }
 
-/// Writes `text` to standard output: a closed pipe is
+/// Writes `text` to standard output, [`printable`]: a closed pipe is
 /// [`CliError::OutputClosed`], any other failure (a full disk) an error
 /// with exit 1. Never a panic.
 pub fn emit(text: &str) -> Result<(), CliError> {
+    emit_bytes(printable(text).as_bytes())
+}
+
+/// Writes JSON to standard output as it is (serde_json escapes what JSON
+/// must; escaping more would make it invalid).
+pub fn emit_json(text: &str) -> Result<(), CliError> {
+    emit_bytes(text.as_bytes())
+}
+
+fn emit_bytes(bytes: &[u8]) -> Result<(), CliError> {
     let mut out = io::stdout().lock();
-    match out.write_all(printable(text).as_bytes()).and_then(|()| out.flush()) {
+    match out.write_all(bytes).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Err(CliError::OutputClosed),
         Err(e) => Err(CliError::Failed(format!("cannot write to standard output: {e}"))),

@@ -74,7 +74,7 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
     let plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
     if json {
         let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
-        super::emit(&format!("{text}\n"))?;
+        super::emit_json(&format!("{text}\n"))?;
     } else {
         super::emit(&plan.to_string())?;
     }

@@ -106,7 +106,28 @@ fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
     CliError::Failed(format!("cannot write {what} {}: {e}", path.display()))
 }
 
+/// Watches SIGINT and SIGTERM: the first sets the returned flag to its
+/// number (the run stops at its next check and removes its temporary
+/// files); a second one ends the process at once, as the default would.
+fn watch_signals() -> Result<Arc<AtomicUsize>, CliError> {
+    let signal = Arc::new(AtomicUsize::new(0));
+    let armed = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        let watch = || -> std::io::Result<()> {
+            signal_hook::flag::register_conditional_default(sig, Arc::clone(&armed))?;
+            signal_hook::flag::register(sig, Arc::clone(&armed))?;
+            signal_hook::flag::register_usize(sig, Arc::clone(&signal), sig as usize)?;
+            Ok(())
+        };
+        watch().map_err(|e| CliError::Failed(format!("cannot watch for signal {sig}: {e}")))?;
+    }
+    Ok(signal)
+}
+
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
+    // From the start: a signal before the first step still stops the run
+    // and leaves no temporary file.
+    let signal = watch_signals()?;
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     if !args.quiet {
@@ -123,18 +144,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut outputs = match &out_dir {
         Some(dir) => {
             let path = dir.path().join("trajectory.csv");
-            let csv = TrajectoryCsv::create(&path, scenario.dt).map_err(|e| io_error("the trajectory", &path, e))?;
+            let csv = TrajectoryCsv::create(&path).map_err(|e| io_error("the trajectory", &path, e))?;
             Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
         }
         None => None,
     };
-    // SIGINT and SIGTERM stop the run between steps; the outputs' temporary
-    // files are then dropped, and so removed.
-    let signal = Arc::new(AtomicUsize::new(0));
-    for sig in [SIGINT, SIGTERM] {
-        signal_hook::flag::register_usize(sig, Arc::clone(&signal), sig as usize)
-            .map_err(|e| CliError::Failed(format!("cannot watch for signal {sig}: {e}")))?;
-    }
     let mut progress = Progress::new(!args.quiet);
     let mut tick = |f: f64| {
         progress.update(f);
@@ -155,13 +169,19 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let checked = check_expectations(&summary, &scenario.expect);
     let document = summary_json(&summary, &scenario, plant, &checked);
     let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
+    let stop = signal.load(Ordering::Relaxed);
+    if stop != 0 {
+        // Stopped after the last step: still no outputs.
+        drop(outputs);
+        return Err(CliError::Interrupted { signal: stop as i32 });
+    }
     if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
         let dir = out_dir.path();
         out_dir.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
-        // All three are written and synced before any is renamed into place, and
-        // summary.json goes last: a summary beside a trajectory and a figure
-        // means those two are from its run. (Three renames are not one atomic
-        // step; a rename failing midway is reported and leaves no temporary file.)
+        // All three are written and synced before any is renamed into place,
+        // summary.json last. (Three renames are not one atomic step: a rename
+        // failing midway is reported, exit 1, and leaves no temporary file; a
+        // signal from here on lets the renames finish.)
         let svg = render(&o.figure.finish());
         let (plot_path, summary_path) = (dir.join("plot.svg"), dir.join("summary.json"));
         let plot = prepare(&plot_path, svg.as_bytes()).map_err(|e| io_error("the figure", &plot_path, e))?;
@@ -172,14 +192,21 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             file.commit().map_err(|e| io_error("the output", &path, e))?;
         }
     }
-    if args.json {
-        super::emit(&text)?;
+    // A reader that closed standard output does not hide the outcome.
+    let printed = if args.json {
+        super::emit_json(&text)
     } else if !args.quiet {
         let mut out = summary_text(&scenario.name, plant, &metrics_json(&summary));
         for c in &checked {
             super::say!(out, "  expect {}", c.describe());
         }
-        super::emit(&out)?;
+        super::emit(&out)
+    } else {
+        Ok(())
+    };
+    match printed {
+        Ok(()) | Err(CliError::OutputClosed) => {}
+        Err(e) => return Err(e),
     }
     let unmet: Vec<String> = checked.iter().filter(|c| !c.met).map(|c| c.describe()).collect();
     if unmet.is_empty() {

@@ -50,7 +50,12 @@ impl AtomicFile {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
         };
-        let file = tempfile::Builder::new().prefix(&temp_prefix(path)).suffix(TEMP_SUFFIX).tempfile_in(dir)?;
+        // rw-r--r-- (less the umask), as a plain `File::create` would give.
+        let file = tempfile::Builder::new()
+            .prefix(&temp_prefix(path))
+            .suffix(TEMP_SUFFIX)
+            .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o644))
+            .tempfile_in(dir)?;
         Ok(Self { path: path.to_owned(), writer: BufWriter::with_capacity(1 << 16, file) })
     }
 
@@ -147,7 +152,26 @@ impl OutputDir {
             return Err(OutputDirError::NotAFolder);
         }
         fs::create_dir_all(path)?;
-        let lock = fs::OpenOptions::new().create(true).truncate(false).write(true).open(path.join(LOCK_FILE))?;
+        // Never through a link, never blocking on a FIFO planted there.
+        let lock = {
+            use std::os::unix::fs::OpenOptionsExt;
+            fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
+                .open(path.join(LOCK_FILE))
+        }
+        .map_err(|e| {
+            if e.raw_os_error() == Some(libc::ELOOP) {
+                OutputDirError::Io(io::Error::other(format!("{LOCK_FILE} is a symbolic link; remove it")))
+            } else {
+                e.into()
+            }
+        })?;
+        if !lock.metadata()?.is_file() {
+            return Err(OutputDirError::Io(io::Error::other(format!("{LOCK_FILE} is not a regular file; remove it"))));
+        }
         match lock.try_lock() {
             Ok(()) => {}
             Err(fs::TryLockError::WouldBlock) => return Err(OutputDirError::Busy),

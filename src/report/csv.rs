@@ -19,20 +19,16 @@ pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_
 /// Streams trajectory rows; commit with [`TrajectoryCsv::finish`].
 pub struct TrajectoryCsv {
     file: AtomicFile,
+    path: std::path::PathBuf,
     line: String,
-    /// Decimals that hold a multiple of the step exactly.
-    decimals: usize,
 }
 
 impl TrajectoryCsv {
-    /// Starts `path` for a run with steps of `dt` (s).
-    pub fn create(path: &Path, dt: f64) -> std::io::Result<Self> {
+    /// Starts `path`.
+    pub fn create(path: &Path) -> std::io::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         file.write_all(HEADER.as_bytes())?;
-        // dt's own decimals and three more: k·dt printed without the noise
-        // of its binary product (0.8999999999999999 for 90 × 0.01).
-        let decimals = ((-dt.log10()).ceil().max(0.0) as usize + 3).min(17);
-        Ok(Self { file, line: String::with_capacity(256), decimals })
+        Ok(Self { file, path: path.to_owned(), line: String::with_capacity(256) })
     }
 
     /// The complete file, synced, ready to be renamed into place.
@@ -41,8 +37,14 @@ impl TrajectoryCsv {
     }
 }
 
-/// `t` (s) with `decimals` decimals, trailing zeros dropped.
-fn time_text(t: f64, decimals: usize) -> String {
+/// `t` (s) to 12 significant digits, trailing zeros dropped: k·dt without
+/// the noise of its binary product (0.9, not 0.8999999999999999), exact for
+/// any step written with up to 12 digits.
+fn time_text(t: f64) -> String {
+    if t == 0.0 || !t.is_finite() {
+        return format!("{t}");
+    }
+    let decimals = (11 - t.abs().log10().floor() as i64).clamp(0, 30) as usize;
     let text = format!("{t:.decimals$}");
     if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
 }
@@ -50,7 +52,7 @@ fn time_text(t: f64, decimals: usize) -> String {
 impl Observer for TrajectoryCsv {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         use std::fmt::Write as _;
-        let t = time_text(v.time, self.decimals);
+        let t = time_text(v.time);
         for i in 0..v.x.len() {
             self.line.clear();
             let sees = v.sees_target.map_or("", |s| if s[i] { "1" } else { "0" });
@@ -66,7 +68,9 @@ impl Observer for TrajectoryCsv {
                 v.distance_error[i],
                 v.angle_error[i].to_degrees(),
             );
-            self.file.write_all(self.line.as_bytes()).map_err(|e| format!("cannot write trajectory.csv: {e}"))?;
+            self.file
+                .write_all(self.line.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
         }
         if let Some(target) = &v.target {
             self.line.clear();
@@ -81,8 +85,25 @@ impl Observer for TrajectoryCsv {
                 crate::geometry::wrap_angle(target.heading).to_degrees(),
                 turn_rate.to_degrees(),
             );
-            self.file.write_all(self.line.as_bytes()).map_err(|e| format!("cannot write trajectory.csv: {e}"))?;
+            self.file
+                .write_all(self.line.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::time_text;
+
+    #[test]
+    fn times_print_as_their_step_multiples() {
+        assert_eq!(time_text(90.0 * 0.01), "0.9");
+        assert_eq!(time_text(8.0 * 0.0123456), "0.0987648");
+        assert_eq!(time_text(26.0 / 256.0), "0.1015625");
+        assert_eq!(time_text(1000.5), "1000.5");
+        assert_eq!(time_text(0.0), "0");
+        assert_eq!(time_text(12345.0 * 0.02), "246.9");
     }
 }

@@ -27,7 +27,7 @@ pub enum Envelope {
 impl fmt::Display for Envelope {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Point { v_t, spin_d } => write!(f, "V_t = {v_t:.4} m/s, φ̇d = {spin_d:.4} m/s"),
+            Self::Point { v_t, spin_d } => write!(f, "V_t = {v_t} m/s, φ̇d = {spin_d} m/s"),
             Self::Range { v_t, spin_d } => {
                 write!(f, "V_t ∈ [{}, {}] m/s, φ̇d ∈ [{}, {}] m/s", v_t.0, v_t.1, spin_d.0, spin_d.1)
             }
@@ -54,7 +54,7 @@ impl fmt::Display for EnvelopeError {
         match self {
             Self::BadRange => f.write_str("envelope ranges must be finite with lo ≤ hi"),
             Self::Infeasible { v_t, spin_d, reason } => {
-                write!(f, "(V_t = {v_t:.4}, φ̇d = {spin_d:.4}) is infeasible: {reason}")
+                write!(f, "(V_t = {v_t}, φ̇d = {spin_d}) is infeasible: {reason}")
             }
             Self::Straddles => f.write_str(
                 "the envelope must stay inside one region of eq. (10) (case I, or case II with one sign of φ̇)",

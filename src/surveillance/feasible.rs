@@ -169,8 +169,11 @@ impl SpeedLimits {
         }
         let (slowest, fastest) = ring_speed_range(v_t, spin_d);
         // Eq. (10): (V_t − |φ̇|d)² ≥ V_min², (V_t + |φ̇|d)² ≤ V_max².
-        let slow_enough = slowest >= self.v_min * (1.0 - BOUNDARY_TOLERANCE);
-        let fast_enough = fastest <= self.v_max * (1.0 + BOUNDARY_TOLERANCE);
+        // Relative to the speeds compared, the largest being V_t + |φ̇d|:
+        // |V_t − |φ̇d|| loses that much to cancellation.
+        let scale = BOUNDARY_TOLERANCE * fastest.max(self.v_max);
+        let slow_enough = slowest >= self.v_min - scale;
+        let fast_enough = fastest <= self.v_max + scale;
         match (slow_enough, fast_enough) {
             (true, true) if v_t >= spin_d.abs() => Ok(Case::I),
             (true, true) => Ok(Case::II),

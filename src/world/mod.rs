@@ -119,9 +119,7 @@ pub fn parse(text: &str, file: &str, overrides: Overrides) -> Result<Scenario, W
             key: "--duration".to_owned(),
             message,
         };
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(fail(format!("expected a duration > 0 s, got {duration}")));
-        }
+        let duration = validate::Rule::Positive.check(duration).map_err(fail)?;
         if *raw.world.dt.get_ref() > duration {
             return Err(fail(format!(
                 "expected a duration ≥ the world's dt ({} s), got {duration}",

@@ -260,19 +260,33 @@ impl Scenario {
 const CLOSE_PAIRS_COUNTED: usize = 10_000;
 
 /// (pairs at the same point, pairs closer than `within`) among `points`,
-/// by a sweep along x; counts stop at [`CLOSE_PAIRS_COUNTED`].
+/// by a grid of cells `within` wide (each point against its own and the
+/// neighbouring cells, in sorted order); counting stops at
+/// [`CLOSE_PAIRS_COUNTED`] pairs, so even a pile of coinciding points costs
+/// little.
 fn close_pairs(points: &[Vec2], within: f64) -> (usize, usize) {
-    let mut sorted: Vec<Vec2> = points.iter().copied().filter(|p| p.x.is_finite() && p.y.is_finite()).collect();
-    sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
+    if within.is_nan() || within <= 0.0 {
+        return (0, 0);
+    }
+    let cell = |p: &Vec2| ((p.x / within).floor() as i64, (p.y / within).floor() as i64);
+    let mut cells: Vec<((i64, i64), Vec2)> =
+        points.iter().filter(|p| p.x.is_finite() && p.y.is_finite()).map(|p| (cell(p), *p)).collect();
+    cells.sort_by_key(|e| e.0);
     let (mut same, mut close) = (0, 0);
-    for i in 0..sorted.len() {
-        for j in i + 1..sorted.len() {
-            if sorted[j].x - sorted[i].x >= within || close >= CLOSE_PAIRS_COUNTED {
-                break;
+    for (i, &(c, p)) in cells.iter().enumerate() {
+        // The same cell after i, and the cells (cx, cy + 1), (cx + 1, cy − 1 … cy + 1).
+        for (dx, dy) in [(0, 0), (0, 1), (1, -1), (1, 0), (1, 1)] {
+            let key = (c.0 + dx, c.1 + dy);
+            let start = if (dx, dy) == (0, 0) { i + 1 } else { cells.partition_point(|e| e.0 < key) };
+            for &(k, q) in cells[start..].iter().take_while(|e| e.0 == key) {
+                debug_assert_eq!(k, key);
+                let d = (q - p).norm();
+                same += usize::from(d < 1e-9);
+                close += usize::from(d < within);
+                if close >= CLOSE_PAIRS_COUNTED {
+                    return (same, close);
+                }
             }
-            let d = (sorted[j] - sorted[i]).norm();
-            same += usize::from(d < 1e-9);
-            close += usize::from(d < within);
         }
     }
     (same, close)

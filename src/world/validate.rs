@@ -30,6 +30,10 @@ pub const MIN_POSITIVE: f64 = 1e-9;
 pub const MAX_STEPS: f64 = 1e8;
 /// The most agent-steps a run may take (about 17 minutes at 2 M agent-steps/s).
 pub const MAX_AGENT_STEPS: f64 = 2e9;
+/// Most obstacles a world may have.
+pub const MAX_OBSTACLES: usize = 1_000;
+/// Most target maneuvers a world may have.
+pub const MAX_MANEUVERS: usize = 10_000;
 /// Most agents a world may have (explicit slots or `agents = N`).
 pub const MAX_AGENTS: usize = 100_000;
 
@@ -192,6 +196,13 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         check_feasible(&c, file, target, &leaders, &slots, &agent)?;
     }
     let initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
+    if let Some(o) = file.obstacle.get(MAX_OBSTACLES) {
+        return Err(c.fail(
+            o.span(),
+            "obstacle",
+            format!("expected at most {MAX_OBSTACLES} obstacles, got {}", file.obstacle.len()),
+        ));
+    }
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     // Bound the work: agents × steps.
@@ -328,7 +339,12 @@ fn resolve_sensor(c: &Checker<'_>, s: &Spanned<schema::SensorSection>) -> Result
     let s = s.get_ref();
     let fov = c.rule(&s.fov_deg, "agent.sensor.fov_deg", Rule::FovDeg)?;
     let range_min = c.or(s.range_min.as_ref(), 0.0, |v| c.non_negative(v, "agent.sensor.range_min"))?;
-    let range_max = c.check(&s.range_max, "agent.sensor.range_max", |v| v > range_min, "range_max > range_min")?;
+    let range_max = c.check(
+        &s.range_max,
+        "agent.sensor.range_max",
+        |v| v > range_min && v >= MIN_POSITIVE,
+        "range_max > range_min (and at least 1e-9)",
+    )?;
     let axis = c.or(s.axis_deg.as_ref(), 90.0, |v| c.finite(v, "agent.sensor.axis_deg"))?;
     Sensor::new(deg(fov), range_min, range_max, wrap_angle(deg(axis)))
         .map_err(|e| c.fail(s.fov_deg.span(), "agent.sensor", e.to_string()))
@@ -353,7 +369,7 @@ fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection, speed_max:
         ));
     }
     law.leader_clearance = c.or(s.leader_clearance.as_ref(), law.leader_clearance, |v| {
-        c.check(v, "controller.leader_clearance", |x| x > 0.0 && x < 1.0, "0 < leader_clearance < 1")
+        c.check(v, "controller.leader_clearance", |x| (MIN_POSITIVE..1.0).contains(&x), "1e-9 ≤ leader_clearance < 1")
     })?;
     Ok(law)
 }
@@ -365,6 +381,13 @@ fn resolve_target(c: &Checker<'_>, t: &schema::TargetSection) -> Result<TargetSp
     let speed = c.positive(&t.speed, "target.speed")?;
     let turn_rate = deg(c.or(t.turn_rate_deg_s.as_ref(), 0.0, |v| c.finite(v, "target.turn_rate_deg_s"))?);
     let radius = c.or(t.radius.as_ref(), 0.3, |v| c.positive(v, "target.radius"))?;
+    if let Some(m) = t.maneuvers.get(MAX_MANEUVERS) {
+        return Err(c.fail(
+            m.span(),
+            "target.maneuvers",
+            format!("expected at most {MAX_MANEUVERS} maneuvers, got {}", t.maneuvers.len()),
+        ));
+    }
     let mut maneuvers = Vec::with_capacity(t.maneuvers.len());
     let (mut last_at, mut last_speed, mut last_turn) = (0.0, speed, turn_rate);
     for (i, m) in t.maneuvers.iter().enumerate() {
@@ -575,7 +598,7 @@ fn check_feasible(
                         span.unwrap_or(0..0),
                         &key,
                         format!(
-                            "(V_t, φ̇d) = ({v_t}, {spin_d:.3}) is in region {this}, the run started in region {}; \
+                            "(V_t, φ̇d) = ({v_t}, {spin_d}) is in region {this}, the run started in region {}; \
                              eq. (10)'s regions are disconnected and the paper's scheme stays in one",
                             case.map_or(String::new(), |c| c.to_string())
                         ),
@@ -585,7 +608,7 @@ fn check_feasible(
                     return Err(c.fail(
                         span.unwrap_or(0..0),
                         &key,
-                        format!("(V_t, φ̇d) = ({v_t}, {spin_d:.3}) is infeasible by eq. (10): {why}"),
+                        format!("(V_t, φ̇d) = ({v_t}, {spin_d}) is infeasible by eq. (10): {why}"),
                     ));
                 }
             }

@@ -47,6 +47,14 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         }
     );
     say!(out, "  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
+    say!(
+        out,
+        "  controller: every {} step(s) ({} s), acting {} step(s) ({} s) late",
+        s.control_period_steps,
+        s.control_period_steps as f64 * s.dt,
+        s.control_latency_steps,
+        s.control_latency_steps as f64 * s.dt
+    );
     if let Some(sensor) = &s.agent.sensor {
         say!(
             out,

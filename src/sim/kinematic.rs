@@ -23,6 +23,7 @@
 //! eq. (1) exactly.
 
 use super::drive::{ActuatorSaturation, DriveTrain};
+use super::timing::{CommandDelay, ControlTiming};
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
 use crate::geometry::wrap_angle;
 
@@ -42,6 +43,8 @@ pub struct KinematicPlant {
     commands: Vec<Command>,
     actuator: Vec<ActuatorSaturation>,
     train: DriveTrain,
+    delay: CommandDelay,
+    steps: u64,
     time: f64,
     time_carry: f64,
     last_dt: f64,
@@ -64,6 +67,8 @@ impl KinematicPlant {
             commands: Vec::new(),
             actuator: Vec::new(),
             train: DriveTrain::IDEAL,
+            delay: CommandDelay::new(ControlTiming::default(), 0),
+            steps: 0,
             time: 0.0,
             time_carry: 0.0,
             last_dt: 0.0,
@@ -75,6 +80,14 @@ impl KinematicPlant {
     #[must_use]
     pub fn turn_accel_max(mut self, accel_max: f64) -> Self {
         self.train.turn_accel_max = accel_max;
+        self
+    }
+
+    /// The controller's period and latency in steps (default: every step,
+    /// no latency). Set it before adding agents.
+    #[must_use]
+    pub fn timing(mut self, timing: ControlTiming) -> Self {
+        self.delay = CommandDelay::new(timing, self.slots.len());
         self
     }
 
@@ -94,6 +107,7 @@ impl KinematicPlant {
         self.speed.push(state.speed);
         self.turn_rate.push(0.0);
         self.actuator.push(ActuatorSaturation::default());
+        self.delay.add_agent();
         self.commands.push(Command {
             turn_rate: 0.0,
             accel: 0.0,
@@ -178,9 +192,21 @@ impl KinematicPlant {
         let actuator = &mut self.actuator[..n];
         let half = 0.5 * dt;
         let train = self.train;
+        let (step, timing) = (self.steps, self.delay.timing());
+        let tick = timing.is_tick(step);
+        let hold = timing.period_steps as f64 * dt;
+        let delay = &mut self.delay;
+        delay.release(step);
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
-            let command = self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, dt);
+            if tick {
+                delay.offer(
+                    step,
+                    i,
+                    self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, hold),
+                );
+            }
+            let command = *delay.acting(i);
             let drive = train.step(&command, state.speed, rates[i], dt);
             commands[i] = Command { accel: drive.accel, ..command };
             actuator[i] = drive.saturation;
@@ -209,5 +235,9 @@ impl KinematicPlant {
         self.time_carry = (t - self.time) - y;
         self.time = t;
         self.last_dt = dt;
+        if tick {
+            self.delay.close_tick();
+        }
+        self.steps += 1;
     }
 }

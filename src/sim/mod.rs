@@ -6,6 +6,7 @@
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
+//! | [`timing`] | the controller's period and latency: commands held and delayed |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
@@ -15,6 +16,7 @@ pub mod metrics;
 pub mod physics;
 pub mod rate_loop;
 pub mod run;
+pub mod timing;
 
 pub use kinematic::KinematicPlant;
 pub use metrics::{Headings, KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};

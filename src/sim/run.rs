@@ -13,6 +13,7 @@ use super::KinematicPlant;
 use super::drive::DriveTrain;
 use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
+use super::timing::ControlTiming;
 use crate::formation::Path;
 use crate::world::Scenario;
 
@@ -112,6 +113,11 @@ impl StepSink for ObserveOnly<'_, '_> {
     }
 }
 
+/// The scenario's controller period and latency.
+fn timing(s: &Scenario) -> ControlTiming {
+    ControlTiming { period_steps: s.control_period_steps, latency_steps: s.control_latency_steps }
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
@@ -126,6 +132,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
             drive: a.drive,
         })
         .no_slip(a.no_slip)
+        .timing(timing(s))
         .dt(s.dt);
     if let Some(sensor) = a.sensor {
         builder = builder.sensor(sensor);
@@ -156,7 +163,7 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         // A solid disc, as the physics plant's ball collider.
         gyration_sq: 0.5 * a.radius * a.radius,
     };
-    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits).drive_train(train);
+    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits).drive_train(train).timing(timing(s));
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }

@@ -21,6 +21,10 @@ pub struct Scenario {
     pub record_every: usize,
     pub agent: AgentSpec,
     pub law: Law,
+    /// The controller's period, in steps (≥ 1).
+    pub control_period_steps: u64,
+    /// The controller's latency, in steps (≥ 0).
+    pub control_latency_steps: u64,
     pub target: Option<TargetSpec>,
     pub leaders: Leaders,
     /// One slot per agent, by agent index.

@@ -74,6 +74,10 @@ pub struct ControllerSection {
     pub gamma: Option<Spanned<[f64; 2]>>,
     pub speed_floor: Option<Number>,
     pub leader_clearance: Option<Number>,
+    /// s, a whole number of dt.
+    pub period: Option<Number>,
+    /// s, 0 to 10.
+    pub latency: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -189,6 +189,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
 
     let agent = resolve_agent(&c, &file.agent)?;
     let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
+    let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;
     let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
     let formation = file.formation.get_ref();
     let (leaders, slots, ring) = resolve_formation(&c, &file.formation, target.as_ref(), &agent)?;
@@ -232,6 +233,8 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         record_every,
         agent,
         law,
+        control_period_steps,
+        control_latency_steps,
         target,
         leaders,
         slots,
@@ -348,6 +351,41 @@ fn resolve_sensor(c: &Checker<'_>, s: &Spanned<schema::SensorSection>) -> Result
     let axis = c.or(s.axis_deg.as_ref(), 90.0, |v| c.finite(v, "agent.sensor.axis_deg"))?;
     Sensor::new(deg(fov), range_min, range_max, wrap_angle(deg(axis)))
         .map_err(|e| c.fail(s.fov_deg.span(), "agent.sensor", e.to_string()))
+}
+
+/// `[controller] period` and `latency` in steps: the period a whole number
+/// of steps (within 1e-9 relative), the latency rounded to whole steps.
+fn resolve_timing(c: &Checker<'_>, s: &schema::ControllerSection, dt: f64) -> Result<(u64, u64)> {
+    let period = match &s.period {
+        None => 1,
+        Some(v) => {
+            let p = c.positive(v, "controller.period")?;
+            let steps = (p / dt).round();
+            if steps < 1.0 {
+                return Err(c.fail(v.span(), "controller.period", format!("expected a period ≥ dt ({dt} s), got {p}")));
+            }
+            if (p / dt - steps).abs() > 1e-9 * steps {
+                return Err(c.fail(
+                    v.span(),
+                    "controller.period",
+                    format!(
+                        "expected a whole number of steps of dt = {dt} s, got {p} s = {} steps (nearest: {steps} steps, {} s)",
+                        p / dt,
+                        steps * dt
+                    ),
+                ));
+            }
+            steps as u64
+        }
+    };
+    let latency = match &s.latency {
+        None => 0,
+        Some(v) => {
+            let l = c.check(v, "controller.latency", |x| (0.0..=10.0).contains(&x), "0 ≤ latency ≤ 10 s")?;
+            (l / dt).round() as u64
+        }
+    };
+    Ok((period, latency))
 }
 
 fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection, speed_max: f64) -> Result<Law> {

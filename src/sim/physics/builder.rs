@@ -40,6 +40,7 @@ impl Default for AgentBody {
     }
 }
 
+use crate::sim::timing::ControlTiming;
 pub use crate::world::Obstacle;
 use crate::world::{AgentSpec, DriveKind};
 
@@ -101,6 +102,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) ccd: bool,
     /// m/s: the speed the soft-CCD margin covers in a step (see `build`).
     pub(super) soft_ccd_speed: f64,
+    pub(super) timing: ControlTiming,
 }
 
 impl PhysicsPlantBuilder {
@@ -119,6 +121,7 @@ impl PhysicsPlantBuilder {
             substeps: 4,
             ccd: true,
             soft_ccd_speed: 0.0,
+            timing: ControlTiming::default(),
         }
     }
 
@@ -167,6 +170,13 @@ impl PhysicsPlantBuilder {
     /// Rapier's substeps per step (`num_solver_iterations`, default 4).
     pub fn substeps(mut self, substeps: usize) -> Self {
         self.substeps = substeps.max(1);
+        self
+    }
+
+    /// The controller's period and latency in steps (default: every step,
+    /// no latency).
+    pub fn timing(mut self, timing: ControlTiming) -> Self {
+        self.timing = ControlTiming { period_steps: timing.period_steps.max(1), ..timing };
         self
     }
 

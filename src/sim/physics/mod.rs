@@ -100,6 +100,7 @@ use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
+use crate::sim::timing::CommandDelay;
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
@@ -125,6 +126,8 @@ pub struct PhysicsPlant {
     proximity: Proximity,
     contacts_started: u64,
     contacts_total: u64,
+    /// The law's commands between its ticks and the actuators.
+    delay: CommandDelay,
 }
 
 struct Target {
@@ -516,6 +519,7 @@ impl PhysicsPlant {
             proximity: Proximity::new(),
             contacts_started: 0,
             contacts_total: 0,
+            delay: CommandDelay::new(b.timing, b.agents.len()),
         };
         plant.observe(false);
         plant
@@ -585,6 +589,13 @@ impl PhysicsPlant {
         let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
         let PhysicsWorld { bodies, narrow_phase, colliders, .. } = &mut self.world;
         let (w0, w1) = self.actuation.rolling_weights;
+        // The controller's clock: a tick runs the law; its commands act
+        // `latency` steps on, held until the next one.
+        let step = self.steps;
+        let timing = self.delay.timing();
+        let tick = timing.is_tick(step);
+        let hold = timing.period_steps as f64 * dt;
+        self.delay.release(step);
         for i in 0..a.handle.len() {
             let body = &mut bodies[a.handle[i]];
             let rot = *body.rotation();
@@ -647,9 +658,14 @@ impl PhysicsPlant {
                 Some(e) => (e.distance, e.angle),
                 None => (-slot.distance, std::f64::consts::PI),
             };
-            let command = self.limits.saturate(wanted, speed, dt);
+            if tick {
+                self.delay.offer(step, i, self.limits.saturate(wanted, speed, hold));
+            }
             let motion = Motion { velocity, turn_rate, trig: (sin, cos) };
-            self.actuation.apply(body, &command, &motion, &mut a.planned, i);
+            self.actuation.apply(body, self.delay.acting(i), &motion, &mut a.planned, i);
+        }
+        if tick {
+            self.delay.close_tick();
         }
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
     }

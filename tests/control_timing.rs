@@ -104,3 +104,81 @@ fn bad_timing_is_a_located_error() {
         assert!(e.starts_with("bad.toml:") && e.contains(needle), "{keys}: {e}");
     }
 }
+
+/// The hexagon with `[agent] noise` and a seed.
+fn noisy(noise: &str, seed: u64) -> Scenario {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/hexagon.toml")).unwrap();
+    let text: String = text.lines().take_while(|l| *l != "[expect]").map(|l| format!("{l}\n")).collect();
+    let text = text.replacen("[agent]\n", &format!("[agent]\n{noise}\n"), 1).replacen(
+        "[world]\n",
+        "[world]\nrecord_every = 1\n",
+        1,
+    );
+    world::parse(&text, "hexagon-noise.toml", Overrides { duration: Some(20.0), seed: Some(seed) }).unwrap()
+}
+
+/// σ = 0 is exact knowledge; σ > 0 is the same run for one seed and another
+/// for another seed; the metrics measure the truth (the noisy hexagon still
+/// converges to within its noise).
+#[test]
+fn noise_is_seeded_and_zero_is_exact() {
+    let n = "noise = { position = 0.02, heading_deg = 1.0, speed = 0.02 }";
+    for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+        let (exact, _) = controls(&noisy("", 1), plant);
+        let (zero, _) = controls(&noisy("noise = { position = 0.0, heading_deg = 0.0, speed = 0.0 }", 1), plant);
+        assert_eq!(exact, zero, "{plant:?}: σ = 0 changed the run");
+        let (a, sa) = controls(&noisy(n, 1), plant);
+        let (b, _) = controls(&noisy(n, 1), plant);
+        let (c, _) = controls(&noisy(n, 2), plant);
+        assert_eq!(a, b, "{plant:?}: one seed, two runs");
+        assert_ne!(a, c, "{plant:?}: another seed, the same noise");
+        assert_ne!(a, exact, "{plant:?}: the noise changed nothing");
+        // Truth, not belief: errors stay near the noise's size after settling.
+        let rms = sa.distance_error_rms.unwrap();
+        println!("{plant:?}: with 2 cm / 1° / 2 cm/s noise, settled distance error rms {rms:.4} m");
+        assert!(rms > 1e-4 && rms < 0.1, "{plant:?}: rms {rms}");
+    }
+}
+
+/// Agent 0's noise draws depend on the seed and its index only: its
+/// command in the first steps (before any other agent can matter) is the
+/// same in a world of 6 agents and in one of 60.
+#[test]
+fn agent_noise_does_not_depend_on_the_number_of_agents() {
+    use vigil::sim::noise::{NoiseStreams, SelfNoise};
+    let sigma = SelfNoise { position: 0.02, heading: 0.01, speed: 0.02 };
+    let (mut six, mut sixty) = (NoiseStreams::new(sigma, 9, 6), NoiseStreams::new(sigma, 9, 60));
+    for _ in 0..1000 {
+        assert_eq!(six.draw(0), sixty.draw(0));
+        for i in 1..6 {
+            let _ = (six.draw(i), sixty.draw(i));
+        }
+    }
+    // Through the plants: the kinematic plant with 6 and with 60 agents,
+    // agent 0 alike in both (its law reads only itself and the leaders).
+    let run_with = |count: usize| {
+        let leaders = vigil::formation::Leaders {
+            path: vigil::formation::Path::Line {
+                start: vigil::geometry::Vec2::zeros(),
+                velocity: vigil::geometry::Vec2::new(1.0, 0.5),
+            },
+            b1: 2.0,
+            phase: 0.0,
+            spin: 0.0,
+        };
+        let mut plant =
+            vigil::sim::KinematicPlant::new(leaders, vigil::formation::Law::default(), vigil::formation::Limits::NONE)
+                .noise(sigma, 9);
+        for k in 0..count {
+            let state = vigil::formation::AgentState::new(3.0 + k as f64, -2.0, 0.3, 1.0);
+            plant.add_agent(vigil::formation::Slot::new(4.0, k as f64 * 0.1), state);
+        }
+        (0..200)
+            .map(|_| {
+                plant.step(0.01);
+                plant.agent(0)
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run_with(6), run_with(60));
+}

@@ -55,6 +55,12 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         s.control_latency_steps,
         s.control_latency_steps as f64 * s.dt
     );
+    let [position, heading, speed] = s.agent.noise;
+    if s.agent.noise == [0.0; 3] {
+        say!(out, "  self-knowledge: exact");
+    } else {
+        say!(out, "  self-knowledge: σ position {position} m, heading {}°, speed {speed} m/s", angle_deg(heading));
+    }
     if let Some(sensor) = &s.agent.sensor {
         say!(
             out,

@@ -78,6 +78,7 @@ pub fn scenario_json(s: &Scenario) -> Value {
                 DriveKind::Unicycle => json!("unicycle"),
                 DriveKind::Differential { track } => json!({ "differential": { "track": track } }),
             },
+            "noise": { "position": a.noise[0], "heading_deg": a.noise[1].to_degrees(), "speed": a.noise[2] },
             "contact_friction": a.contact_friction,
             "restitution": a.restitution,
             "sensor": sensor,

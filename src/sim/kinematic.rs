@@ -23,6 +23,7 @@
 //! eq. (1) exactly.
 
 use super::drive::{ActuatorSaturation, DriveTrain};
+use super::noise::{NoiseStreams, SelfNoise};
 use super::timing::{CommandDelay, ControlTiming};
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
 use crate::geometry::wrap_angle;
@@ -44,6 +45,7 @@ pub struct KinematicPlant {
     actuator: Vec<ActuatorSaturation>,
     train: DriveTrain,
     delay: CommandDelay,
+    noise: NoiseStreams,
     steps: u64,
     time: f64,
     time_carry: f64,
@@ -68,6 +70,7 @@ impl KinematicPlant {
             actuator: Vec::new(),
             train: DriveTrain::IDEAL,
             delay: CommandDelay::new(ControlTiming::default(), 0),
+            noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
             steps: 0,
             time: 0.0,
             time_carry: 0.0,
@@ -91,6 +94,14 @@ impl KinematicPlant {
         self
     }
 
+    /// Noise on what each law reads of its agent, from the world's `seed`
+    /// (default: none). Set it before adding agents.
+    #[must_use]
+    pub fn noise(mut self, noise: SelfNoise, seed: u64) -> Self {
+        self.noise = NoiseStreams::new(noise, seed, self.slots.len());
+        self
+    }
+
     /// The agents' drive train (default [`DriveTrain::IDEAL`]: eq. 1).
     #[must_use]
     pub fn drive_train(mut self, train: DriveTrain) -> Self {
@@ -108,6 +119,7 @@ impl KinematicPlant {
         self.turn_rate.push(0.0);
         self.actuator.push(ActuatorSaturation::default());
         self.delay.add_agent();
+        self.noise.add_agent();
         self.commands.push(Command {
             turn_rate: 0.0,
             accel: 0.0,
@@ -195,16 +207,19 @@ impl KinematicPlant {
         let (step, timing) = (self.steps, self.delay.timing());
         let tick = timing.is_tick(step);
         let hold = timing.period_steps as f64 * dt;
-        let delay = &mut self.delay;
+        let (delay, noise) = (&mut self.delay, &mut self.noise);
         delay.release(step);
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
             if tick {
-                delay.offer(
-                    step,
-                    i,
-                    self.limits.saturate(self.law.command(&slots[i], &state, &leaders), state.speed, hold),
-                );
+                let believed = if noise.is_none() {
+                    state
+                } else {
+                    let e = noise.draw(i);
+                    AgentState::new(state.x + e.x, state.y + e.y, state.heading + e.heading, state.speed + e.speed)
+                };
+                let wanted = self.law.command(&slots[i], &believed, &leaders);
+                delay.offer(step, i, self.limits.saturate(wanted, believed.speed, hold));
             }
             let command = *delay.acting(i);
             let drive = train.step(&command, state.speed, rates[i], dt);

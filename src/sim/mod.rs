@@ -6,6 +6,7 @@
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
+//! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
@@ -13,6 +14,7 @@
 pub mod drive;
 pub mod kinematic;
 pub mod metrics;
+pub mod noise;
 pub mod physics;
 pub mod rate_loop;
 pub mod run;

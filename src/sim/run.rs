@@ -12,6 +12,7 @@ use std::fmt;
 use super::KinematicPlant;
 use super::drive::DriveTrain;
 use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
+use super::noise::SelfNoise;
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
 use super::timing::ControlTiming;
 use crate::formation::Path;
@@ -118,6 +119,12 @@ fn timing(s: &Scenario) -> ControlTiming {
     ControlTiming { period_steps: s.control_period_steps, latency_steps: s.control_latency_steps }
 }
 
+/// The scenario's noise on what each law reads of its agent.
+fn noise(s: &Scenario) -> SelfNoise {
+    let [position, heading, speed] = s.agent.noise;
+    SelfNoise { position, heading, speed }
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
@@ -133,6 +140,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
         })
         .no_slip(a.no_slip)
         .timing(timing(s))
+        .noise(noise(s), s.seed)
         .dt(s.dt);
     if let Some(sensor) = a.sensor {
         builder = builder.sensor(sensor);
@@ -163,7 +171,10 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         // A solid disc, as the physics plant's ball collider.
         gyration_sq: 0.5 * a.radius * a.radius,
     };
-    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits).drive_train(train).timing(timing(s));
+    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits)
+        .drive_train(train)
+        .timing(timing(s))
+        .noise(noise(s), s.seed);
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }

@@ -55,6 +55,9 @@ pub struct AgentSpec {
     /// Bumper restitution, 0 to 1.
     pub restitution: f64,
     pub drive: DriveKind,
+    /// σ of what each law reads of its own agent: position (m), heading
+    /// (rad), speed (m/s); zeros for none.
+    pub noise: [f64; 3],
     pub sensor: Option<Sensor>,
 }
 

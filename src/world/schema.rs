@@ -54,8 +54,18 @@ pub struct AgentSection {
     pub contact_friction: Option<Number>,
     /// `"unicycle"` or `{ differential = { track = w } }`.
     pub drive: Option<Spanned<toml::Value>>,
+    /// σ of what the law reads of its own agent.
+    pub noise: Option<Spanned<NoiseSection>>,
     pub restitution: Option<Number>,
     pub sensor: Option<Spanned<SensorSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSection {
+    pub position: Option<Number>,
+    pub heading_deg: Option<Number>,
+    pub speed: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -278,6 +278,18 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
         None => DriveKind::Unicycle,
         Some(v) => resolve_drive(c, v)?,
     };
+    let noise = match &a.noise {
+        None => [0.0; 3],
+        Some(n) => {
+            let n = n.get_ref();
+            let sigma = |v: Option<&Number>, key: &str| c.or(v, 0.0, |v| c.non_negative(v, key));
+            [
+                sigma(n.position.as_ref(), "agent.noise.position")?,
+                deg(sigma(n.heading_deg.as_ref(), "agent.noise.heading_deg")?),
+                sigma(n.speed.as_ref(), "agent.noise.speed")?,
+            ]
+        }
+    };
     let sensor = a.sensor.as_ref().map(|s| resolve_sensor(c, s)).transpose()?;
     Ok(AgentSpec {
         radius,
@@ -289,6 +301,7 @@ fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec>
         contact_friction,
         restitution,
         drive,
+        noise,
         sensor,
     })
 }

@@ -40,6 +40,7 @@ impl Default for AgentBody {
     }
 }
 
+use crate::sim::noise::SelfNoise;
 use crate::sim::timing::ControlTiming;
 pub use crate::world::Obstacle;
 use crate::world::{AgentSpec, DriveKind};
@@ -103,6 +104,7 @@ pub struct PhysicsPlantBuilder {
     /// m/s: the speed the soft-CCD margin covers in a step (see `build`).
     pub(super) soft_ccd_speed: f64,
     pub(super) timing: ControlTiming,
+    pub(super) noise: (SelfNoise, u64),
 }
 
 impl PhysicsPlantBuilder {
@@ -122,6 +124,7 @@ impl PhysicsPlantBuilder {
             ccd: true,
             soft_ccd_speed: 0.0,
             timing: ControlTiming::default(),
+            noise: (SelfNoise::NONE, 0),
         }
     }
 
@@ -177,6 +180,13 @@ impl PhysicsPlantBuilder {
     /// no latency).
     pub fn timing(mut self, timing: ControlTiming) -> Self {
         self.timing = ControlTiming { period_steps: timing.period_steps.max(1), ..timing };
+        self
+    }
+
+    /// Noise on what each law reads of its own agent (default: none), drawn
+    /// from the world's `seed`.
+    pub fn noise(mut self, noise: SelfNoise, seed: u64) -> Self {
+        self.noise = (noise, seed);
         self
     }
 

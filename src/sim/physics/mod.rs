@@ -100,6 +100,7 @@ use crate::formation::{
     AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, Path, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
+use crate::sim::noise::NoiseStreams;
 use crate::sim::timing::CommandDelay;
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
@@ -128,6 +129,8 @@ pub struct PhysicsPlant {
     contacts_total: u64,
     /// The law's commands between its ticks and the actuators.
     delay: CommandDelay,
+    /// What each law reads of its agent, besides the truth.
+    noise: NoiseStreams,
 }
 
 struct Target {
@@ -377,6 +380,12 @@ fn rotated((sin, cos): (f64, f64), angle: f64) -> Vec2 {
     Vec2::new(cos * cos_w - sin * sin_w, sin * cos_w + cos * sin_w)
 }
 
+/// (sin, cos) of θ + `angle`, from (sin θ, cos θ).
+fn rotated_trig(trig: (f64, f64), angle: f64) -> (f64, f64) {
+    let h = rotated(trig, angle);
+    (h.y, h.x)
+}
+
 /// `user_data` of an agent's collider.
 const AGENT_COLLIDER: u128 = 1;
 
@@ -520,6 +529,7 @@ impl PhysicsPlant {
             contacts_started: 0,
             contacts_total: 0,
             delay: CommandDelay::new(b.timing, b.agents.len()),
+            noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
         };
         plant.observe(false);
         plant
@@ -659,7 +669,19 @@ impl PhysicsPlant {
                 None => (-slot.distance, std::f64::consts::PI),
             };
             if tick {
-                self.delay.offer(step, i, self.limits.saturate(wanted, speed, hold));
+                let command = if self.noise.is_none() {
+                    self.limits.saturate(wanted, speed, hold)
+                } else {
+                    // The law acts on what the agent believes of itself.
+                    let e = self.noise.draw(i);
+                    let believed = HeadingVectorState {
+                        position: p + Vec2::new(e.x, e.y),
+                        speed: speed + e.speed,
+                        sin_cos: rotated_trig((sin, cos), e.heading),
+                    };
+                    self.limits.saturate(self.law.evaluate(slot, &believed, &leaders).0, believed.speed, hold)
+                };
+                self.delay.offer(step, i, command);
             }
             let motion = Motion { velocity, turn_rate, trig: (sin, cos) };
             self.actuation.apply(body, self.delay.acting(i), &motion, &mut a.planned, i);

@@ -39,6 +39,22 @@
 //!   poles and drives the agent out to its slot.
 //!
 //! [`LawCase`] says which case produced a command.
+//!
+//! # A real controller's clock
+//!
+//! The design is continuous-time; a robot evaluates the law every period T
+//! and holds its command (zero-order hold), and the command acts a latency
+//! L late (`[controller] period`, `latency`; `sim::timing`). The error
+//! dynamics then only approximate ë + (λ+γ)ė + λγe = 0. With the paper's
+//! gains (λ = 1, γ = 2), measured on both plants (`tests/control_stability.rs`):
+//!
+//! | world | converges up to | fails from |
+//! | --- | --- | --- |
+//! | Fig. 2 hexagon | T = 0.5 s (converged at 15.3 s), L = 0.3 s (17.5 s) | T = 0.7 s, L = 0.4 s |
+//! | Fig. 5(b) ring | T = 0.4 s, coverage 1.0; L = 0.3 s, coverage 0.97 | T = 0.5 s (coverage 0.68–0.80), L = 0.4 s (0.26) |
+//!
+//! A 20 Hz controller (T = 0.05 s) with 100 ms latency is well inside both:
+//! the hexagon converges 0.3 s later than with the ideal controller.
 
 use super::agent::{AgentState, HeadingVectorState};
 use super::error::{FormationError, Relative};

@@ -7,7 +7,8 @@
 //! `vigil_step` is the default plant: ideal grip, CCD on. Beside it:
 //! `vigil_step_friction` (the friction circle, `no_slip = { friction = 0.8 }`)
 //! and `vigil_step_no_ccd` (ideal grip, no continuous collision detection),
-//! whose ratios to `vigil_step` are the cost of each.
+//! whose ratios to `vigil_step` are the cost of each; `vigil_step_20hz`
+//! runs the law every fifth step (a 20 Hz controller at dt = 0.01).
 
 mod common;
 
@@ -21,6 +22,7 @@ use vigil::geometry::Vec2;
 use vigil::rng::Rng;
 use vigil::sim::MetricsRecorder;
 use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+use vigil::sim::timing::ControlTiming;
 use vigil::surveillance::Sensor;
 
 const DT: f64 = 0.01;
@@ -52,11 +54,16 @@ fn plant(n: usize) -> PhysicsPlant {
 }
 
 fn plant_with(n: usize, no_slip: NoSlip, ccd: bool) -> PhysicsPlant {
+    plant_timed(n, no_slip, ccd, ControlTiming::default())
+}
+
+fn plant_timed(n: usize, no_slip: NoSlip, ccd: bool, timing: ControlTiming) -> PhysicsPlant {
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
         .body(AgentBody { radius: 0.25, mass: 1.0, ..AgentBody::default() })
         .no_slip(no_slip)
         .ccd(ccd)
+        .timing(timing)
         .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
         .target(leaders().path, 0.0)
         .dt(DT);
@@ -143,6 +150,12 @@ fn physics(c: &mut Criterion) {
         let mut p = None;
         group.bench_with_input(BenchmarkId::new("vigil_step_no_ccd", n), &n, |b, &n| {
             let p = p.get_or_insert_with(|| plant_with(n, NoSlip::Ideal, false));
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_20hz", n), &n, |b, &n| {
+            let timing = ControlTiming { period_steps: 5, latency_steps: 0 };
+            let p = p.get_or_insert_with(|| plant_timed(n, NoSlip::Ideal, true, timing));
             b.iter(|| p.step())
         });
         let mut p = None;

@@ -184,6 +184,18 @@ impl Law {
         }
     }
 
+    /// The formation error (eq. 3) alone, as [`evaluate`](Self::evaluate)
+    /// gives it, for steps between the controller's ticks.
+    #[must_use]
+    pub(crate) fn error(
+        &self,
+        slot: &Slot,
+        agent: &HeadingVectorState,
+        leaders: &LeaderState,
+    ) -> Option<FormationError> {
+        Relative::new(slot, agent, leaders).ok().map(|r| r.error)
+    }
+
     /// a* = F/(2R)·r̃ + G·perp(r̃), the acceleration eq. (5) asks for.
     fn polar_acceleration(&self, rel: &Relative) -> Vec2 {
         let g = &self.gains;

@@ -101,7 +101,7 @@ use crate::formation::{
 };
 use crate::geometry::Vec2;
 use crate::sim::noise::NoiseStreams;
-use crate::sim::timing::CommandDelay;
+use crate::sim::timing::{CommandDelay, IDLE as IDLE_COMMAND};
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
@@ -663,7 +663,12 @@ impl PhysicsPlant {
             let slot = &a.slot[i];
             // θ as (sin θ, cos θ), straight from the rotation.
             let state = HeadingVectorState { position: p, speed, sin_cos: (sin, cos) };
-            let (wanted, error) = self.law.evaluate(slot, &state, &leaders);
+            // Between ticks only the error (for the metrics), not the command.
+            let (wanted, error) = if tick {
+                self.law.evaluate(slot, &state, &leaders)
+            } else {
+                (IDLE_COMMAND, self.law.error(slot, &state, &leaders))
+            };
             (a.distance_error[i], a.angle_error[i]) = match error {
                 Some(e) => (e.distance, e.angle),
                 None => (-slot.distance, std::f64::consts::PI),

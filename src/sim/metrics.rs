@@ -463,7 +463,7 @@ impl KinematicProbe {
         for i in 0..x.len() {
             let p = Vec2::new(x[i], y[i]);
             for (k, o) in self.obstacles.iter().enumerate() {
-                if obstacle_distance(o, p) <= r {
+                if o.gap(p) <= r {
                     now.push((i as u32, OBSTACLE + k as u32));
                 }
             }
@@ -556,21 +556,6 @@ impl KinematicProbe {
 /// Other-body codes of [`KinematicProbe`]'s touching pairs.
 const OBSTACLE: u32 = 1 << 31;
 const TARGET: u32 = u32::MAX;
-
-/// Distance from `p` to obstacle `o`'s surface (0 inside), m.
-fn obstacle_distance(o: &Obstacle, p: Vec2) -> f64 {
-    match *o {
-        Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
-        Obstacle::Box { center, half_extents, angle } => {
-            let (sin, cos) = angle.sin_cos();
-            let d = p - center;
-            let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
-            let outside =
-                Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0));
-            outside.norm()
-        }
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -121,6 +121,22 @@ pub enum Obstacle {
     Circle { center: Vec2, radius: f64 },
 }
 
+impl Obstacle {
+    /// Distance from `p` to the obstacle's surface, m (0 inside).
+    #[must_use]
+    pub fn gap(&self, p: Vec2) -> f64 {
+        match *self {
+            Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
+            Obstacle::Box { center, half_extents, angle } => {
+                let (sin, cos) = angle.sin_cos();
+                let d = p - center;
+                let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
+                Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0)).norm()
+            }
+        }
+    }
+}
+
 /// The rule that set the ring's agent count.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RingChoice {
@@ -234,12 +250,12 @@ impl Scenario {
             ));
         }
         for (k, o) in self.obstacles.iter().enumerate() {
-            let inside = starts.iter().filter(|&&p| obstacle_gap(o, p) < r).count();
+            let inside = starts.iter().filter(|&&p| o.gap(p) < r).count();
             if inside > 0 {
                 out.push(format!("{inside} agent(s) start inside or touching obstacle {k}"));
             }
             if let Some(t) = &self.target
-                && obstacle_gap(o, t.position) < t.radius
+                && o.gap(t.position) < t.radius
             {
                 out.push(format!("the target starts inside or touching obstacle {k}"));
             }
@@ -297,17 +313,4 @@ fn close_pairs(points: &[Vec2], within: f64) -> (usize, usize) {
         }
     }
     (same, close)
-}
-
-/// Distance from `p` to obstacle `o`'s surface, 0 inside, m.
-fn obstacle_gap(o: &Obstacle, p: Vec2) -> f64 {
-    match *o {
-        Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
-        Obstacle::Box { center, half_extents, angle } => {
-            let (sin, cos) = angle.sin_cos();
-            let d = p - center;
-            let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
-            Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0)).norm()
-        }
-    }
 }

@@ -36,17 +36,20 @@ fn the_hexagon_converges_up_to_a_half_second_period_and_300_ms_latency() {
 }
 
 #[test]
-fn the_ring_keeps_the_target_up_to_a_400_ms_period_and_300_ms_latency() {
+fn the_ring_keeps_the_target_up_to_a_400_ms_period_and_200_ms_latency() {
     for plant in PLANTS {
         let ok = with("ring-paper.toml", "period = 0.4", plant);
         assert!(ok.converged_at_s.is_some(), "{plant:?}: period 0.4 s did not converge");
         assert_eq!(ok.coverage_settled, Some(1.0), "{plant:?}: period 0.4 s");
         let bad = with("ring-paper.toml", "period = 0.5", plant);
         assert!(bad.coverage_settled.unwrap() < 0.9, "{plant:?}: period 0.5 s kept {:?}", bad.coverage_settled);
-        let ok = with("ring-paper.toml", "latency = 0.3", plant);
-        assert!(ok.converged_at_s.is_some(), "{plant:?}: latency 0.3 s did not converge");
-        assert!(ok.coverage_settled.unwrap() > 0.95, "{plant:?}: latency 0.3 s: {:?}", ok.coverage_settled);
+        let ok = with("ring-paper.toml", "latency = 0.2", plant);
+        assert!(ok.converged_at_s.is_some(), "{plant:?}: latency 0.2 s did not converge");
+        assert_eq!(ok.coverage_settled, Some(1.0), "{plant:?}: latency 0.2 s");
+        // 0.3 s still converges, late, and no longer keeps the target throughout.
+        let late = with("ring-paper.toml", "latency = 0.3", plant);
+        assert!(late.coverage_settled.unwrap() < 0.95, "{plant:?}: latency 0.3 s: {:?}", late.coverage_settled);
         let bad = with("ring-paper.toml", "latency = 0.4", plant);
-        assert!(bad.converged_at_s.is_none() && bad.coverage_settled.unwrap() < 0.5, "{plant:?}: latency 0.4 s");
+        assert!(bad.converged_at_s.is_none() && bad.coverage_settled.unwrap() < 0.6, "{plant:?}: latency 0.4 s");
     }
 }

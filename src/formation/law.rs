@@ -50,11 +50,13 @@
 //!
 //! | world | converges up to | fails from |
 //! | --- | --- | --- |
-//! | Fig. 2 hexagon | T = 0.5 s (converged at 15.3 s), L = 0.3 s (17.5 s) | T = 0.7 s, L = 0.4 s |
-//! | Fig. 5(b) ring | T = 0.4 s, coverage 1.0; L = 0.3 s, coverage 0.97 | T = 0.5 s (coverage 0.68–0.80), L = 0.4 s (0.26) |
+//! | Fig. 2 hexagon | T = 0.5 s (converged at 15.3 s), L = 0.3 s (17.2 s) | T = 0.7 s, L = 0.4 s |
+//! | Fig. 5(b) ring | T = 0.4 s, coverage 1.0; L = 0.2 s, coverage 1.0 | T = 0.5 s (coverage 0.68–0.80), L = 0.3 s (converges at 66 s, coverage 0.87) |
 //!
 //! A 20 Hz controller (T = 0.05 s) with 100 ms latency is well inside both:
-//! the hexagon converges 0.3 s later than with the ideal controller.
+//! the hexagon converges 0.55 s later (14.4 s against 13.9 s) than with the
+//! ideal controller. The limits hold with the speed window enforced on the
+//! command as it acts.
 
 use super::agent::{AgentState, HeadingVectorState};
 use super::error::{FormationError, Relative};

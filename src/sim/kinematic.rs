@@ -207,6 +207,7 @@ impl KinematicPlant {
         let (step, timing) = (self.steps, self.delay.timing());
         let tick = timing.is_tick(step);
         let hold = timing.period_steps as f64 * dt;
+        let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
         let (delay, noise) = (&mut self.delay, &mut self.noise);
         delay.release(step);
         for i in 0..n {
@@ -221,7 +222,10 @@ impl KinematicPlant {
                 let wanted = self.law.command(&slots[i], &believed, &leaders);
                 delay.offer(step, i, self.limits.saturate(wanted, believed.speed, hold));
             }
-            let command = *delay.acting(i);
+            // A late or noisy command is brought back into the speed window
+            // as it acts, on the true speed.
+            let command =
+                if late_or_noisy { self.limits.saturate(*delay.acting(i), state.speed, dt) } else { *delay.acting(i) };
             let drive = train.step(&command, state.speed, rates[i], dt);
             commands[i] = Command { accel: drive.accel, ..command };
             actuator[i] = drive.saturation;

@@ -45,7 +45,7 @@ pub struct CommandDelay {
     agents: usize,
     /// The command acting now, by agent.
     current: Vec<Command>,
-    /// `capacity` rows of `agents` commands, a ring.
+    /// `capacity` commands per agent, agent by agent: a ring of rows.
     rows: Vec<Command>,
     /// The tick step of each row.
     ticks: Vec<u64>,
@@ -59,7 +59,7 @@ impl CommandDelay {
     #[must_use]
     pub fn new(timing: ControlTiming, agents: usize) -> Self {
         let period = timing.period_steps.max(1);
-        let capacity = if timing.latency_steps == 0 { 0 } else { (timing.latency_steps / period) as usize + 2 };
+        let capacity = Self::rows_in_flight(timing);
         Self {
             timing: ControlTiming { period_steps: period, ..timing },
             agents,
@@ -72,6 +72,12 @@ impl CommandDelay {
         }
     }
 
+    /// Rows of commands in flight at most (0 without latency).
+    #[must_use]
+    pub fn rows_in_flight(timing: ControlTiming) -> usize {
+        if timing.latency_steps == 0 { 0 } else { (timing.latency_steps / timing.period_steps.max(1)) as usize + 2 }
+    }
+
     #[must_use]
     pub fn timing(&self) -> ControlTiming {
         self.timing
@@ -79,23 +85,18 @@ impl CommandDelay {
 
     /// Adds an agent (idle, no commands in flight for it).
     pub fn add_agent(&mut self) {
-        let agents = self.agents + 1;
-        let mut rows = vec![IDLE; self.capacity * agents];
-        for r in 0..self.capacity {
-            rows[r * agents..r * agents + self.agents]
-                .copy_from_slice(&self.rows[r * self.agents..(r + 1) * self.agents]);
-        }
-        self.rows = rows;
+        self.rows.extend(std::iter::repeat_n(IDLE, self.capacity));
         self.current.push(IDLE);
-        self.agents = agents;
+        self.agents += 1;
     }
 
     /// Makes the commands computed at ticks up to `step` − latency act: call
     /// once per step, before [`offer`](Self::offer) and [`acting`](Self::acting).
     pub fn release(&mut self, step: u64) {
         while self.len > 0 && self.ticks[self.head] + self.timing.latency_steps <= step {
-            let row = &self.rows[self.head * self.agents..(self.head + 1) * self.agents];
-            self.current.copy_from_slice(row);
+            for (i, current) in self.current.iter_mut().enumerate() {
+                *current = self.rows[i * self.capacity + self.head];
+            }
             self.head = (self.head + 1) % self.capacity;
             self.len -= 1;
         }
@@ -108,7 +109,7 @@ impl CommandDelay {
             self.current[i] = command;
         } else {
             let row = (self.head + self.len) % self.capacity;
-            self.rows[row * self.agents + i] = command;
+            self.rows[i * self.capacity + row] = command;
             self.ticks[row] = step;
         }
     }
@@ -136,14 +137,14 @@ mod tests {
     }
 
     /// Drives one agent through `steps` steps: the command offered at tick k
-    /// is k; returns the command acting at each step.
+    /// is k + 1 (idle is 0); returns the command acting at each step.
     fn acting(timing: ControlTiming, steps: u64) -> Vec<f64> {
         let mut delay = CommandDelay::new(timing, 1);
         (0..steps)
             .map(|s| {
                 delay.release(s);
                 if timing.is_tick(s) {
-                    delay.offer(s, 0, cmd(s as f64));
+                    delay.offer(s, 0, cmd(s as f64 + 1.0));
                     delay.close_tick();
                 }
                 delay.release(s);
@@ -154,12 +155,12 @@ mod tests {
 
     #[test]
     fn period_holds_and_latency_delays() {
-        assert_eq!(acting(ControlTiming::default(), 5), [0.0, 1.0, 2.0, 3.0, 4.0]);
-        assert_eq!(acting(ControlTiming { period_steps: 3, latency_steps: 0 }, 7), [0.0, 0.0, 0.0, 3.0, 3.0, 3.0, 6.0]);
-        // Latency 2: idle (0) until step 2, then the command of step 0, …
+        assert_eq!(acting(ControlTiming::default(), 5), [1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(acting(ControlTiming { period_steps: 3, latency_steps: 0 }, 7), [1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 7.0]);
+        // Latency 2: idle (0) for steps 0 and 1, then step 0's command (1), …
         let a = acting(ControlTiming { period_steps: 1, latency_steps: 2 }, 6);
-        assert_eq!(a, [0.0, 0.0, 0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(a, [0.0, 0.0, 1.0, 2.0, 3.0, 4.0]);
         let a = acting(ControlTiming { period_steps: 2, latency_steps: 3 }, 9);
-        assert_eq!(a, [0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 2.0, 4.0, 4.0]);
+        assert_eq!(a, [0.0, 0.0, 0.0, 1.0, 1.0, 3.0, 3.0, 5.0, 5.0]);
     }
 }

@@ -226,6 +226,12 @@ impl Scenario {
                 steps * self.dt
             ));
         }
+        if self.control_latency_steps as f64 >= steps {
+            out.push(format!(
+                "the latency ({} steps) is as long as the run ({steps} steps): no command ever acts",
+                self.control_latency_steps
+            ));
+        }
         let r = self.agent.radius;
         let leaders = self.leaders.at(0.0);
         let slot_points: Vec<Vec2> =

@@ -28,6 +28,8 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 pub const MIN_POSITIVE: f64 = 1e-9;
 /// The most steps a run may take.
 pub const MAX_STEPS: f64 = 1e8;
+/// The most commands a latency may keep in flight (about 1.6 GB).
+pub const MAX_COMMANDS_IN_FLIGHT: f64 = 4e7;
 /// The most agent-steps a run may take (about 17 minutes at 2 M agent-steps/s).
 pub const MAX_AGENT_STEPS: f64 = 2e9;
 /// Most obstacles a world may have.
@@ -206,6 +208,22 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     }
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
+    // Bound the commands in flight under a latency: one per agent per tick.
+    if control_latency_steps > 0 {
+        let in_flight = (control_latency_steps / control_period_steps + 2) as f64 * slots.len() as f64;
+        if in_flight > MAX_COMMANDS_IN_FLIGHT {
+            let span = file.controller.latency.as_ref().map_or(0..0, Spanned::span);
+            return Err(c.fail(
+                span,
+                "controller.latency",
+                format!(
+                    "a latency of {control_latency_steps} steps keeps {in_flight:.3e} commands in flight \
+                     ({} agents), above {MAX_COMMANDS_IN_FLIGHT:e}: lengthen dt or the period, or shorten the latency",
+                    slots.len()
+                ),
+            ));
+        }
+    }
     // Bound the work: agents × steps.
     let work = slots.len() as f64 * (duration / dt).round().max(1.0);
     if work > MAX_AGENT_STEPS {

@@ -605,6 +605,7 @@ impl PhysicsPlant {
         let timing = self.delay.timing();
         let tick = timing.is_tick(step);
         let hold = timing.period_steps as f64 * dt;
+        let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
         self.delay.release(step);
         for i in 0..a.handle.len() {
             let body = &mut bodies[a.handle[i]];
@@ -689,7 +690,15 @@ impl PhysicsPlant {
                 self.delay.offer(step, i, command);
             }
             let motion = Motion { velocity, turn_rate, trig: (sin, cos) };
-            self.actuation.apply(body, self.delay.acting(i), &motion, &mut a.planned, i);
+            // A late or noisy command is brought back into the speed window
+            // as it acts, on the true speed. (Without either, the command
+            // saturated over its hold already keeps it: left as is.)
+            let acting = if late_or_noisy {
+                self.limits.saturate(*self.delay.acting(i), speed, dt)
+            } else {
+                *self.delay.acting(i)
+            };
+            self.actuation.apply(body, &acting, &motion, &mut a.planned, i);
         }
         if tick {
             self.delay.close_tick();

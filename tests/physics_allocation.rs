@@ -141,6 +141,30 @@ fn steady_steps_allocate_nothing() {
     // Rapier allocates a few times per step of a controlled world (its solver
     // and its change tracking of mutated bodies); Vigil's loop must add nothing.
     let engine = bare_rapier_allocations(&agents, 200, 500);
+    // The same with a 20 Hz controller, 100 ms late, and noisy self-knowledge:
+    // the commands in flight live in a ring allocated once.
+    let mut builder = PhysicsPlant::builder(leaders.clone(), Law::default(), limits)
+        .body(AgentBody::default())
+        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, PI / 2.0).unwrap())
+        .target(leaders.path.clone(), 0.3)
+        .timing(vigil::sim::timing::ControlTiming { period_steps: 5, latency_steps: 10 })
+        .noise(vigil::sim::noise::SelfNoise { position: 0.02, heading: 0.02, speed: 0.02 }, 3);
+    for (slot, state) in &agents {
+        builder = builder.agent(*slot, *state);
+    }
+    let mut timed = builder.build().unwrap();
+    for _ in 0..200 {
+        timed.step();
+        timed.record(&mut recorder);
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..500 {
+        timed.step();
+        timed.record(&mut Discard);
+    }
+    let timed = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    println!("physics plant at 20 Hz, 100 ms late, noisy: {timed} allocations in 500 steps");
+    assert_eq!(timed, engine, "the timed, noisy loop allocates beyond the engine's own");
     println!("physics plant: {physics} allocations in 500 steps of 12 agents; bare Rapier: {engine}");
     assert_eq!(physics, engine, "Vigil's loop allocates beyond the engine's own");
 

@@ -4,6 +4,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::{CliError, say};
+use crate::report::csv::time_text;
 use crate::report::scenario::scenario_json;
 use crate::world;
 
@@ -51,9 +52,9 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         out,
         "  controller: every {} step(s) ({} s), acting {} step(s) ({} s) late",
         s.control_period_steps,
-        seconds(s.control_period_steps as f64 * s.dt),
+        time_text(s.control_period_steps as f64 * s.dt),
         s.control_latency_steps,
-        seconds(s.control_latency_steps as f64 * s.dt)
+        time_text(s.control_latency_steps as f64 * s.dt)
     );
     let [position, heading, speed] = s.agent.noise;
     if s.agent.noise == [0.0; 3] {
@@ -121,14 +122,4 @@ fn angle_deg(rad: f64) -> String {
     let rounded = format!("{deg:.10}");
     let trimmed = rounded.trim_end_matches('0').trim_end_matches('.');
     if trimmed == "-0" { "0".to_owned() } else { trimmed.to_owned() }
-}
-
-/// A time (s) to 12 significant digits: k·dt without binary noise.
-fn seconds(t: f64) -> String {
-    if t == 0.0 || !t.is_finite() {
-        return format!("{t}");
-    }
-    let decimals = (11 - t.abs().log10().floor() as i64).clamp(0, 30) as usize;
-    let text = format!("{t:.decimals$}");
-    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
 }

@@ -40,7 +40,7 @@ impl TrajectoryCsv {
 /// `t` (s) to 12 significant digits, trailing zeros dropped: k·dt without
 /// the noise of its binary product (0.9, not 0.8999999999999999), exact for
 /// any step written with up to 12 digits.
-fn time_text(t: f64) -> String {
+pub fn time_text(t: f64) -> String {
     if t == 0.0 || !t.is_finite() {
         return format!("{t}");
     }

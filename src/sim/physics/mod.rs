@@ -192,7 +192,7 @@ struct Effort {
 
 impl Effort {
     fn push_idle(&mut self) {
-        self.command.push(Command { turn_rate: 0.0, accel: 0.0, case: LawCase::Regular, saturation: Saturation::NONE });
+        self.command.push(IDLE_COMMAND);
         self.actuator.push(ActuatorSaturation::default());
         self.accel.push(0.0);
         self.turn_rate.push(0.0);
@@ -664,8 +664,9 @@ impl PhysicsPlant {
             let slot = &a.slot[i];
             // θ as (sin θ, cos θ), straight from the rotation.
             let state = HeadingVectorState { position: p, speed, sin_cos: (sin, cos) };
-            // Between ticks only the error (for the metrics), not the command.
-            let (wanted, error) = if tick {
+            // The true state's command only at a tick without noise; otherwise
+            // only its error (for the metrics).
+            let (wanted, error) = if tick && self.noise.is_none() {
                 self.law.evaluate(slot, &state, &leaders)
             } else {
                 (IDLE_COMMAND, self.law.error(slot, &state, &leaders))

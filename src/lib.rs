@@ -10,12 +10,13 @@
 //! | [`small_angle`] | sin, cos, tan and atan of a step's small turn angles, by series |
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
+//! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!
-//! `formation` and `surveillance` are pure math: no engine types, no I/O.
+//! `formation`, `surveillance` and `tracking` are pure math: no engine types, no I/O.
 
 pub mod cli;
 pub mod formation;
@@ -25,4 +26,5 @@ pub mod rng;
 pub mod sim;
 pub mod small_angle;
 pub mod surveillance;
+pub mod tracking;
 pub mod world;

@@ -84,7 +84,13 @@ impl Leaders {
     /// Leader state at time `t` (s), all analytic.
     #[must_use]
     pub fn at(&self, t: f64) -> LeaderState {
-        let first = self.path.at(t);
+        self.around(self.path.at(t), t)
+    }
+
+    /// Leader state at time `t` (s) with VL1 at `first` instead of on its
+    /// path: the frame around an estimate of the target.
+    #[must_use]
+    pub fn around(&self, first: PointState, t: f64) -> LeaderState {
         let phi = self.frame_angle(t);
         let axis = unit(phi);
         let velocity = first.velocity + self.b1 * self.spin * perp(axis);

@@ -24,9 +24,13 @@
 
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
+use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
+use crate::formation::Path;
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
-use crate::geometry::wrap_angle;
+use crate::geometry::{Vec2, wrap_angle};
+use crate::surveillance::{FootprintTest, Sensor};
+use crate::tracking::TrackingSpec;
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug, Clone)]
@@ -46,10 +50,16 @@ pub struct KinematicPlant {
     train: DriveTrain,
     delay: CommandDelay,
     noise: NoiseStreams,
+    /// Detections and the shared estimate, with `[tracking]`.
+    sensing: Option<TargetSensing>,
+    /// The leaders the next step's law reads: analytic, or around the estimate.
+    leader_now: LeaderState,
     steps: u64,
     time: f64,
     time_carry: f64,
     last_dt: f64,
+    /// The agents that see the target, by pose (reused each step).
+    seen: Vec<(Vec2, (f64, f64))>,
 }
 
 impl KinematicPlant {
@@ -57,7 +67,7 @@ impl KinematicPlant {
     #[must_use]
     pub fn new(leaders: Leaders, law: Law, limits: Limits) -> Self {
         Self {
-            leaders,
+            leaders: leaders.clone(),
             law,
             limits,
             slots: Vec::new(),
@@ -71,10 +81,13 @@ impl KinematicPlant {
             train: DriveTrain::IDEAL,
             delay: CommandDelay::new(ControlTiming::default(), 0),
             noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
+            sensing: None,
+            leader_now: leaders.at(0.0),
             steps: 0,
             time: 0.0,
             time_carry: 0.0,
             last_dt: 0.0,
+            seen: Vec::new(),
         }
     }
 
@@ -107,6 +120,48 @@ impl KinematicPlant {
     pub fn drive_train(mut self, train: DriveTrain) -> Self {
         self.train = train;
         self
+    }
+
+    /// The team knows the target on `target` only by detecting it with
+    /// `sensor` (`[tracking]`), from the world's `seed`, in steps of `dt`
+    /// (s: every later [`step`](Self::step) must be this long); VL1 rides
+    /// on the estimate. Set it after adding the agents: it takes the first
+    /// detections, at the time now.
+    pub fn track(&mut self, spec: &TrackingSpec, target: Path, sensor: Option<&Sensor>, seed: u64, dt: f64) {
+        self.sensing = Some(TargetSensing::new(spec, target, sensor.map(FootprintTest::new), dt, seed));
+        self.sense();
+    }
+
+    /// The leaders for the law at the time now: takes the detections of
+    /// the state now when tracking.
+    fn sense(&mut self) {
+        self.leader_now = match &mut self.sensing {
+            Some(sensing) => {
+                let target = sensing.target_position(self.time);
+                let seen = &mut self.seen;
+                seen.clear();
+                for i in 0..self.x.len() {
+                    let (p, trig) = (Vec2::new(self.x[i], self.y[i]), self.heading[i].sin_cos());
+                    if sensing.sees(p, trig, target) {
+                        seen.push((p, trig));
+                    }
+                }
+                self.leaders.around(sensing.sense(self.steps, target, seen.iter().copied()), self.time)
+            }
+            None => self.leaders.at(self.time),
+        };
+    }
+
+    /// The team's estimate of the target now, with tracking.
+    #[must_use]
+    pub fn estimate(&self) -> Option<EstimateView> {
+        self.sensing.as_ref().map(TargetSensing::view)
+    }
+
+    /// Detections, the tracker and its estimate, with tracking.
+    #[must_use]
+    pub fn sensing(&self) -> Option<&TargetSensing> {
+        self.sensing.as_ref()
     }
 
     /// Adds an agent holding `slot`, starting at `state`; returns its index.
@@ -183,10 +238,10 @@ impl KinematicPlant {
         &self.commands
     }
 
-    /// The leaders' state now.
+    /// The leaders' state now, as the next step's law reads them.
     #[must_use]
     pub fn leader_state(&self) -> LeaderState {
-        self.leaders.at(self.time)
+        self.leader_now
     }
 
     /// The leaders' motion.
@@ -197,7 +252,7 @@ impl KinematicPlant {
 
     /// Advances every agent by `dt` (s): law, saturation, RK4, in one pass.
     pub fn step(&mut self, dt: f64) {
-        let leaders = self.leaders.at(self.time);
+        let leaders = self.leader_now;
         let n = self.slots.len();
         let (x, y, heading, speed) = (&mut self.x[..n], &mut self.y[..n], &mut self.heading[..n], &mut self.speed[..n]);
         let (slots, commands, rates) = (&self.slots[..n], &mut self.commands[..n], &mut self.turn_rate[..n]);
@@ -258,5 +313,6 @@ impl KinematicPlant {
             self.delay.close_tick();
         }
         self.steps += 1;
+        self.sense();
     }
 }

@@ -17,11 +17,14 @@
 //! | `saturation`, `reversed` | saturated agent-steps / agent-steps, agents with v < 0 in the last view |
 //! | `max_slip`, `max_ground_speed` | max over agent-steps of the step's lateral and whole displacement over dt |
 //! | `traction_limited` | agent-steps on the friction circle / agent-steps (null without a grip model) |
+//! | `track_error_max`, `track_error_rms` | max and root-mean-square of ‖estimate − target‖ over settled steps (null without `[tracking]`) |
+//! | `track_lost_s` | settled steps with that distance above the ring's radius, × dt |
 //!
 //! [`KinematicProbe`] feeds the recorder from the [`KinematicPlant`].
 
 use super::KinematicPlant;
 use super::physics::proximity::Proximity;
+use super::sensing::EstimateView;
 use crate::formation::{AgentState, Path, PointState, formation_error};
 use crate::geometry::Vec2;
 use crate::surveillance::{FootprintTest, Sensor};
@@ -67,6 +70,8 @@ pub struct StepView<'a> {
     /// u, m/s².
     pub accel: &'a [f64],
     pub target: Option<PointState>,
+    /// The team's estimate of the target, with `[tracking]`.
+    pub estimate: Option<EstimateView>,
     /// Smallest surface distance between agents, m (+∞ for one agent).
     pub min_separation: f64,
     /// Agent pairs closer than the safety distance this step.
@@ -145,6 +150,9 @@ pub struct Summary {
     pub max_slip: f64,
     pub max_ground_speed: f64,
     pub traction_limited: Option<f64>,
+    pub track_error_max: Option<f64>,
+    pub track_error_rms: Option<f64>,
+    pub track_lost_s: Option<f64>,
     pub reversed: u64,
     pub steps: u64,
     pub agents: u64,
@@ -180,6 +188,13 @@ pub struct MetricsRecorder {
     max_slip: f64,
     max_ground_speed: f64,
     traction_steps: Option<u64>,
+    /// m: an estimate farther than this from the target has lost it.
+    ring_radius: f64,
+    tracked: bool,
+    track_samples: u64,
+    track_max: f64,
+    track_sq_sum: f64,
+    track_lost: u64,
     reversed: u64,
     trajectory: Option<(usize, Vec<TrajectoryRow>)>,
 }
@@ -215,9 +230,23 @@ impl MetricsRecorder {
             max_slip: 0.0,
             max_ground_speed: 0.0,
             traction_steps: None,
+            ring_radius: f64::INFINITY,
+            tracked: false,
+            track_samples: 0,
+            track_max: 0.0,
+            track_sq_sum: 0.0,
+            track_lost: 0,
             reversed: 0,
             trajectory: None,
         }
+    }
+
+    /// The ring's radius (m): settled steps whose estimate is farther than
+    /// this from the target count in `track_lost_s` (default +∞).
+    #[must_use]
+    pub fn ring_radius(mut self, radius: f64) -> Self {
+        self.ring_radius = radius;
+        self
     }
 
     /// Also keep a trajectory row per agent (and the target) every `every` steps.
@@ -264,6 +293,16 @@ impl MetricsRecorder {
         }
         if settled {
             self.settled_samples += n as u64;
+        }
+        if let (Some(estimate), Some(target)) = (view.estimate, view.target) {
+            self.tracked = true;
+            if settled {
+                let e = (estimate.point.position - target.position).norm();
+                self.track_samples += 1;
+                self.track_max = self.track_max.max(e);
+                self.track_sq_sum += e * e;
+                self.track_lost += u64::from(e > self.ring_radius);
+            }
         }
         if let Some(limited) = view.traction_limited {
             *self.traction_steps.get_or_insert(0) += limited.iter().filter(|&&l| l).count() as u64;
@@ -338,6 +377,10 @@ impl MetricsRecorder {
             max_slip: self.max_slip,
             max_ground_speed: self.max_ground_speed,
             traction_limited: self.traction_steps.and_then(|k| ratio(k, self.agent_steps)),
+            track_error_max: (self.tracked && self.track_samples > 0).then_some(self.track_max),
+            track_error_rms: (self.tracked && self.track_samples > 0)
+                .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
+            track_lost_s: self.tracked.then_some(self.track_lost as f64 * self.dt),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,
@@ -546,6 +589,7 @@ impl KinematicProbe {
             turn_rate: &self.turn_rate,
             accel: &self.accel,
             target,
+            estimate: plant.estimate(),
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
             contacts_started,

@@ -7,6 +7,7 @@
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
 //! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
+//! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
@@ -18,6 +19,7 @@ pub mod noise;
 pub mod physics;
 pub mod rate_loop;
 pub mod run;
+pub mod sensing;
 pub mod timing;
 
 pub use kinematic::KinematicPlant;

@@ -54,13 +54,6 @@ fn stream(seed: u64, i: usize) -> Rng {
     Rng::new(agent.next_u64())
 }
 
-/// A standard normal from two uniforms (Box–Muller, cosine branch).
-fn normal(rng: &mut Rng) -> f64 {
-    let u = 1.0 - rng.unit(); // (0, 1]
-    let v = rng.unit();
-    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-}
-
 impl NoiseStreams {
     /// Streams for `agents` agents of a world with `seed`.
     #[must_use]
@@ -84,10 +77,10 @@ impl NoiseStreams {
         let rng = &mut self.streams[i];
         let s = self.sigma;
         Errors {
-            x: s.position * normal(rng),
-            y: s.position * normal(rng),
-            heading: s.heading * normal(rng),
-            speed: s.speed * normal(rng),
+            x: s.position * rng.normal(),
+            y: s.position * rng.normal(),
+            heading: s.heading * rng.normal(),
+            speed: s.speed * rng.normal(),
         }
     }
 }

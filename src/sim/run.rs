@@ -154,6 +154,9 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         builder = builder.agent(*slot, *state);
     }
+    if let Some(spec) = s.tracking {
+        builder = builder.tracking(spec, s.seed);
+    }
     builder.build()
 }
 
@@ -178,6 +181,9 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }
+    if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
+        plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);
+    }
     let mut probe = KinematicProbe::new(s.agent.radius, s.agent.safety_distance);
     if let Some(sensor) = s.agent.sensor {
         probe = probe.sensor(sensor);
@@ -186,6 +192,13 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         probe = probe.target(Path::Unicycle(t.track.clone())).target_radius(t.radius);
     }
     (plant, probe.obstacles(&s.obstacles))
+}
+
+/// The ring's radius (m): its smallest slot distance. An estimate farther
+/// than this from the target has it outside the ring.
+#[must_use]
+pub fn ring_radius(s: &Scenario) -> f64 {
+    s.slots.iter().map(|slot| slot.distance).fold(f64::INFINITY, f64::min)
 }
 
 /// Steps between two calls of a run's progress callback.
@@ -208,7 +221,7 @@ pub fn run(
 ) -> Result<Summary, RunError> {
     let steps = step_count(scenario);
     let mut sink = Fanout {
-        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time),
+        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time).ring_radius(ring_radius(scenario)),
         observer,
         every: scenario.record_every.max(1) as u64,
         step: 0,

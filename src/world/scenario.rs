@@ -5,6 +5,7 @@
 use crate::formation::{AgentState, Law, Leaders, Limits, Maneuver, Slot, UnicycleTrack};
 use crate::geometry::Vec2;
 use crate::surveillance::Sensor;
+use crate::tracking::TrackingSpec;
 
 /// A complete, valid scenario.
 #[derive(Debug, Clone)]
@@ -26,6 +27,8 @@ pub struct Scenario {
     /// The controller's latency, in steps (≥ 0).
     pub control_latency_steps: u64,
     pub target: Option<TargetSpec>,
+    /// `[tracking]`: the team knows the target only by detecting it.
+    pub tracking: Option<TrackingSpec>,
     pub leaders: Leaders,
     /// One slot per agent, by agent index.
     pub slots: Vec<Slot>,

@@ -21,6 +21,7 @@ pub struct WorldFile {
     pub target: Option<TargetSection>,
     pub formation: Spanned<FormationSection>,
     pub initial: Option<InitialSection>,
+    pub tracking: Option<Spanned<TrackingSection>>,
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
     pub expect: Option<Spanned<toml::Table>>,
@@ -101,6 +102,32 @@ pub struct TargetSection {
     pub radius: Option<Number>,
     #[serde(default)]
     pub maneuvers: Vec<Spanned<ManeuverSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackingSection {
+    pub range_sigma: Option<Number>,
+    pub bearing_sigma_deg: Option<Number>,
+    /// s, detections reach the estimate this late (whole steps).
+    pub latency: Option<Number>,
+    pub drop: Option<Number>,
+    /// `"constant_velocity"` or `"constant_turn"`.
+    pub model: Option<Spanned<String>>,
+    /// m/s²
+    pub process_noise: Option<Number>,
+    /// deg/s², the constant-turn model's turn-rate noise.
+    pub turn_noise_deg_s2: Option<Number>,
+    pub initial_sigma: Option<Spanned<InitialSigmaSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSigmaSection {
+    pub position: Option<Number>,
+    pub heading_deg: Option<Number>,
+    pub speed: Option<Number>,
+    pub turn_rate_deg_s: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

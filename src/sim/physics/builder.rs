@@ -42,6 +42,7 @@ impl Default for AgentBody {
 
 use crate::sim::noise::SelfNoise;
 use crate::sim::timing::ControlTiming;
+use crate::tracking::TrackingSpec;
 pub use crate::world::Obstacle;
 use crate::world::{AgentSpec, DriveKind};
 
@@ -54,6 +55,8 @@ pub enum BuildError {
     Sensor(SensorError),
     /// Obstacle `index` has a non-positive size.
     Obstacle { index: usize },
+    /// Tracking was asked for without a target to track.
+    TrackingWithoutTarget,
 }
 
 impl fmt::Display for BuildError {
@@ -62,6 +65,7 @@ impl fmt::Display for BuildError {
             Self::Parameter { name, value } => write!(f, "{name} must be positive and finite, got {value}"),
             Self::Sensor(e) => write!(f, "sensor: {e}"),
             Self::Obstacle { index } => write!(f, "obstacle {index}: sizes must be positive"),
+            Self::TrackingWithoutTarget => write!(f, "tracking needs a target"),
         }
     }
 }
@@ -105,6 +109,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) soft_ccd_speed: f64,
     pub(super) timing: ControlTiming,
     pub(super) noise: (SelfNoise, u64),
+    pub(super) tracking: Option<(TrackingSpec, u64)>,
 }
 
 impl PhysicsPlantBuilder {
@@ -125,6 +130,7 @@ impl PhysicsPlantBuilder {
             soft_ccd_speed: 0.0,
             timing: ControlTiming::default(),
             noise: (SelfNoise::NONE, 0),
+            tracking: None,
         }
     }
 
@@ -190,6 +196,14 @@ impl PhysicsPlantBuilder {
         self
     }
 
+    /// The team knows the target only by detecting it (`[tracking]`),
+    /// drawing the detections' noise from the world's `seed`; VL1 rides on
+    /// the estimate (default: the exact target). Needs a target.
+    pub fn tracking(mut self, spec: TrackingSpec, seed: u64) -> Self {
+        self.tracking = Some((spec, seed));
+        self
+    }
+
     /// Continuous collision detection on the agents (default: on), so
     /// that no step is long enough for two bodies to pass through each other.
     ///
@@ -239,6 +253,9 @@ impl PhysicsPlantBuilder {
         }
         if let Some(&(_, radius)) = self.target.as_ref().filter(|(_, r)| !r.is_finite() || *r < 0.0) {
             return Err(BuildError::Parameter { name: "target radius", value: radius });
+        }
+        if self.tracking.is_some() && self.target.is_none() {
+            return Err(BuildError::TrackingWithoutTarget);
         }
         for (index, o) in self.obstacles.iter().enumerate() {
             let ok = match *o {

@@ -101,6 +101,7 @@ use crate::formation::{
 };
 use crate::geometry::Vec2;
 use crate::sim::noise::NoiseStreams;
+use crate::sim::sensing::{EstimateView, TargetSensing};
 use crate::sim::timing::{CommandDelay, IDLE as IDLE_COMMAND};
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
@@ -131,6 +132,10 @@ pub struct PhysicsPlant {
     delay: CommandDelay,
     /// What each law reads of its agent, besides the truth.
     noise: NoiseStreams,
+    /// Detections and the shared estimate, with `[tracking]`.
+    sensing: Option<TargetSensing>,
+    /// The leaders the law used last: analytic, or around the estimate.
+    leader_now: LeaderState,
 }
 
 struct Target {
@@ -488,10 +493,14 @@ impl PhysicsPlant {
             agents.angle_error.push(0.0);
             agents.saturated.push(false);
         }
+        let sensing = b
+            .tracking
+            .zip(target.as_ref())
+            .map(|((spec, seed), t)| TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed));
         let mut plant = Self {
             world,
             events: ContactCounter::default(),
-            leaders: b.leaders,
+            leaders: b.leaders.clone(),
             law: b.law,
             limits: b.limits,
             actuation: Actuation {
@@ -530,6 +539,8 @@ impl PhysicsPlant {
             contacts_total: 0,
             delay: CommandDelay::new(b.timing, b.agents.len()),
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
+            sensing,
+            leader_now: b.leaders.at(0.0),
         };
         plant.observe(false);
         plant
@@ -588,25 +599,35 @@ impl PhysicsPlant {
     }
 
     /// Reads the bodies back (holding ideal agents to their rolling path
-    /// after a step), tests footprints, plans and sets the law's effort for
-    /// the next step, and updates proximity: steps 3–4 of the module docs.
+    /// after a step), tests footprints, takes the team's detections, plans
+    /// and sets the law's effort for the next step, and updates proximity:
+    /// steps 3–4 of the module docs.
     fn observe(&mut self, stepped: bool) {
+        let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
+        self.read_back(stepped, target);
+        let a = &self.agents;
+        self.leader_now = match (&mut self.sensing, target) {
+            (Some(sensing), Some(t)) => {
+                let seen =
+                    (0..a.handle.len()).filter(|&i| a.sees_target[i]).map(|i| (Vec2::new(a.x[i], a.y[i]), a.trig[i]));
+                self.leaders.around(sensing.sense(self.steps, t, seen), self.time)
+            }
+            _ => self.leaders.at(self.time),
+        };
+        self.plan();
+        let a = &self.agents;
+        self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
+    }
+
+    /// Each body's state after a step (see [`observe`](Self::observe)),
+    /// and whether its footprint holds the target at `target`.
+    fn read_back(&mut self, stepped: bool, target: Option<Vec2>) {
         let a = &mut self.agents;
         let dt = self.dt;
         let substep = self.actuation.substep;
         let ideal = self.actuation.no_slip == NoSlip::Ideal;
-        let leaders = self.leaders.at(self.time);
-        let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
         let PhysicsWorld { bodies, narrow_phase, colliders, .. } = &mut self.world;
         let (w0, w1) = self.actuation.rolling_weights;
-        // The controller's clock: a tick runs the law; its commands act
-        // `latency` steps on, held until the next one.
-        let step = self.steps;
-        let timing = self.delay.timing();
-        let tick = timing.is_tick(step);
-        let hold = timing.period_steps as f64 * dt;
-        let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
-        self.delay.release(step);
         for i in 0..a.handle.len() {
             let body = &mut bodies[a.handle[i]];
             let rot = *body.rotation();
@@ -660,7 +681,26 @@ impl PhysicsPlant {
                 (Some(sensor), Some(t)) => sensor.contains(t - p, (sin, cos)),
                 _ => false,
             };
-            // The law for the next step, from the state just read.
+        }
+    }
+
+    /// The law's command for each agent from the state just read, against
+    /// the leaders now, through the controller's clock, set on the bodies
+    /// as the next step's effort.
+    fn plan(&mut self) {
+        let a = &mut self.agents;
+        let leaders = self.leader_now;
+        let bodies = &mut self.world.bodies;
+        // The controller's clock: a tick runs the law; its commands act
+        // `latency` steps on, held until the next one.
+        let step = self.steps;
+        let timing = self.delay.timing();
+        let tick = timing.is_tick(step);
+        let hold = timing.period_steps as f64 * self.dt;
+        let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
+        self.delay.release(step);
+        for i in 0..a.handle.len() {
+            let (p, speed, (sin, cos)) = (Vec2::new(a.x[i], a.y[i]), a.speed[i], a.trig[i]);
             let slot = &a.slot[i];
             // θ as (sin θ, cos θ), straight from the rotation.
             let state = HeadingVectorState { position: p, speed, sin_cos: (sin, cos) };
@@ -690,21 +730,20 @@ impl PhysicsPlant {
                 };
                 self.delay.offer(step, i, command);
             }
-            let motion = Motion { velocity, turn_rate, trig: (sin, cos) };
+            let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: (sin, cos) };
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed. (Without either, the command
             // saturated over its hold already keeps it: left as is.)
             let acting = if late_or_noisy {
-                self.limits.saturate(*self.delay.acting(i), speed, dt)
+                self.limits.saturate(*self.delay.acting(i), speed, self.dt)
             } else {
                 *self.delay.acting(i)
             };
-            self.actuation.apply(body, &acting, &motion, &mut a.planned, i);
+            self.actuation.apply(&mut bodies[a.handle[i]], &acting, &motion, &mut a.planned, i);
         }
         if tick {
             self.delay.close_tick();
         }
-        self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
     }
 
     /// Feeds the state after the last step to `recorder` (each agent's
@@ -733,6 +772,7 @@ impl PhysicsPlant {
             turn_rate: &a.turn_rate,
             accel: &a.applied.accel,
             target,
+            estimate: self.sensing.as_ref().map(TargetSensing::view),
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
             contacts_started: self.contacts_started,
@@ -853,10 +893,23 @@ impl PhysicsPlant {
         self.target.as_ref().map(|t| t.radius)
     }
 
-    /// The leaders' state now.
+    /// The leaders' state now, as the law sees them: on their path, or
+    /// around the team's estimate of the target.
     #[must_use]
     pub fn leader_state(&self) -> LeaderState {
-        self.leaders.at(self.time)
+        self.leader_now
+    }
+
+    /// The team's estimate of the target now, with `[tracking]`.
+    #[must_use]
+    pub fn estimate(&self) -> Option<EstimateView> {
+        self.sensing.as_ref().map(TargetSensing::view)
+    }
+
+    /// Detections, the tracker and its estimate, with `[tracking]`.
+    #[must_use]
+    pub fn sensing(&self) -> Option<&TargetSensing> {
+        self.sensing.as_ref()
     }
 
     /// Minimum separation and near pairs after the last step.

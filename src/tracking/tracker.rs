@@ -1,0 +1,144 @@
+//! The team's tracker: detections in flight, the filter they are fused
+//! into at the time they were taken, and the estimate now.
+//!
+//! Every detection takes the same `latency` of L steps to arrive. At step
+//! k the team therefore holds exactly the detections taken at steps ≤ k − L,
+//! and no later ones. The tracker keeps one filter at step k − L (the
+//! *fused* filter), which has taken every detection of steps ≤ k − L in
+//! time order, and predicts it L steps forward, without detections, for the
+//! estimate at step k. That is the estimate a filter fed on time and then
+//! re-predicted from its history would give, by construction: nothing
+//! taken after k − L has arrived, and nothing taken before has been left
+//! out. Each step costs one prediction of the fused filter over dt, one
+//! update per arriving detection, and one prediction over L·dt.
+//!
+//! Before step L nothing has arrived: the estimate is the prior, predicted.
+
+use std::collections::VecDeque;
+
+use super::detection::{Detection, DetectionModel};
+use super::filter::{ModelKind, PriorSigma, TargetFilter};
+
+/// How the team tracks: the `[tracking]` table, resolved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingSpec {
+    pub detection: DetectionModel,
+    /// Steps from taking a detection to fusing it.
+    pub latency_steps: u64,
+    pub model: ModelKind,
+    /// q, m/s².
+    pub process_noise: f64,
+    /// σ_ω, rad/s² (constant turn only).
+    pub turn_noise: f64,
+    /// How well the target's start is known.
+    pub initial_sigma: PriorSigma,
+}
+
+/// What the tracker needs of a [`TrackingSpec`], and the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackerConfig {
+    pub detection: DetectionModel,
+    /// Steps from taking a detection to fusing it.
+    pub latency_steps: u64,
+    /// s
+    pub dt: f64,
+}
+
+/// Detections in flight, the fused filter and the estimate now (see the
+/// module docs).
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    config: TrackerConfig,
+    fused: TargetFilter,
+    fused_step: u64,
+    in_flight: VecDeque<(u64, Detection)>,
+    estimate: TargetFilter,
+    step: u64,
+    fused_count: u64,
+    arrived_now: u32,
+}
+
+impl Tracker {
+    /// A tracker at step 0 whose filter starts as `prior`.
+    #[must_use]
+    pub fn new(config: TrackerConfig, prior: TargetFilter) -> Self {
+        Self {
+            config,
+            fused: prior.clone(),
+            fused_step: 0,
+            in_flight: VecDeque::new(),
+            estimate: prior,
+            step: 0,
+            fused_count: 0,
+            arrived_now: 0,
+        }
+    }
+
+    /// A detection taken at `step` (the step being sensed).
+    pub fn take(&mut self, step: u64, detection: Detection) {
+        debug_assert!(self.in_flight.back().is_none_or(|&(s, _)| s <= step));
+        self.in_flight.push_back((step, detection));
+    }
+
+    /// Brings the estimate to `step`: fuses what arrives now at the time it
+    /// was taken, and predicts to `step`. Call once per step, after the
+    /// step's detections are taken.
+    pub fn advance(&mut self, step: u64) -> &TargetFilter {
+        let dt = self.config.dt;
+        self.arrived_now = 0;
+        if let Some(taken) = step.checked_sub(self.config.latency_steps) {
+            while self.fused_step < taken {
+                self.fused.predict(dt);
+                self.fused_step += 1;
+            }
+            while let Some(&(at, detection)) = self.in_flight.front().filter(|(at, _)| *at <= taken) {
+                debug_assert_eq!(at, taken);
+                self.in_flight.pop_front();
+                self.arrived_now += 1;
+                self.fused_count += u64::from(self.fused.update(&detection, &self.config.detection));
+            }
+        }
+        self.estimate.clone_from(&self.fused);
+        let ahead = step - self.fused_step;
+        if ahead > 0 {
+            self.estimate.predict(ahead as f64 * dt);
+        }
+        self.step = step;
+        &self.estimate
+    }
+
+    /// The estimate at the last [`advance`](Self::advance)'s step.
+    #[must_use]
+    pub fn estimate(&self) -> &TargetFilter {
+        &self.estimate
+    }
+
+    /// The filter at the step whose detections were fused last.
+    #[must_use]
+    pub fn fused(&self) -> (&TargetFilter, u64) {
+        (&self.fused, self.fused_step)
+    }
+
+    /// Detections fused so far.
+    #[must_use]
+    pub fn fused_count(&self) -> u64 {
+        self.fused_count
+    }
+
+    /// Detections that arrived at the last step.
+    #[must_use]
+    pub fn arrived_now(&self) -> u32 {
+        self.arrived_now
+    }
+
+    /// Detections taken and not yet arrived.
+    #[must_use]
+    pub fn in_flight(&self) -> usize {
+        self.in_flight.len()
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &TrackerConfig {
+        &self.config
+    }
+}

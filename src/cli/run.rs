@@ -144,7 +144,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut outputs = match &out_dir {
         Some(dir) => {
             let path = dir.path().join("trajectory.csv");
-            let csv = TrajectoryCsv::create(&path).map_err(|e| io_error("the trajectory", &path, e))?;
+            let csv = TrajectoryCsv::create(&path, scenario.tracking.is_some())
+                .map_err(|e| io_error("the trajectory", &path, e))?;
             Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
         }
         None => None,

@@ -4,8 +4,12 @@
 //!
 //! Columns: `t, agent, x, y, heading_deg, speed, turn_rate_deg_s, accel,
 //! e_dist, e_angle_deg, sees_target`. Target rows have `agent = target` and
-//! empty error columns. Numbers are written in Rust's shortest round-trip
-//! form, so equal runs give equal bytes.
+//! empty error columns. With `[tracking]` a last column `position_sigma`
+//! joins, and `agent = estimate` rows give the team's estimate of the
+//! target: its position, heading, speed and turn rate, and in
+//! `position_sigma` the semi-major axis of its 1σ position ellipse (m);
+//! the column is empty in the other rows. Numbers are written in Rust's
+//! shortest round-trip form, so equal runs give equal bytes.
 
 use std::io::Write;
 use std::path::Path;
@@ -15,20 +19,29 @@ use crate::geometry::cross;
 use crate::sim::{Observer, StepView};
 
 pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_dist,e_angle_deg,sees_target\n";
+/// The column that joins with `[tracking]`.
+pub const TRACKING_COLUMN: &str = "position_sigma";
 
 /// Streams trajectory rows; commit with [`TrajectoryCsv::finish`].
 pub struct TrajectoryCsv {
     file: AtomicFile,
     path: std::path::PathBuf,
     line: String,
+    /// "," when the tracking column is there: the other rows' empty cell.
+    tracking_cell: &'static str,
 }
 
 impl TrajectoryCsv {
-    /// Starts `path`.
-    pub fn create(path: &Path) -> std::io::Result<Self> {
+    /// Starts `path`; `tracking` adds the estimate's rows and column.
+    pub fn create(path: &Path, tracking: bool) -> std::io::Result<Self> {
         let mut file = AtomicFile::create(path)?;
-        file.write_all(HEADER.as_bytes())?;
-        Ok(Self { file, path: path.to_owned(), line: String::with_capacity(256) })
+        if tracking {
+            file.write_all(format!("{},{TRACKING_COLUMN}\n", HEADER.trim_end()).as_bytes())?;
+        } else {
+            file.write_all(HEADER.as_bytes())?;
+        }
+        let tracking_cell = if tracking { "," } else { "" };
+        Ok(Self { file, path: path.to_owned(), line: String::with_capacity(256), tracking_cell })
     }
 
     /// The complete file, synced, ready to be renamed into place.
@@ -58,7 +71,7 @@ impl Observer for TrajectoryCsv {
             let sees = v.sees_target.map_or("", |s| if s[i] { "1" } else { "0" });
             let _ = writeln!(
                 self.line,
-                "{t},{i},{},{},{},{},{},{},{},{},{sees}",
+                "{t},{i},{},{},{},{},{},{},{},{},{sees}{}",
                 v.x[i],
                 v.y[i],
                 v.heading.angle(i).to_degrees(),
@@ -67,6 +80,7 @@ impl Observer for TrajectoryCsv {
                 v.accel[i],
                 v.distance_error[i],
                 v.angle_error[i].to_degrees(),
+                self.tracking_cell,
             );
             self.file
                 .write_all(self.line.as_bytes())
@@ -79,11 +93,29 @@ impl Observer for TrajectoryCsv {
                 if speed > 0.0 { cross(target.velocity, target.acceleration) / (speed * speed) } else { 0.0 };
             let _ = writeln!(
                 self.line,
-                "{t},target,{},{},{},{speed},{},0,,,",
+                "{t},target,{},{},{},{speed},{},0,,,{}",
                 target.position.x,
                 target.position.y,
                 crate::geometry::wrap_angle(target.heading).to_degrees(),
                 turn_rate.to_degrees(),
+                self.tracking_cell,
+            );
+            self.file
+                .write_all(self.line.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
+        }
+        if let Some(estimate) = &v.estimate {
+            self.line.clear();
+            let p = estimate.point;
+            let _ = writeln!(
+                self.line,
+                "{t},estimate,{},{},{},{},{},0,,,,{}",
+                p.position.x,
+                p.position.y,
+                crate::geometry::wrap_angle(p.heading).to_degrees(),
+                p.velocity.norm(),
+                estimate.turn_rate.to_degrees(),
+                estimate.position_sigma(),
             );
             self.file
                 .write_all(self.line.as_bytes())

@@ -14,6 +14,7 @@ use std::fmt::Write;
 
 use crate::geometry::{Vec2, unit};
 use crate::surveillance::Sensor;
+use crate::tracking::ellipse;
 use crate::world::Obstacle;
 
 /// Agents drawn as rows of the coverage raster at most; beyond it only the
@@ -35,6 +36,9 @@ pub struct Snapshot {
     pub agents: Vec<AgentPose>,
     pub target: Option<Vec2>,
     pub leaders: [Vec2; 2],
+    /// The team's estimate of the target and its position covariance
+    /// (xx, xy, yy, m²), with `[tracking]`.
+    pub estimate: Option<(Vec2, [f64; 3])>,
 }
 
 /// Everything the figure draws.
@@ -45,6 +49,8 @@ pub struct FigureData {
     pub agent_paths: Vec<Vec<Vec2>>,
     pub target_path: Vec<Vec2>,
     pub leader_path: Vec<Vec2>,
+    /// The estimated target's path, with `[tracking]`.
+    pub estimate_path: Vec<Vec2>,
     pub snapshots: Vec<Snapshot>,
     pub sensor: Option<Sensor>,
     pub agent_radius: f64,
@@ -63,6 +69,10 @@ pub struct FigureData {
 
 const PALETTE: [&str; 10] =
     ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+/// The estimate's path and ellipses.
+const ESTIMATE_COLOUR: &str = "#d6307a";
+/// Pixels: a 2σ ellipse with a larger semi-major axis is labelled, not drawn.
+const MAX_ELLIPSE_PX: f64 = 120.0;
 const WIDTH: f64 = 900.0;
 const PLAN_HEIGHT: f64 = 620.0;
 const MARGIN: f64 = 48.0;
@@ -178,6 +188,7 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         .copied()
         .chain(data.target_path.iter().copied())
         .chain(data.leader_path.iter().copied())
+        .chain(data.estimate_path.iter().copied())
         .chain(snapshot_points)
         .chain(obstacle_points);
     // The legend keeps the right-hand column of the panel.
@@ -230,6 +241,13 @@ fn plan_view(svg: &mut String, data: &FigureData) {
             view.polyline(&data.target_path)
         );
     }
+    if !data.estimate_path.is_empty() {
+        let _ = writeln!(
+            svg,
+            r##"<polyline points="{}" fill="none" stroke="{ESTIMATE_COLOUR}" stroke-width="1.2" stroke-dasharray="2 2"/>"##,
+            view.polyline(&data.estimate_path)
+        );
+    }
     for snap in &data.snapshots {
         snapshot(svg, &view, data, snap);
     }
@@ -243,6 +261,26 @@ fn plan_view(svg: &mut String, data: &FigureData) {
             },
             "target path",
         ));
+        if !data.estimate_path.is_empty() {
+            items.push((
+                |x, y| {
+                    format!(
+                        r##"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="{ESTIMATE_COLOUR}" stroke-dasharray="2 2"/>"##,
+                        x + 20.0
+                    )
+                },
+                "estimated path",
+            ));
+            items.push((
+                |x, y| {
+                    format!(
+                        r##"<ellipse cx="{}" cy="{y}" rx="10" ry="5" fill="none" stroke="{ESTIMATE_COLOUR}"/>"##,
+                        x + 10.0
+                    )
+                },
+                "estimate, 2σ ellipse",
+            ));
+        }
         items.push((
             |x, y| {
                 format!(r##"<rect x="{x}" y="{}" width="20" height="8" fill="#2ca02c" fill-opacity="0.45"/>"##, y - 4.0)
@@ -335,6 +373,34 @@ fn snapshot(svg: &mut String, view: &View, data: &FigureData, snap: &Snapshot) {
                 view.y(l)
             );
         }
+    }
+    if let Some((centre, [xx, xy, yy])) = snap.estimate {
+        let (major, minor, angle) = ellipse(&nalgebra::Matrix2::new(xx, xy, xy, yy), 2.0);
+        let (cx, cy) = (view.x(centre), view.y(centre));
+        if major * view.scale <= MAX_ELLIPSE_PX {
+            // At least a dot's size, so a tight estimate still shows.
+            let (rx, ry) = ((major * view.scale).max(2.0), (minor * view.scale).max(2.0));
+            let _ = writeln!(
+                svg,
+                r##"<ellipse cx="{cx:.1}" cy="{cy:.1}" rx="{rx:.1}" ry="{ry:.1}" transform="rotate({:.1} {cx:.1} {cy:.1})" fill="{ESTIMATE_COLOUR}" fill-opacity="0.15" stroke="{ESTIMATE_COLOUR}" stroke-width="1"/>"##,
+                // The view's y axis points down: angles turn the other way.
+                -angle.to_degrees(),
+            );
+        } else {
+            // An ellipse wider than the panel says nothing; its size does.
+            let _ = writeln!(
+                svg,
+                r##"<text x="{:.1}" y="{:.1}" fill="{ESTIMATE_COLOUR}" font-size="11">2σ = {major:.0} m</text>"##,
+                cx + 6.0,
+                cy + 14.0
+            );
+        }
+        let _ = writeln!(
+            svg,
+            r##"<path d="M{:.1},{:.1}l6,6m0,-6l-6,6" stroke="{ESTIMATE_COLOUR}" stroke-width="1.5"/>"##,
+            cx - 3.0,
+            cy - 3.0
+        );
     }
     let anchor = snap.target.unwrap_or(snap.leaders[0]);
     let _ = writeln!(

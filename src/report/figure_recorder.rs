@@ -97,7 +97,11 @@ impl FigureRecorder {
 impl Observer for FigureRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         let d = &mut self.data;
-        let leaders = self.leaders.at(v.time);
+        // The leaders the law used: around the estimate when tracking.
+        let leaders = match &v.estimate {
+            Some(e) => self.leaders.around(e.point, v.time),
+            None => self.leaders.at(v.time),
+        };
         let keep_point = self.seen.is_multiple_of(self.stride);
         self.seen += 1;
         if keep_point {
@@ -107,6 +111,9 @@ impl Observer for FigureRecorder {
             match &v.target {
                 Some(t) => d.target_path.push(t.position),
                 None => d.leader_path.push(leaders.first.position),
+            }
+            if let Some(e) = &v.estimate {
+                d.estimate_path.push(e.point.position);
             }
         }
         let sees = v.sees_target.unwrap_or(&[]);
@@ -152,6 +159,7 @@ impl Observer for FigureRecorder {
                 agents,
                 target: v.target.map(|t| t.position),
                 leaders: [leaders.first.position, leaders.second.position],
+                estimate: v.estimate.map(|e| (e.point.position, e.position_covariance)),
             });
             self.next_snapshot += 1;
         }

@@ -53,6 +53,15 @@ impl StepSink for Discard {
     fn record(&mut self, _: &vigil::sim::StepView<'_>) {}
 }
 
+/// The sensing of `ring-paper-tracked.toml`.
+fn tracking() -> vigil::tracking::TrackingSpec {
+    vigil::tracking::TrackingSpec {
+        detection: vigil::tracking::DetectionModel { range_sigma: 0.1, bearing_sigma: 0.02, drop: 0.05 },
+        latency_steps: 5,
+        ..vigil::world::validate::TRACKING_DEFAULTS
+    }
+}
+
 fn ring() -> (Leaders, Vec<(Slot, AgentState)>) {
     let track = UnicycleTrack::new(Vec2::zeros(), 0.0, 1.4, 0.03, &[]);
     let leaders = Leaders { path: Path::Unicycle(track), b1: 1.0, phase: 0.0, spin: -0.08 };
@@ -141,14 +150,16 @@ fn steady_steps_allocate_nothing() {
     // Rapier allocates a few times per step of a controlled world (its solver
     // and its change tracking of mutated bodies); Vigil's loop must add nothing.
     let engine = bare_rapier_allocations(&agents, 200, 500);
-    // The same with a 20 Hz controller, 100 ms late, and noisy self-knowledge:
-    // the commands in flight live in a ring allocated once.
+    // The same with a 20 Hz controller, 100 ms late, noisy self-knowledge
+    // and the target known only by detections 50 ms late: the commands and
+    // detections in flight live in rings allocated once.
     let mut builder = PhysicsPlant::builder(leaders.clone(), Law::default(), limits)
         .body(AgentBody::default())
         .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, PI / 2.0).unwrap())
         .target(leaders.path.clone(), 0.3)
         .timing(vigil::sim::timing::ControlTiming { period_steps: 5, latency_steps: 10 })
-        .noise(vigil::sim::noise::SelfNoise { position: 0.02, heading: 0.02, speed: 0.02 }, 3);
+        .noise(vigil::sim::noise::SelfNoise { position: 0.02, heading: 0.02, speed: 0.02 }, 3)
+        .tracking(tracking(), 3);
     for (slot, state) in &agents {
         builder = builder.agent(*slot, *state);
     }
@@ -163,16 +174,18 @@ fn steady_steps_allocate_nothing() {
         timed.record(&mut Discard);
     }
     let timed = ALLOCATIONS.load(Ordering::Relaxed) - before;
-    println!("physics plant at 20 Hz, 100 ms late, noisy: {timed} allocations in 500 steps");
-    assert_eq!(timed, engine, "the timed, noisy loop allocates beyond the engine's own");
+    println!("physics plant at 20 Hz, 100 ms late, noisy, tracking: {timed} allocations in 500 steps");
+    assert_eq!(timed, engine, "the timed, noisy, tracking loop allocates beyond the engine's own");
     println!("physics plant: {physics} allocations in 500 steps of 12 agents; bare Rapier: {engine}");
     assert_eq!(physics, engine, "Vigil's loop allocates beyond the engine's own");
 
     // The kinematic plant with its probe, through a scenario-free set-up.
-    let mut kin = vigil::sim::KinematicPlant::new(leaders, Law::default(), limits);
+    let mut kin = vigil::sim::KinematicPlant::new(leaders.clone(), Law::default(), limits);
     for (slot, state) in &agents {
         kin.add_agent(*slot, *state);
     }
+    let sensor = Sensor::new(90f64.to_radians(), 2.0, 8.0, PI / 2.0).unwrap();
+    kin.track(&tracking(), leaders.path.clone(), Some(&sensor), 3, 0.01);
     let mut probe = vigil::sim::KinematicProbe::new(0.25, 0.3);
     for _ in 0..50 {
         kin.step(0.01);

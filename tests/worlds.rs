@@ -91,9 +91,12 @@ fn without_timings(mut v: Value) -> Value {
 
 #[test]
 fn two_runs_of_a_world_give_identical_outputs() {
-    for (name, extra) in
-        [("ring-paper.toml", vec![]), ("obstacles.toml", vec![]), ("hexagon.toml", vec!["--plant", "kinematic"])]
-    {
+    for (name, extra) in [
+        ("ring-paper.toml", vec![]),
+        ("obstacles.toml", vec![]),
+        ("hexagon.toml", vec!["--plant", "kinematic"]),
+        ("ring-naive-tracked.toml", vec![]),
+    ] {
         let (_, a, csv_a, da) = run(name, "det-a", &extra);
         let (_, b, csv_b, db) = run(name, "det-b", &extra);
         assert_eq!(without_timings(a.clone()), without_timings(b), "{name}: summary.json differs");

@@ -84,6 +84,33 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
             t.maneuvers.len()
         );
     }
+    match &s.tracking {
+        None => say!(out, "  target knowledge: exact"),
+        Some(t) => {
+            let d = t.detection;
+            say!(
+                out,
+                "  target knowledge: detections σ {} m, {}°, {} s late ({} steps), {} % lost; {} filter, q {} m/s², σ_ω {}°/s²",
+                d.range_sigma,
+                angle_deg(d.bearing_sigma),
+                time_text(t.latency_steps as f64 * s.dt),
+                t.latency_steps,
+                d.drop * 100.0,
+                t.model.name(),
+                t.process_noise,
+                angle_deg(t.turn_noise)
+            );
+            let p = t.initial_sigma;
+            say!(
+                out,
+                "  target start known to σ {} m, {}°, {} m/s, {}°/s",
+                p.position,
+                angle_deg(p.heading),
+                p.speed,
+                angle_deg(p.turn_rate)
+            );
+        }
+    }
     if let Some(r) = &s.ring {
         say!(
             out,

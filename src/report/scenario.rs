@@ -94,6 +94,22 @@ pub fn scenario_json(s: &Scenario) -> Value {
             "leader_clearance": s.law.leader_clearance,
         },
         "target": target,
+        "tracking": s.tracking.map(|t| json!({
+            "range_sigma": t.detection.range_sigma,
+            "bearing_sigma_deg": t.detection.bearing_sigma.to_degrees(),
+            "latency": t.latency_steps as f64 * s.dt,
+            "latency_steps": t.latency_steps,
+            "drop": t.detection.drop,
+            "model": t.model.name(),
+            "process_noise": t.process_noise,
+            "turn_noise_deg_s2": t.turn_noise.to_degrees(),
+            "initial_sigma": {
+                "position": t.initial_sigma.position,
+                "heading_deg": t.initial_sigma.heading.to_degrees(),
+                "speed": t.initial_sigma.speed,
+                "turn_rate_deg_s": t.initial_sigma.turn_rate.to_degrees(),
+            },
+        })),
         "formation": {
             "path": path,
             "b1": s.leaders.b1,

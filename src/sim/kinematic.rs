@@ -128,7 +128,10 @@ impl KinematicPlant {
     /// on the estimate. Set it after adding the agents: it takes the first
     /// detections, at the time now.
     pub fn track(&mut self, spec: &TrackingSpec, target: Path, sensor: Option<&Sensor>, seed: u64, dt: f64) {
-        self.sensing = Some(TargetSensing::new(spec, target, sensor.map(FootprintTest::new), dt, seed));
+        let mut sensing = TargetSensing::new(spec, target, sensor.map(FootprintTest::new), dt, seed);
+        sensing.reserve_for(self.len());
+        self.seen.reserve(self.len());
+        self.sensing = Some(sensing);
         self.sense();
     }
 

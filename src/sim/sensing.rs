@@ -89,6 +89,11 @@ impl TargetSensing {
         self.footprint.as_ref().is_some_and(|f| f.contains(target - position, heading))
     }
 
+    /// Makes room for the detections of `agents` agents in flight.
+    pub fn reserve_for(&mut self, agents: usize) {
+        self.tracker.reserve_for(agents);
+    }
+
     /// Step `step`'s detections of the target at `target` by the agents in
     /// `seen_by` (position, (sin θ, cos θ)), in agent order; returns the
     /// estimate at that step's time.

@@ -74,6 +74,13 @@ impl Tracker {
         }
     }
 
+    /// Room for the detections of `agents` agents over the latency (at
+    /// most 65,536), so that steady steps do not allocate.
+    pub fn reserve_for(&mut self, agents: usize) {
+        let most = (self.config.latency_steps as usize + 1).saturating_mul(agents).min(1 << 16);
+        self.in_flight.reserve(most.saturating_sub(self.in_flight.len()));
+    }
+
     /// A detection taken at `step` (the step being sensed).
     pub fn take(&mut self, step: u64, detection: Detection) {
         debug_assert!(self.in_flight.back().is_none_or(|&(s, _)| s <= step));

@@ -238,6 +238,12 @@ impl Scenario {
                 self.control_latency_steps
             ));
         }
+        if self.tracking.is_some() && self.agent.sensor.is_none() {
+            out.push(
+                "[tracking] without an [agent] sensor: nobody ever detects the target, the estimate is only predicted"
+                    .to_owned(),
+            );
+        }
         let r = self.agent.radius;
         let leaders = self.leaders.at(0.0);
         let slot_points: Vec<Vec2> =

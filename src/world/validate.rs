@@ -470,7 +470,9 @@ fn resolve_tracking(
     agents: usize,
 ) -> Result<TrackingSpec> {
     let t = spanned.get_ref();
-    c.required(target, spanned.span(), "tracking", "[tracking] needs a [target] table to track")?;
+    if target.is_none() {
+        return Err(c.fail(spanned.span(), "tracking", "[tracking] needs a [target] table to track"));
+    }
     let leader = formation.get_ref().leader.get_ref();
     if leader != "target" {
         return Err(c.fail(

@@ -8,7 +8,10 @@
 //! `vigil_step_friction` (the friction circle, `no_slip = { friction = 0.8 }`)
 //! and `vigil_step_no_ccd` (ideal grip, no continuous collision detection),
 //! whose ratios to `vigil_step` are the cost of each; `vigil_step_20hz`
-//! runs the law every fifth step (a 20 Hz controller at dt = 0.01).
+//! runs the law every fifth step (a 20 Hz controller at dt = 0.01);
+//! `vigil_step_tracked` knows the target only by detections
+//! (`ring-paper-tracked.toml`'s sensing): its ratio to `vigil_step` is the
+//! cost of tracking.
 
 mod common;
 
@@ -24,6 +27,8 @@ use vigil::sim::MetricsRecorder;
 use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
 use vigil::sim::timing::ControlTiming;
 use vigil::surveillance::Sensor;
+use vigil::tracking::{DetectionModel, TrackingSpec};
+use vigil::world::validate::TRACKING_DEFAULTS;
 
 const DT: f64 = 0.01;
 
@@ -58,6 +63,26 @@ fn plant_with(n: usize, no_slip: NoSlip, ccd: bool) -> PhysicsPlant {
 }
 
 fn plant_timed(n: usize, no_slip: NoSlip, ccd: bool, timing: ControlTiming) -> PhysicsPlant {
+    plant_full(n, no_slip, ccd, timing, None)
+}
+
+/// The sensing of `ring-paper-tracked.toml`: σ 0.1 m and 1°, 50 ms late,
+/// 5 % lost, a constant-turn filter.
+fn tracking() -> TrackingSpec {
+    TrackingSpec {
+        detection: DetectionModel { range_sigma: 0.1, bearing_sigma: 1f64.to_radians(), drop: 0.05 },
+        latency_steps: 5,
+        ..TRACKING_DEFAULTS
+    }
+}
+
+fn plant_full(
+    n: usize,
+    no_slip: NoSlip,
+    ccd: bool,
+    timing: ControlTiming,
+    tracking: Option<TrackingSpec>,
+) -> PhysicsPlant {
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
         .body(AgentBody { radius: 0.25, mass: 1.0, ..AgentBody::default() })
@@ -69,6 +94,9 @@ fn plant_timed(n: usize, no_slip: NoSlip, ccd: bool, timing: ControlTiming) -> P
         .dt(DT);
     for (slot, state) in layout(n) {
         builder = builder.agent(slot, state);
+    }
+    if let Some(spec) = tracking {
+        builder = builder.tracking(spec, 1);
     }
     let mut plant = builder.build().unwrap();
     // Past the initial transient.
@@ -156,6 +184,12 @@ fn physics(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("vigil_step_20hz", n), &n, |b, &n| {
             let timing = ControlTiming { period_steps: 5, latency_steps: 0 };
             let p = p.get_or_insert_with(|| plant_timed(n, NoSlip::Ideal, true, timing));
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_tracked", n), &n, |b, &n| {
+            let p =
+                p.get_or_insert_with(|| plant_full(n, NoSlip::Ideal, true, ControlTiming::default(), Some(tracking())));
             b.iter(|| p.step())
         });
         let mut p = None;

@@ -13,6 +13,7 @@
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
+//! | [`study`] | studies: points, parallel runs, the journal, shards |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!
@@ -25,6 +26,7 @@ pub mod report;
 pub mod rng;
 pub mod sim;
 pub mod small_angle;
+pub mod study;
 pub mod surveillance;
 pub mod tracking;
 pub mod world;

@@ -43,6 +43,35 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run a study: every point of its axes, on every core; resumable and
+    /// shardable (`vigil sweep merge SHARD... --out DIR` joins shards).
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+    Sweep {
+        #[command(subcommand)]
+        merge: Option<SweepCommand>,
+        /// The study file (TOML).
+        #[arg(required = true)]
+        study: Option<PathBuf>,
+        /// Write runs.csv, aggregate.csv, study.json, plot.svg and timing.csv here.
+        #[arg(long, value_name = "DIR", required = true)]
+        out: Option<PathBuf>,
+        /// Runs at once [the cores available].
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Run only shard K of N (runs whose index ≡ K mod N), into DIR/shard-K
+        /// [from SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT when set].
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Run only what DIR's journal does not hold yet.
+        #[arg(long)]
+        resume: bool,
+        /// Stop at the first run that is not ok (exit 1).
+        #[arg(long)]
+        strict: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Validate a world and print the resolved scenario.
     Check {
         world: PathBuf,
@@ -106,6 +135,21 @@ enum Command {
     },
 }
 
+#[derive(Subcommand, Debug)]
+enum SweepCommand {
+    /// Join the shards of a sweep into the files one sweep would write.
+    Merge {
+        /// The shards' folders (DIR/shard-*).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum PlantArg {
     Physics,
@@ -143,6 +187,15 @@ fn main() -> ExitCode {
             quiet,
         }),
         Command::Check { world, json } => cli::check::check(&world, json),
+        Command::Sweep { merge: Some(SweepCommand::Merge { shards, out, quiet }), .. } => {
+            cli::sweep::merge(&shards, &out, quiet)
+        }
+        Command::Sweep { merge: None, study, out, jobs, shard, resume, strict, quiet } => match (study, out) {
+            (Some(study), Some(out)) => {
+                cli::sweep::sweep(&cli::sweep::SweepArgs { study, out, jobs, shard, resume, quiet, strict })
+            }
+            _ => Err(cli::CliError::Input("sweep needs a study file and --out DIR".into())),
+        },
         Command::Plan { world, fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed, json } => {
             let flags =
                 cli::plan::PlanFlags { fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed };

@@ -1,8 +1,9 @@
-//! The commands behind `vigil run`, `check` and `plan`.
+//! The commands behind `vigil run`, `check`, `plan` and `sweep`.
 
 pub mod check;
 pub mod plan;
 pub mod run;
+pub mod sweep;
 
 use std::fmt;
 use std::io::{self, Write};

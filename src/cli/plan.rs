@@ -4,7 +4,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::CliError;
-use crate::surveillance::{Envelope, Plan, PlanRequest};
+use crate::surveillance::{Plan, PlanRequest};
 use crate::world;
 use crate::world::validate::Rule;
 
@@ -21,25 +21,12 @@ pub struct PlanFlags {
 }
 
 fn request_from_world(path: &Path) -> Result<PlanRequest, CliError> {
-    let s = world::load(path)?;
-    let sensor = s.agent.sensor.ok_or_else(|| {
+    world::load(path)?.plan_request().ok_or_else(|| {
         CliError::Input(format!(
             "{}: `agent.sensor`: plan sizes a sensor ring; the world has no sensor",
             path.display()
         ))
-    })?;
-    let l = &s.agent.limits;
-    let mut request = PlanRequest::new(sensor.fov_rad, l.speed_min, l.speed_max).axis(sensor.axis_rad);
-    if let (Some(target), Some(slot)) = (&s.target, s.slots.first()) {
-        let (lo, hi) = target.speed_range();
-        let spin_d = s.leaders.spin * slot.distance;
-        request = if hi > lo {
-            request.envelope(Envelope::Range { v_t: (lo, hi), spin_d: (spin_d, spin_d) })
-        } else {
-            request.ring(slot.distance, s.leaders.spin, target.speed)
-        };
-    }
-    Ok(request)
+    })
 }
 
 fn request_from_flags(f: &PlanFlags) -> Result<PlanRequest, CliError> {

@@ -87,7 +87,7 @@ impl Progress {
 /// The files a run with `--out` writes.
 const OUTPUT_FILES: [&str; 3] = ["trajectory.csv", "plot.svg", "summary.json"];
 
-fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
+pub(super) fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
     let message = format!("cannot write the outputs to {}: {e}", dir.display());
     match e {
         OutputDirError::Io(_) => CliError::Failed(message),
@@ -102,14 +102,14 @@ fn lock_output_dir(dir: &Path) -> Result<OutputDir, CliError> {
     Ok(locked)
 }
 
-fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
+pub(super) fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
     CliError::Failed(format!("cannot write {what} {}: {e}", path.display()))
 }
 
 /// Watches SIGINT and SIGTERM: the first sets the returned flag to its
 /// number (the run stops at its next check and removes its temporary
 /// files); a second one ends the process at once, as the default would.
-fn watch_signals() -> Result<Arc<AtomicUsize>, CliError> {
+pub(super) fn watch_signals() -> Result<Arc<AtomicUsize>, CliError> {
     let signal = Arc::new(AtomicUsize::new(0));
     let armed = Arc::new(std::sync::atomic::AtomicBool::new(false));
     for sig in [SIGINT, SIGTERM] {

@@ -20,7 +20,9 @@ pub mod schema;
 pub mod validate;
 
 pub use error::{Source, WorldError};
-pub use scenario::{AgentSpec, Bound, DriveKind, Expectation, NoSlip, Obstacle, RingChoice, Scenario, TargetSpec};
+pub use scenario::{
+    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Expectation, NoSlip, Obstacle, RingChoice, Scenario, TargetSpec,
+};
 
 /// Largest world file accepted, bytes.
 pub const MAX_WORLD_BYTES: usize = 16 * 1024 * 1024;

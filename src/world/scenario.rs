@@ -193,6 +193,26 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
 ];
 
 impl Scenario {
+    /// The ring-sizing request for this world's sensor, speed limits and
+    /// ring (`vigil plan WORLD`); None without a sensor.
+    #[must_use]
+    pub fn plan_request(&self) -> Option<crate::surveillance::PlanRequest> {
+        use crate::surveillance::{Envelope, PlanRequest};
+        let sensor = self.agent.sensor?;
+        let l = &self.agent.limits;
+        let mut request = PlanRequest::new(sensor.fov_rad, l.speed_min, l.speed_max).axis(sensor.axis_rad);
+        if let (Some(target), Some(slot)) = (&self.target, self.slots.first()) {
+            let (lo, hi) = target.speed_range();
+            let spin_d = self.leaders.spin * slot.distance;
+            request = if hi > lo {
+                request.envelope(Envelope::Range { v_t: (lo, hi), spin_d: (spin_d, spin_d) })
+            } else {
+                request.ring(slot.distance, self.leaders.spin, target.speed)
+            };
+        }
+        Some(request)
+    }
+
     /// Speeds an agent needs to hold each slot with zero error, sampled at
     /// 256 instants over the run: (slot index, slowest, fastest), m/s.
     #[must_use]

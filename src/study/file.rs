@@ -1,0 +1,517 @@
+//! The study file: a base world, the axes to vary, seeds per point, and
+//! the figures to draw. Every table is closed to unknown keys and every
+//! value is located, as in a world file.
+//!
+//! ```toml
+//! base = "../worlds/ring-naive.toml"   # relative to the study file
+//! plant = "physics"                    # or "kinematic" [physics]
+//! seeds = 10                           # runs per point: the base seed + 0 … 9 [1]
+//! keep = "trajectory"                  # also write DIR/runs/run-NNNNNN.csv [nothing]
+//!
+//! [[axis]]
+//! key = "formation.agents"             # a dotted world key
+//! values = [3, 4, 5, 6]                # numbers or strings …
+//! [[axis]]
+//! key = "formation.spin_deg_s"
+//! range = { from = -17.0, to = 17.0, steps = 9 }   # … or a range, by count or `step`
+//!
+//! [sample]                             # Monte Carlo points instead of (or times) the grid
+//! count = 100
+//! seed = 7
+//! uniform = { "agent.speed_max" = [1.5, 3.0] }
+//!
+//! [[figure]]
+//! x = "formation.agents"               # an axis
+//! y = "coverage_settled"               # a summary metric
+//! group = "formation.spin_deg_s"       # another axis, one line per value [none]
+//! ```
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::rng::Rng;
+use crate::sim::PlantKind;
+use crate::world::Source;
+use crate::world::WorldError;
+
+/// Most points a study may have.
+pub const MAX_POINTS: usize = 1_000_000;
+/// Most runs a study may have.
+pub const MAX_RUNS: usize = 10_000_000;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyFile {
+    base: Spanned<String>,
+    plant: Option<Spanned<String>>,
+    seeds: Option<Spanned<i64>>,
+    keep: Option<Spanned<String>>,
+    #[serde(default)]
+    axis: Vec<Spanned<AxisSection>>,
+    sample: Option<Spanned<SampleSection>>,
+    #[serde(default)]
+    figure: Vec<Spanned<FigureSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisSection {
+    key: Spanned<String>,
+    values: Option<Spanned<Vec<toml::Value>>>,
+    range: Option<Spanned<RangeSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RangeSection {
+    from: Spanned<toml::Value>,
+    to: Spanned<toml::Value>,
+    steps: Option<Spanned<i64>>,
+    step: Option<Spanned<toml::Value>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SampleSection {
+    count: Spanned<i64>,
+    seed: Option<Spanned<i64>>,
+    uniform: Spanned<toml::Table>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FigureSection {
+    x: Spanned<String>,
+    y: Spanned<String>,
+    group: Option<Spanned<String>>,
+}
+
+/// One varied world key and its values, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Dotted world key, e.g. `formation.agents`.
+    pub key: String,
+    pub values: Vec<toml::Value>,
+}
+
+/// Monte Carlo sampling: `count` points, each key uniform in its interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    pub count: usize,
+    pub seed: u64,
+    /// (key, low, high), in key order.
+    pub uniform: Vec<(String, f64, f64)>,
+}
+
+/// One figure: a metric's median against an axis, one line per group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub x: String,
+    pub y: String,
+    pub group: Option<String>,
+}
+
+/// A study, resolved: the base world's text and every point's values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// The study file, as named on the command line.
+    pub file: String,
+    /// The study file's text.
+    pub text: String,
+    /// The base world's path, resolved against the study file's folder.
+    pub base_path: PathBuf,
+    /// The base world as written.
+    pub base_text: String,
+    pub plant: PlantKind,
+    /// Runs per point.
+    pub seeds: u64,
+    /// The base world's seed: point runs use it + 0 … seeds − 1.
+    pub base_seed: u64,
+    pub axes: Vec<Axis>,
+    pub sample: Option<Sample>,
+    pub figures: Vec<Figure>,
+    /// One trajectory.csv per run under DIR/runs/.
+    pub keep_trajectory: bool,
+    /// Every point: (key, value) for each axis, then each sampled key.
+    pub points: Vec<Vec<(String, toml::Value)>>,
+}
+
+impl Study {
+    /// Number of runs: points × seeds.
+    #[must_use]
+    pub fn runs(&self) -> usize {
+        self.points.len() * self.seeds as usize
+    }
+
+    /// The varied keys, in column order: the axes', then the sampled ones.
+    #[must_use]
+    pub fn keys(&self) -> Vec<String> {
+        let mut keys: Vec<String> = self.axes.iter().map(|a| a.key.clone()).collect();
+        if let Some(s) = &self.sample {
+            keys.extend(s.uniform.iter().map(|(k, _, _)| k.clone()));
+        }
+        keys
+    }
+
+    /// Run `index`'s point and seed.
+    #[must_use]
+    pub fn run_at(&self, index: usize) -> (usize, u64) {
+        let seeds = self.seeds as usize;
+        (index / seeds, self.base_seed + (index % seeds) as u64)
+    }
+}
+
+/// Reads and resolves a study file.
+pub fn load(path: &Path) -> Result<Study, WorldError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| WorldError {
+        file: file.clone(),
+        line: 0,
+        column: 0,
+        key: String::new(),
+        message: format!("cannot read the study file: {e}"),
+    })?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    parse(&text, &file, folder)
+}
+
+/// Resolves a study file's text; `file` names it in errors, relative paths
+/// are taken from `folder`.
+pub fn parse(text: &str, file: &str, folder: &Path) -> Result<Study, WorldError> {
+    let raw = raw(text, file)?;
+    let base_path = folder.join(raw.base.get_ref());
+    let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+        Source { file, text }.error(
+            Some(raw.base.span()),
+            "base",
+            format!("cannot read the base world {}: {e}", base_path.display()),
+        )
+    })?;
+    resolve(text, file, base_path, base_text)
+}
+
+fn raw(text: &str, file: &str) -> Result<StudyFile, WorldError> {
+    let src = Source { file, text };
+    toml::from_str(text).map_err(|e| {
+        let span = e.span();
+        let key = span.as_ref().map_or_else(String::new, |s| src.key_at(s.start));
+        src.error(span, &key, e.message().trim().to_owned())
+    })
+}
+
+/// Resolves a study file's text with its base world's path and text
+/// already read (as `merge` does, from a shard's journal).
+pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) -> Result<Study, WorldError> {
+    let src = Source { file, text };
+    let fail = |span: Range<usize>, key: &str, message: String| src.error(Some(span), key, message);
+    let raw = raw(text, file)?;
+    // The base must be a valid world itself.
+    let base = crate::world::parse(&base_text, &base_path.display().to_string(), crate::world::Overrides::default())?;
+    let plant = match raw.plant.as_ref().map(|p| p.get_ref().as_str()) {
+        None | Some("physics") => PlantKind::Physics,
+        Some("kinematic") => PlantKind::Kinematic,
+        Some(other) => {
+            let span = raw.plant.as_ref().map_or(0..0, Spanned::span);
+            return Err(fail(span, "plant", format!("expected \"physics\" or \"kinematic\", got \"{other}\"")));
+        }
+    };
+    let seeds = match &raw.seeds {
+        None => 1,
+        Some(s) if *s.get_ref() >= 1 => *s.get_ref() as u64,
+        Some(s) => return Err(fail(s.span(), "seeds", format!("expected a whole number ≥ 1, got {}", s.get_ref()))),
+    };
+    let keep_trajectory = match raw.keep.as_ref().map(|k| k.get_ref().as_str()) {
+        None => false,
+        Some("trajectory") => true,
+        Some(other) => {
+            let span = raw.keep.as_ref().map_or(0..0, Spanned::span);
+            return Err(fail(span, "keep", format!("expected \"trajectory\", got \"{other}\"")));
+        }
+    };
+    let mut axes = Vec::new();
+    for (i, a) in raw.axis.iter().enumerate() {
+        let a = a.get_ref();
+        let key = a.key.get_ref().clone();
+        check_key(&fail, &a.key, &format!("axis[{i}].key"))?;
+        if axes.iter().any(|b: &Axis| b.key == key) {
+            return Err(fail(a.key.span(), &format!("axis[{i}].key"), format!("`{key}` is already an axis")));
+        }
+        let values = match (&a.values, &a.range) {
+            (Some(v), None) => {
+                if v.get_ref().is_empty() {
+                    return Err(fail(v.span(), &format!("axis[{i}].values"), "expected at least one value".into()));
+                }
+                for value in v.get_ref() {
+                    if !matches!(
+                        value,
+                        toml::Value::Integer(_)
+                            | toml::Value::Float(_)
+                            | toml::Value::String(_)
+                            | toml::Value::Boolean(_)
+                    ) {
+                        return Err(fail(
+                            v.span(),
+                            &format!("axis[{i}].values"),
+                            format!("expected numbers, strings or booleans, got {}", value.type_str()),
+                        ));
+                    }
+                }
+                v.get_ref().clone()
+            }
+            (None, Some(r)) => range_values(&fail, r, i)?,
+            (Some(v), Some(_)) => {
+                return Err(fail(v.span(), &format!("axis[{i}]"), "give `values` or `range`, not both".into()));
+            }
+            (None, None) => {
+                return Err(fail(
+                    a.key.span(),
+                    &format!("axis[{i}]"),
+                    "expected `values = [...]` or `range = { ... }`".into(),
+                ));
+            }
+        };
+        axes.push(Axis { key, values });
+    }
+    let sample = raw.sample.as_ref().map(|s| resolve_sample(&fail, s, &axes)).transpose()?;
+    if axes.is_empty() && sample.is_none() {
+        return Err(fail(0..0, "axis", "expected at least one [[axis]] or a [sample]".into()));
+    }
+    let points = cartesian(&axes, sample.as_ref());
+    if points.len() > MAX_POINTS || points.len().saturating_mul(seeds as usize) > MAX_RUNS {
+        return Err(fail(
+            0..0,
+            "axis",
+            format!(
+                "expected at most {MAX_POINTS} points and {MAX_RUNS} runs, got {} points × {seeds} seeds",
+                points.len()
+            ),
+        ));
+    }
+    let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
+    let mut figures = Vec::new();
+    for (i, f) in raw.figure.iter().enumerate() {
+        let f = f.get_ref();
+        let is_varied =
+            |k: &str| keys.contains(&k) || sample.as_ref().is_some_and(|s| s.uniform.iter().any(|u| u.0 == k));
+        if !is_varied(f.x.get_ref()) {
+            return Err(fail(
+                f.x.span(),
+                &format!("figure[{i}].x"),
+                format!("`{}` is not a varied key of the study", f.x.get_ref()),
+            ));
+        }
+        if !crate::world::EXPECTABLE_KEYS.contains(&f.y.get_ref().as_str()) {
+            return Err(fail(
+                f.y.span(),
+                &format!("figure[{i}].y"),
+                format!(
+                    "`{}` is not a summary metric; expected one of {}",
+                    f.y.get_ref(),
+                    crate::world::EXPECTABLE_KEYS.join(", ")
+                ),
+            ));
+        }
+        if let Some(g) = &f.group
+            && (!keys.contains(&g.get_ref().as_str()) || g.get_ref() == f.x.get_ref())
+        {
+            return Err(fail(
+                g.span(),
+                &format!("figure[{i}].group"),
+                format!("`{}` is not another axis of the study", g.get_ref()),
+            ));
+        }
+        figures.push(Figure {
+            x: f.x.get_ref().clone(),
+            y: f.y.get_ref().clone(),
+            group: f.group.as_ref().map(|g| g.get_ref().clone()),
+        });
+    }
+    let study = Study {
+        file: file.to_owned(),
+        text: text.to_owned(),
+        base_path,
+        base_text,
+        plant,
+        seeds,
+        base_seed: base.seed,
+        axes,
+        sample,
+        figures,
+        keep_trajectory,
+        points,
+    };
+    // Each key must be one a world has: the first point, built, would say
+    // "unknown key" otherwise, and so would every other.
+    if let Err(e) = super::points::world(&study, 0)
+        && (e.message.contains("unknown key")
+            || e.message.contains("unknown field")
+            || e.message.contains("cannot set"))
+    {
+        let key = study.keys().into_iter().find(|k| e.key.starts_with(k.as_str()) || k.starts_with(e.key.as_str()));
+        let span = key.as_ref().and_then(|k| text.find(&format!("\"{k}\""))).map_or(0..0, |at| at..at + 1);
+        return Err(fail(span, key.as_deref().unwrap_or("axis"), format!("not a world key: {}", e.message)));
+    }
+    Ok(study)
+}
+
+/// A dotted key: names separated by dots, none empty.
+fn check_key(
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+    key: &Spanned<String>,
+    name: &str,
+) -> Result<(), WorldError> {
+    let k = key.get_ref();
+    let ok = !k.is_empty()
+        && k.split('.').all(|part| !part.is_empty() && part.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+    if ok {
+        Ok(())
+    } else {
+        Err(fail(key.span(), name, format!("expected a dotted world key such as \"formation.agents\", got \"{k}\"")))
+    }
+}
+
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(f) if f.is_finite() => Some(*f),
+        _ => None,
+    }
+}
+
+/// A range's values: `steps` evenly from `from` to `to` inclusive, or from
+/// `from` by `step` up to `to` (inclusive within 1e-9 of a step). Whole
+/// numbers stay whole when `from`, `to` and `step` all are.
+fn range_values(
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+    r: &Spanned<RangeSection>,
+    i: usize,
+) -> Result<Vec<toml::Value>, WorldError> {
+    let key = format!("axis[{i}].range");
+    let g = r.get_ref();
+    let from = number(g.from.get_ref())
+        .ok_or_else(|| fail(g.from.span(), &format!("{key}.from"), "expected a number".into()))?;
+    let to =
+        number(g.to.get_ref()).ok_or_else(|| fail(g.to.span(), &format!("{key}.to"), "expected a number".into()))?;
+    let mut integers =
+        matches!(g.from.get_ref(), toml::Value::Integer(_)) && matches!(g.to.get_ref(), toml::Value::Integer(_));
+    let values: Vec<f64> = match (&g.steps, &g.step) {
+        (Some(n), None) => {
+            let n = *n.get_ref();
+            if !(1..=MAX_POINTS as i64).contains(&n) {
+                return Err(fail(
+                    r.span(),
+                    &format!("{key}.steps"),
+                    format!("expected 1 ≤ steps ≤ {MAX_POINTS}, got {n}"),
+                ));
+            }
+            if n == 1 {
+                vec![from]
+            } else {
+                let span = (to - from) / (n - 1) as f64;
+                integers &= span.fract() == 0.0;
+                (0..n).map(|k| if k == n - 1 { to } else { from + span * k as f64 }).collect()
+            }
+        }
+        (None, Some(s)) => {
+            let step = number(s.get_ref())
+                .ok_or_else(|| fail(s.span(), &format!("{key}.step"), "expected a number".into()))?;
+            integers &= matches!(s.get_ref(), toml::Value::Integer(_));
+            if step == 0.0 || (to - from) * step < 0.0 {
+                return Err(fail(
+                    s.span(),
+                    &format!("{key}.step"),
+                    format!("expected a step that goes from {from} to {to}, got {step}"),
+                ));
+            }
+            let count = ((to - from) / step + 1e-9).floor() + 1.0;
+            if count > MAX_POINTS as f64 {
+                return Err(fail(
+                    s.span(),
+                    &format!("{key}.step"),
+                    format!("expected at most {MAX_POINTS} values, got {count:e}"),
+                ));
+            }
+            (0..count as usize).map(|k| from + step * k as f64).collect()
+        }
+        _ => return Err(fail(r.span(), &key, "expected `steps = N` or `step = S`, one of them".into())),
+    };
+    Ok(values
+        .into_iter()
+        .map(|v| if integers { toml::Value::Integer(v.round() as i64) } else { toml::Value::Float(v) })
+        .collect())
+}
+
+fn resolve_sample(
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+    s: &Spanned<SampleSection>,
+    axes: &[Axis],
+) -> Result<Sample, WorldError> {
+    let g = s.get_ref();
+    let count = *g.count.get_ref();
+    if !(1..=MAX_POINTS as i64).contains(&count) {
+        return Err(fail(g.count.span(), "sample.count", format!("expected 1 ≤ count ≤ {MAX_POINTS}, got {count}")));
+    }
+    let seed = match &g.seed {
+        None => 0,
+        Some(v) if *v.get_ref() >= 0 => *v.get_ref() as u64,
+        Some(v) => {
+            return Err(fail(v.span(), "sample.seed", format!("expected a whole number ≥ 0, got {}", v.get_ref())));
+        }
+    };
+    let mut uniform = Vec::new();
+    for (key, value) in g.uniform.get_ref() {
+        let name = format!("sample.uniform.{key}");
+        let here = g.uniform.span();
+        check_key(fail, &Spanned::new(here.clone(), key.clone()), &name)?;
+        if axes.iter().any(|a| &a.key == key) {
+            return Err(fail(here, &name, format!("`{key}` is already an axis")));
+        }
+        let pair = value.as_array().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+        match pair {
+            Some((lo, hi)) if lo <= hi => uniform.push((key.clone(), lo, hi)),
+            _ => return Err(fail(here, &name, format!("expected [low, high] with low ≤ high, got {value}"))),
+        }
+    }
+    if uniform.is_empty() {
+        return Err(fail(g.uniform.span(), "sample.uniform", "expected at least one key = [low, high]".into()));
+    }
+    uniform.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(Sample { count: count as usize, seed, uniform })
+}
+
+/// Every point: the axes' Cartesian product (the last axis fastest), each
+/// combined with every sampled point.
+fn cartesian(axes: &[Axis], sample: Option<&Sample>) -> Vec<Vec<(String, toml::Value)>> {
+    let mut points: Vec<Vec<(String, toml::Value)>> = vec![Vec::new()];
+    for axis in axes {
+        let mut next = Vec::with_capacity(points.len().saturating_mul(axis.values.len()).min(MAX_POINTS + 1));
+        for p in &points {
+            for v in &axis.values {
+                let mut q = p.clone();
+                q.push((axis.key.clone(), v.clone()));
+                next.push(q);
+                if next.len() > MAX_POINTS {
+                    return next;
+                }
+            }
+        }
+        points = next;
+    }
+    if let Some(s) = sample {
+        let mut rng = Rng::new(s.seed ^ 0x7361_6D70_6C65_0000);
+        let draws: Vec<Vec<(String, toml::Value)>> = (0..s.count)
+            .map(|_| {
+                s.uniform.iter().map(|(k, lo, hi)| (k.clone(), toml::Value::Float(rng.uniform(*lo, *hi)))).collect()
+            })
+            .collect();
+        points = points
+            .iter()
+            .flat_map(|p| draws.iter().map(move |d| p.iter().cloned().chain(d.iter().cloned()).collect()))
+            .take(MAX_POINTS + 1)
+            .collect();
+    }
+    points
+}

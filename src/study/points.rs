@@ -1,0 +1,72 @@
+//! A point's world: the base world with the point's values set at their
+//! dotted keys and the run's seed, validated like any world file.
+//!
+//! The base's `[expect]` is dropped: a study measures, it does not judge.
+
+use super::file::Study;
+use crate::world::{Overrides, Scenario, WorldError};
+
+/// Sets `value` at the dotted `key` of `table`, making tables on the way.
+fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
+    let mut parts = key.split('.').peekable();
+    let mut here = table;
+    while let Some(part) = parts.next() {
+        if parts.peek().is_none() {
+            here.insert(part.to_owned(), value);
+            return Ok(());
+        }
+        let next = here.entry(part.to_owned()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        here = match next {
+            toml::Value::Table(t) => t,
+            other => return Err(format!("cannot set `{key}`: `{part}` is a {}, not a table", other.type_str())),
+        };
+    }
+    Ok(())
+}
+
+/// The world text of `point` with `seed`.
+fn text(study: &Study, point: usize, seed: u64) -> Result<String, WorldError> {
+    let fail = |key: &str, message: String| WorldError {
+        file: study.base_path.display().to_string(),
+        line: 0,
+        column: 0,
+        key: key.to_owned(),
+        message,
+    };
+    let mut table: toml::Table = toml::from_str(&study.base_text).map_err(|e| fail("", e.message().to_owned()))?;
+    table.remove("expect");
+    for (key, value) in &study.points[point] {
+        set(&mut table, key, value.clone()).map_err(|m| fail(key, m))?;
+    }
+    set(&mut table, "world.seed", toml::Value::Integer(seed as i64)).map_err(|m| fail("world.seed", m))?;
+    toml::to_string(&table).map_err(|e| fail("", e.to_string()))
+}
+
+/// Point `point`'s world with the base seed.
+pub fn world(study: &Study, point: usize) -> Result<Scenario, WorldError> {
+    run_world(study, point * study.seeds as usize)
+}
+
+/// Run `index`'s world: its point's values and its seed. Errors name the
+/// key and what was expected (no line: the text is the point's, not a file's).
+pub fn run_world(study: &Study, index: usize) -> Result<Scenario, WorldError> {
+    let (point, seed) = study.run_at(index);
+    let name = study.base_path.display().to_string();
+    let text = text(study, point, seed)?;
+    crate::world::parse(&text, &name, Overrides::default()).map_err(|e| WorldError { line: 0, column: 0, ..e })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dotted_keys_make_tables_and_refuse_to_go_through_values() {
+        let mut t: toml::Table = toml::from_str("[agent]\nradius = 0.25\nsensor = { fov_deg = 90.0 }\n").unwrap();
+        set(&mut t, "agent.sensor.fov_deg", toml::Value::Float(60.0)).unwrap();
+        set(&mut t, "tracking.drop", toml::Value::Float(0.1)).unwrap();
+        assert_eq!(t["agent"]["sensor"]["fov_deg"].as_float(), Some(60.0));
+        assert_eq!(t["tracking"]["drop"].as_float(), Some(0.1));
+        assert!(set(&mut t, "agent.radius.x", toml::Value::Float(1.0)).unwrap_err().contains("not a table"));
+    }
+}

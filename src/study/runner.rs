@@ -1,0 +1,165 @@
+//! Running a study's runs on every core: each run is the ordinary run
+//! path (`sim::run::run`, no trajectory unless asked), on a rayon pool of
+//! `jobs` threads, its record appended to the journal as it ends. Runs
+//! are independent and each is deterministic, so the records do not depend
+//! on the number of threads or their order.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::file::Study;
+use super::journal::{Journal, RunRecord, Status};
+use super::points;
+use crate::report::csv::TrajectoryCsv;
+use crate::report::summary::metrics_json;
+use crate::sim::run::{NoObserver, RunError, run};
+
+/// Summary keys left out of a study's tables: they measure the machine,
+/// not the run, and would make equal studies differ.
+pub const TIMING_KEYS: [&str; 2] = ["wall_s", "agent_steps_per_s"];
+
+/// The run indices of shard `k` of `n`: those ≡ k (mod n). Interleaved
+/// rather than in blocks, so that each shard gets every part of the grid
+/// and shards take about as long as one another.
+#[must_use]
+pub fn shard_indices(runs: usize, shard: Option<(usize, usize)>) -> Vec<usize> {
+    match shard {
+        None => (0..runs).collect(),
+        Some((k, n)) => (k..runs).step_by(n.max(1)).collect(),
+    }
+}
+
+/// Why a sweep stopped before its end.
+#[derive(Debug)]
+pub enum Stop {
+    /// The stop flag was raised (a signal).
+    Interrupted,
+    /// `--strict` and a run was not `ok`.
+    Strict(Box<RunRecord>),
+    /// The journal or a trajectory could not be written.
+    Io(String),
+}
+
+/// Where a run's trajectory goes, when the study keeps them.
+#[must_use]
+pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join("runs").join(format!("run-{index:06}.csv"))
+}
+
+/// One run, or None if it was stopped.
+fn run_one(study: &Study, index: usize, keep: Option<&Path>, stop: &AtomicBool) -> Result<Option<RunRecord>, String> {
+    let started = Instant::now();
+    let record = |status, error, metrics, sim_s| RunRecord {
+        index,
+        status,
+        error,
+        metrics,
+        wall_s: started.elapsed().as_secs_f64(),
+        sim_s,
+    };
+    let scenario = match points::run_world(study, index) {
+        Ok(s) => s,
+        Err(e) => return Ok(Some(record(Status::Invalid, Some(e.to_string()), None, 0.0))),
+    };
+    let sim = Instant::now();
+    let mut keep_going = |_: f64| !stop.load(Ordering::Relaxed);
+    let (result, csv) = match keep {
+        Some(dir) => {
+            let path = trajectory_path(dir, index);
+            let mut csv = TrajectoryCsv::create(&path, scenario.tracking.is_some())
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            (run(&scenario, study.plant, &mut csv, &mut keep_going), Some((csv, path)))
+        }
+        None => (run(&scenario, study.plant, &mut NoObserver, &mut keep_going), None),
+    };
+    let sim_s = sim.elapsed().as_secs_f64();
+    match result {
+        Ok(summary) => {
+            if let Some((csv, path)) = csv {
+                let sealed = csv.finish().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+                sealed.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            }
+            let mut metrics = metrics_json(&summary);
+            for key in TIMING_KEYS {
+                metrics.remove(key);
+            }
+            Ok(Some(record(Status::Ok, None, Some(metrics), sim_s)))
+        }
+        Err(RunError::Stopped { .. }) => Ok(None),
+        Err(e) => Ok(Some(record(Status::Failed, Some(e.to_string()), None, sim_s))),
+    }
+}
+
+/// How a sweep's runs are executed.
+pub struct Execution<'a> {
+    pub study: &'a Study,
+    /// Threads.
+    pub jobs: usize,
+    pub journal: &'a Journal,
+    /// The sweep's folder (trajectories go to its `runs/`).
+    pub out: &'a Path,
+    /// Stop at the first run that is not ok.
+    pub strict: bool,
+    /// Raised to stop: runs in flight end at their next check, none starts.
+    pub stop: &'a AtomicBool,
+}
+
+/// Runs `todo`, appending each record to the journal before `done` is
+/// told of it; returns the new records, by index.
+pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + Sync)) -> Result<Vec<RunRecord>, Stop> {
+    let Execution { study, jobs, journal, out, strict, stop } = *e;
+    let keep = study.keep_trajectory.then_some(out);
+    if let Some(dir) = keep {
+        std::fs::create_dir_all(dir.join("runs"))
+            .map_err(|e| Stop::Io(format!("cannot create {}/runs: {e}", dir.display())))?;
+    }
+    let records = Mutex::new(Vec::with_capacity(todo.len()));
+    let failure: Mutex<Option<Stop>> = Mutex::new(None);
+    let halt = |why: Stop| {
+        let mut f = failure.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if f.is_none() {
+            *f = Some(why);
+        }
+        stop.store(true, Ordering::Relaxed);
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Stop::Io(format!("cannot start {jobs} threads: {e}")))?;
+    pool.install(|| {
+        todo.par_iter().with_max_len(1).for_each(|&index| {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
+            match run_one(study, index, keep, stop) {
+                Ok(Some(record)) => {
+                    if let Err(e) = journal.append(&record) {
+                        halt(Stop::Io(format!("cannot write {}: {e}", journal.path().display())));
+                        return;
+                    }
+                    done(&record);
+                    let bad = record.status != Status::Ok;
+                    if strict && bad {
+                        halt(Stop::Strict(Box::new(record.clone())));
+                    }
+                    records.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(record);
+                }
+                Ok(None) => {}
+                Err(e) => halt(Stop::Io(e)),
+            }
+        });
+    });
+    if let Some(why) = failure.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+        return Err(why);
+    }
+    if stop.load(Ordering::Relaxed) {
+        return Err(Stop::Interrupted);
+    }
+    let mut records = records.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
+    records.sort_by_key(|r| r.index);
+    Ok(records)
+}

@@ -276,9 +276,6 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
         axes.push(Axis { key, values });
     }
     let sample = raw.sample.as_ref().map(|s| resolve_sample(&fail, s, &axes)).transpose()?;
-    if axes.is_empty() && sample.is_none() {
-        return Err(fail(0..0, "axis", "expected at least one [[axis]] or a [sample]".into()));
-    }
     let points = cartesian(&axes, sample.as_ref());
     if points.len() > MAX_POINTS || points.len().saturating_mul(seeds as usize) > MAX_RUNS {
         return Err(fail(

@@ -1,6 +1,7 @@
 //! Running a study's runs on every core: each run is the ordinary run
 //! path (`sim::run::run`, no trajectory unless asked), on a rayon pool of
-//! `jobs` threads, its record appended to the journal as it ends. Runs
+//! `jobs` threads, its record appended to the journal (and synced, by one
+//! writer thread, while the workers go on) as it ends. Runs
 //! are independent and each is deterministic, so the records do not depend
 //! on the number of threads or their order.
 
@@ -130,27 +131,38 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| Stop::Io(format!("cannot start {jobs} threads: {e}")))?;
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).for_each(|&index| {
-            if stop.load(Ordering::Relaxed) {
-                return;
-            }
-            match run_one(study, index, keep, stop) {
-                Ok(Some(record)) => {
-                    if let Err(e) = journal.append(&record) {
-                        halt(Stop::Io(format!("cannot write {}: {e}", journal.path().display())));
-                        return;
-                    }
-                    done(&record);
-                    let bad = record.status != Status::Ok;
-                    if strict && bad {
-                        halt(Stop::Strict(Box::new(record.clone())));
-                    }
-                    records.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(record);
+    // One writer appends and syncs each record while the workers go on
+    // with their next runs: a run is counted (and kept) only once its line
+    // is durable, but no worker waits for the disk.
+    let (sender, receiver) = std::sync::mpsc::channel::<RunRecord>();
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            for record in receiver {
+                if let Err(e) = journal.append(&record) {
+                    halt(Stop::Io(format!("cannot write {}: {e}", journal.path().display())));
+                    break;
                 }
-                Ok(None) => {}
-                Err(e) => halt(Stop::Io(e)),
+                done(&record);
+                records.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(record);
             }
+        });
+        pool.install(|| {
+            todo.par_iter().with_max_len(1).for_each_with(sender, |sender, &index| {
+                if stop.load(Ordering::Relaxed) {
+                    return;
+                }
+                match run_one(study, index, keep, stop) {
+                    Ok(Some(record)) => {
+                        if strict && record.status != Status::Ok {
+                            halt(Stop::Strict(Box::new(record.clone())));
+                        }
+                        // The writer is gone only after an error, which halted the sweep.
+                        let _ = sender.send(record);
+                    }
+                    Ok(None) => {}
+                    Err(e) => halt(Stop::Io(e)),
+                }
+            });
         });
     });
     if let Some(why) = failure.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {

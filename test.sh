@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Every test the project has, in one command: cargo's tests (release: debug
+# Rapier is ~60x slower), then the Slurm job-array test (tests/slurm.sh),
+# which installs Slurm from Debian's packages when it is missing and skips,
+# saying why, only where it cannot be installed or started.
+set -euo pipefail
+cd "$(dirname "$0")"
+cargo test --release
+tests/slurm.sh

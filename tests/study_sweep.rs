@@ -1,0 +1,299 @@
+//! `vigil sweep`: equal files whatever the threads, shards or kills;
+//! invalid points as rows; located study errors; the aggregate against a
+//! direct computation; the shipped studies' findings.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+use vigil::rng::Rng;
+
+fn vigil(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vigil")).args(args).output().expect("vigil runs")
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vigil-sweep-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A small study in `dir`: the naive ring for 12 s (settled from 4 s),
+/// 3 agent counts × 3 spins × 3 seeds = 27 runs (`extra` sets the plant;
+/// physics by default); one spin is infeasible (a row with its error at
+/// every count).
+fn small_study(dir: &Path, extra: &str) -> PathBuf {
+    let base = root().join("worlds/ring-naive.toml");
+    let text = format!(
+        "base = \"{}\"\nseeds = 3\n{extra}\n\
+         [[axis]]\nkey = \"world.duration\"\nvalues = [12.0]\n\
+         [[axis]]\nkey = \"world.settle_time\"\nvalues = [4.0]\n\
+         [[axis]]\nkey = \"formation.agents\"\nvalues = [3, 4, \"paper\"]\n\
+         [[axis]]\nkey = \"formation.spin_deg_s\"\nvalues = [-4.5, -9.0, 3.0]\n\
+         [[figure]]\nx = \"formation.agents\"\ny = \"coverage\"\ngroup = \"formation.spin_deg_s\"\n",
+        base.display()
+    );
+    let path = dir.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const FILES: [&str; 4] = ["runs.csv", "aggregate.csv", "study.json", "plot.svg"];
+
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    FILES.iter().map(|f| ((*f).to_owned(), std::fs::read(dir.join(f)).unwrap_or_default())).collect()
+}
+
+fn sweep(study: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    vigil(&args)
+}
+
+fn assert_ok(out: &Output, what: &str) {
+    assert!(out.status.success(), "{what}: exit {:?}: {}", out.status.code(), String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn threads_and_shards_give_the_same_files() {
+    let dir = scratch("threads");
+    let study = small_study(&dir, "plant = \"kinematic\"");
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    assert_ok(&sweep(&study, &one, &["--jobs", "1"]), "--jobs 1");
+    assert_ok(&sweep(&study, &two, &["--jobs", "2"]), "--jobs 2");
+    let reference = files(&one);
+    assert!(reference.iter().all(|(_, bytes)| !bytes.is_empty()));
+    assert_eq!(files(&two), reference, "--jobs 2 differs from --jobs 1");
+    let runs = String::from_utf8(reference[0].1.clone()).unwrap();
+    assert_eq!(runs.lines().count(), 1 + 27, "{runs}");
+    // Shards 0/3, 1/3, 2/3, merged.
+    let sharded = dir.join("sharded");
+    for k in 0..3 {
+        assert_ok(&sweep(&study, &sharded, &["--shard", &format!("{k}/3"), "--jobs", "1"]), "a shard");
+    }
+    let merged = dir.join("merged");
+    let shards: Vec<String> = (0..3).map(|k| sharded.join(format!("shard-{k}")).display().to_string()).collect();
+    let mut args = vec!["sweep", "merge"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap(), "--quiet"]);
+    assert_ok(&vigil(&args), "merge");
+    assert_eq!(files(&merged), reference, "merged shards differ from the whole sweep");
+    // Slurm's array variables choose the shard when --shard is absent.
+    let slurm = dir.join("slurm");
+    let out = Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(["sweep", study.to_str().unwrap(), "--out", slurm.to_str().unwrap(), "--quiet"])
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "3")
+        .env("SLURM_ARRAY_TASK_MIN", "0")
+        .output()
+        .unwrap();
+    assert_ok(&out, "a Slurm task");
+    let lines = |p: PathBuf| std::fs::read_to_string(p).unwrap().lines().count();
+    assert_eq!(lines(slurm.join("shard-2/journal.jsonl")), 1 + 9);
+    // A merge missing a shard, or of an incomplete one, is refused.
+    let out = vigil(&["sweep", "merge", &shards[0], &shards[1], "--out", dir.join("m2").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("missing shards 2/3"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_killed_sweep_resumes_to_the_same_files() {
+    let dir = scratch("kill");
+    let study = small_study(&dir, "");
+    let reference = dir.join("reference");
+    assert_ok(&sweep(&study, &reference, &["--jobs", "2"]), "uninterrupted");
+    let expected = files(&reference);
+    let mut rng = Rng::new(4);
+    let mut partial = 0;
+    for attempt in 0..4 {
+        let out = dir.join(format!("killed-{attempt}"));
+        // Killed at a random moment, again and again, then resumed to the end.
+        for round in 0..3 {
+            let mut child = Command::new(env!("CARGO_BIN_EXE_vigil"))
+                .args(["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--resume"])
+                .arg("--jobs")
+                .arg(if round % 2 == 0 { "2" } else { "1" })
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap();
+            std::thread::sleep(Duration::from_millis(rng.uniform(10.0, 250.0) as u64));
+            let _ = child.kill(); // SIGKILL
+            let _ = child.wait();
+            let lines = std::fs::read_to_string(out.join("journal.jsonl")).map_or(0, |t| t.lines().count());
+            partial += usize::from(lines > 1 && lines < 28);
+        }
+        assert_ok(&sweep(&study, &out, &["--resume"]), "resumed");
+        assert_eq!(files(&out), expected, "attempt {attempt}: a killed and resumed sweep differs");
+        // Resuming a finished sweep runs nothing and writes the same files.
+        assert_ok(&sweep(&study, &out, &["--resume"]), "resumed again");
+        assert_eq!(files(&out), expected);
+    }
+    assert!(partial >= 3, "only {partial} of 12 kills left a sweep part-done: the test does not test resuming");
+    // Another study's journal is refused, with the reason.
+    std::fs::create_dir_all(dir.join("o")).unwrap();
+    let other = small_study(&dir.join("o"), "");
+    std::fs::write(&other, std::fs::read_to_string(&other).unwrap().replace("seeds = 3", "seeds = 2")).unwrap();
+    let out = sweep(&other, &reference, &["--resume"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("another study"), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    // The test tables quote only the error column, the last one.
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let rows = lines
+        .map(|l| {
+            let (plain, quoted) = match l.find(",\"") {
+                Some(at) => (&l[..at], Some(l[at + 2..l.len() - 1].replace("\"\"", "\""))),
+                None => (l, None),
+            };
+            let mut cells: Vec<String> = plain.split(',').map(str::to_owned).collect();
+            if let Some(q) = quoted {
+                cells.push(q);
+            }
+            cells
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn invalid_points_are_rows_and_the_aggregate_is_their_statistics() {
+    let dir = scratch("rows");
+    let study = small_study(&dir, "plant = \"kinematic\"");
+    let out = dir.join("out");
+    assert_ok(&sweep(&study, &out, &[]), "sweep");
+    let (header, rows) = csv(&std::fs::read_to_string(out.join("runs.csv")).unwrap());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    // φ̇ = −9°/s is infeasible at d = 5 m: a row with its error, every count.
+    let invalid: Vec<&Vec<String>> = rows.iter().filter(|r| r[col("status")] == "invalid").collect();
+    assert_eq!(invalid.len(), 9);
+    assert!(invalid.iter().all(|r| r[col("formation.spin_deg_s")] == "-9" && r[col("error")].contains("infeasible")));
+    assert!(invalid.iter().all(|r| r[col("coverage")].is_empty()));
+    // Seeds: the base seed + 0, 1, 2 at every point.
+    assert_eq!(rows.iter().take(3).map(|r| r[col("seed")].clone()).collect::<Vec<_>>(), ["1", "2", "3"]);
+    // The aggregate, against the runs.
+    let (agg_header, agg) = csv(&std::fs::read_to_string(out.join("aggregate.csv")).unwrap());
+    let acol = |name: &str| agg_header.iter().position(|h| h == name).unwrap();
+    let mut by_point: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+    for r in &rows {
+        if r[col("status")] == "ok" {
+            let index: usize = r[col("index")].parse().unwrap();
+            by_point.entry(index / 3).or_default().push(r[col("coverage")].parse().unwrap());
+        }
+    }
+    for a in &agg {
+        let point: usize = a[acol("point")].parse().unwrap();
+        let Some(values) = by_point.get(&point) else {
+            assert_eq!(a[acol("ok")], "0");
+            assert!(a[acol("coverage_mean")].is_empty());
+            continue;
+        };
+        let mut v = values.clone();
+        v.sort_by(f64::total_cmp);
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let std = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        // Linear interpolation between order statistics.
+        let q = |p: f64| {
+            let at = (n - 1.0) * p;
+            let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+            v[lo] + (v[hi] - v[lo]) * (at - lo as f64)
+        };
+        let got = |s: &str| a[acol(&format!("coverage_{s}"))].parse::<f64>().unwrap();
+        assert_eq!(a[acol("ok")], values.len().to_string());
+        for (name, want) in [
+            ("mean", mean),
+            ("std", std),
+            ("min", v[0]),
+            ("p05", q(0.05)),
+            ("p50", q(0.5)),
+            ("p95", q(0.95)),
+            ("max", v[v.len() - 1]),
+        ] {
+            assert!(
+                (got(name) - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "point {point} {name}: {} vs {want}",
+                got(name)
+            );
+        }
+    }
+    // --strict stops at the first run that is not ok, exit 1.
+    let strict = sweep(&study, &dir.join("strict"), &["--strict", "--jobs", "1"]);
+    assert_eq!(strict.status.code(), Some(1), "{}", String::from_utf8_lossy(&strict.stderr));
+    assert!(String::from_utf8_lossy(&strict.stderr).contains("is invalid"));
+    assert!(!dir.join("strict/runs.csv").exists());
+}
+
+#[test]
+fn study_files_are_checked_with_located_errors() {
+    let dir = scratch("errors");
+    let base = root().join("worlds/ring-naive.toml");
+    let cases = [
+        ("colour = 3\n", "unknown field `colour`"),
+        ("[[axis]]\nkey = \"formation.agents\"\nvalues = []\n", "at least one value"),
+        ("[[axis]]\nkey = \"formation.agents\"\nvalues = \"four\"\n", "invalid type"),
+        ("[[axis]]\nkey = \"formation.colour\"\nvalues = [1]\n", "not a world key"),
+        ("[[axis]]\nkey = \"formation.agents\"\nrange = { from = 3, to = 8 }\n", "`steps = N` or `step = S`"),
+        ("seeds = 0\n[[axis]]\nkey = \"formation.agents\"\nvalues = [4]\n", "≥ 1"),
+        (
+            "[[axis]]\nkey = \"formation.agents\"\nvalues = [4]\n[[figure]]\nx = \"formation.agents\"\ny = \"happiness\"\n",
+            "not a summary metric",
+        ),
+    ];
+    for (k, (body, message)) in cases.iter().enumerate() {
+        let path = dir.join(format!("bad-{k}.toml"));
+        std::fs::write(&path, format!("base = \"{}\"\n{body}", base.display())).unwrap();
+        let out = vigil(&["sweep", path.to_str().unwrap(), "--out", dir.join("o").to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "case {k}: {stderr}");
+        assert!(stderr.contains(message), "case {k}: {stderr}");
+        assert!(stderr.contains(&format!("bad-{k}.toml:")), "case {k} is not located: {stderr}");
+        assert!(!stderr.contains("panicked"));
+    }
+}
+
+fn aggregate(study: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let dir = scratch(study);
+    let out = dir.join("out");
+    assert_ok(&sweep(&root().join("studies").join(study), &out, &[]), study);
+    csv(&std::fs::read_to_string(out.join("aggregate.csv")).unwrap())
+}
+
+#[test]
+fn shipped_studies_find_what_they_claim() {
+    // fig5-agents: the naive count (4) loses the target, N_I* = 6 keeps it.
+    let (h, rows) = aggregate("fig5-agents.toml");
+    let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+    let median = |agents: &str| -> f64 {
+        let r = rows.iter().find(|r| r[col("formation.agents")] == agents).unwrap();
+        r[col("coverage_settled_p50")].parse().unwrap()
+    };
+    assert!(median("4") < 0.8, "naive ring: {}", median("4"));
+    assert!(median("6") >= 0.999, "N_I* ring: {}", median("6"));
+    assert!(median("3") < median("4") && median("4") < median("5") && median("5") < median("6"));
+    // spin-sign: the naive ring suffices spinning with the target, not against it.
+    let (h, rows) = aggregate("spin-sign.toml");
+    let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+    for r in &rows {
+        let spin: f64 = r[col("formation.spin_deg_s")].parse().unwrap();
+        let p50: f64 = r[col("coverage_settled_p50")].parse().unwrap();
+        if spin >= 0.0 {
+            assert!(p50 >= 0.999, "φ̇ = {spin}°/s: median coverage {p50}");
+        } else {
+            assert!(p50 < 0.95, "φ̇ = {spin}°/s: median coverage {p50}");
+        }
+    }
+}

@@ -297,3 +297,43 @@ fn shipped_studies_find_what_they_claim() {
         }
     }
 }
+
+#[test]
+fn kept_trajectories_are_those_of_vigil_run() {
+    let dir = scratch("keep");
+    let base = root().join("worlds/ring-naive.toml");
+    let study = dir.join("keep.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "base = \"{}\"\nplant = \"kinematic\"\nseeds = 2\nkeep = \"trajectory\"\n\
+             [[axis]]\nkey = \"world.duration\"\nvalues = [12.0]\n\
+             [[axis]]\nkey = \"world.settle_time\"\nvalues = [4.0]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    assert_ok(&sweep(&study, &out, &[]), "sweep");
+    for (index, seed) in [(0, "1"), (1, "2")] {
+        let run_dir = dir.join(format!("run-{index}"));
+        let args = [
+            "run",
+            base.to_str().unwrap(),
+            "--plant",
+            "kinematic",
+            "--duration",
+            "12",
+            "--seed",
+            seed,
+            "--out",
+            run_dir.to_str().unwrap(),
+            "--quiet",
+        ];
+        let ran = vigil(&args);
+        // ring-naive's [expect] does not hold over 12 s; the outputs are still written.
+        assert!(ran.status.code() == Some(0) || ran.status.code() == Some(1));
+        let kept = std::fs::read(out.join(format!("runs/run-{index:06}.csv"))).unwrap();
+        assert!(kept == std::fs::read(run_dir.join("trajectory.csv")).unwrap(), "run {index}'s trajectory differs");
+    }
+}

@@ -127,7 +127,19 @@ fn a_killed_sweep_resumes_to_the_same_files() {
                 .stderr(Stdio::null())
                 .spawn()
                 .unwrap();
-            std::thread::sleep(Duration::from_millis(rng.uniform(10.0, 250.0) as u64));
+            // Killed once a random number of runs (1 … 12) is in the journal,
+            // a random moment later; or at once, in the first round of some.
+            let want = 1 + 1 + (rng.next_u64() % 12) as usize;
+            let journal = out.join("journal.jsonl");
+            let started = std::time::Instant::now();
+            while !(round == 0 && attempt % 2 == 1)
+                && std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < want
+                && child.try_wait().ok().flatten().is_none()
+                && started.elapsed() < Duration::from_secs(20)
+            {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            std::thread::sleep(Duration::from_micros(rng.uniform(0.0, 3000.0) as u64));
             let _ = child.kill(); // SIGKILL
             let _ = child.wait();
             let lines = std::fs::read_to_string(out.join("journal.jsonl")).map_or(0, |t| t.lines().count());
@@ -139,7 +151,7 @@ fn a_killed_sweep_resumes_to_the_same_files() {
         assert_ok(&sweep(&study, &out, &["--resume"]), "resumed again");
         assert_eq!(files(&out), expected);
     }
-    assert!(partial >= 3, "only {partial} of 12 kills left a sweep part-done: the test does not test resuming");
+    assert!(partial >= 4, "only {partial} of 12 kills left a sweep part-done: the test does not test resuming");
     // Another study's journal is refused, with the reason.
     std::fs::create_dir_all(dir.join("o")).unwrap();
     let other = small_study(&dir.join("o"), "");

@@ -100,6 +100,21 @@ fn exact_detections_reproduce_exact_knowledge() {
         assert!(early > 0.1, "{plant:?}: a 2 m error at the start moved the agents only {early} m");
         assert!(settled < 1e-6, "{plant:?}: agents still {settled:e} m from the exact-knowledge run after 80 s");
         assert_eq!(late_summary.coverage_settled, truth_summary.coverage_settled, "{plant:?}");
+        // A target that turns hard at 46.6 s for 3 s: only the detections
+        // can tell the estimate (dead reckoning ends metres off).
+        let turning = variant("ring-paper-tracked.toml", "", None);
+        let (truth, truth_summary) = positions(&turning, plant);
+        let (seen, summary) = positions(&variant("ring-paper-tracked.toml", EXACT_SENSING, None), plant);
+        // The estimate's position stays exact through the turn; its speed and
+        // turn rate are learnt from positions over the next steps, so the
+        // law's feed-forward (VL1's velocity and acceleration) lags briefly:
+        // measured, the agents move up to 0.32 m off the exact-knowledge
+        // run, then converge back at the law's rate (2.7e-4 m after 80 s,
+        // 2.0e-6 after 100 s).
+        assert!(summary.track_error_max.unwrap() < 1e-6, "{plant:?}: {:?}", summary.track_error_max);
+        assert!(largest_gap(&truth, &seen, 0.0) < 0.5, "{plant:?}");
+        assert!(largest_gap(&truth, &seen, 110.0) < 1e-6, "{plant:?}: {:e}", largest_gap(&truth, &seen, 110.0));
+        assert_eq!(summary.coverage_settled, truth_summary.coverage_settled, "{plant:?}");
     }
 }
 
@@ -116,7 +131,7 @@ fn the_closed_loop_filter_is_consistent() {
     // with no process noise. With that model P must describe the error.
     // (A filter that expects noise the target does not have is
     // conservative: measured mean NEES 2.1 with q = 0.01 m/s², 1.9 with
-    // q = 0.5; 4.85 with q = 0.)
+    // q = 0.5; 4.91 with q = 0.)
     let tracking = "range_sigma = 0.1\nbearing_sigma_deg = 1.0\nlatency = 0.05\ndrop = 0.05\n\
                     model = \"constant_turn\"\nprocess_noise = 0.0\nturn_noise_deg_s2 = 0.0";
     let times = [40.0, 60.0, 80.0, 100.0, 120.0];

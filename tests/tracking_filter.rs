@@ -173,13 +173,13 @@ fn late_detections_give_the_estimate_of_a_filter_fed_on_time_and_predicted() {
                 history.push(taken);
                 on_time_estimates.push(on_time.advance(step).clone());
                 let estimate = late.advance(step).clone();
-                // The same filter fed on time, k steps behind, predicted k steps.
+                // The same filter fed on time, k steps behind, predicted k steps of dt.
                 let behind = step.saturating_sub(latency);
                 let mut expected =
                     if step >= latency { on_time_estimates[behind as usize].clone() } else { filter.clone() };
                 let ahead = step - if step >= latency { behind } else { 0 };
-                if ahead > 0 {
-                    expected.predict(ahead as f64 * DT);
+                for _ in 0..ahead {
+                    expected.predict(DT);
                 }
                 assert_eq!(estimate, expected, "{kind:?}, latency {latency}, step {step}");
                 // And a filter that re-runs the whole history from the prior.
@@ -193,7 +193,9 @@ fn late_detections_give_the_estimate_of_a_filter_fed_on_time_and_predicted() {
                             replay.update(d, &SENSING);
                         }
                     }
-                    replay.predict(latency as f64 * DT);
+                    for _ in 0..latency {
+                        replay.predict(DT);
+                    }
                     assert_eq!(estimate, replay, "{kind:?}, latency {latency}, step {step}: replay");
                 }
             }

@@ -113,7 +113,7 @@ impl Observer for TrajectoryCsv {
                 p.position.x,
                 p.position.y,
                 crate::geometry::wrap_angle(p.heading).to_degrees(),
-                p.velocity.norm(),
+                estimate.speed,
                 estimate.turn_rate.to_degrees(),
                 estimate.position_sigma(),
             );

@@ -255,6 +255,10 @@ impl KinematicPlant {
 
     /// Advances every agent by `dt` (s): law, saturation, RK4, in one pass.
     pub fn step(&mut self, dt: f64) {
+        debug_assert!(
+            self.sensing.as_ref().is_none_or(|s| (s.tracker().config().dt - dt).abs() <= 1e-12 * dt),
+            "a tracking plant steps by the dt given to `track`"
+        );
         let leaders = self.leader_now;
         let n = self.slots.len();
         let (x, y, heading, speed) = (&mut self.x[..n], &mut self.y[..n], &mut self.heading[..n], &mut self.speed[..n]);

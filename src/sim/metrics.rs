@@ -380,7 +380,7 @@ impl MetricsRecorder {
             track_error_max: (self.tracked && self.track_samples > 0).then_some(self.track_max),
             track_error_rms: (self.tracked && self.track_samples > 0)
                 .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
-            track_lost_s: self.tracked.then_some(self.track_lost as f64 * self.dt),
+            track_lost_s: (self.tracked && self.track_samples > 0).then_some(self.track_lost as f64 * self.dt),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,

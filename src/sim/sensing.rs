@@ -19,6 +19,9 @@ use crate::tracking::{Prior, TargetFilter, Tracker, TrackerConfig, TrackingSpec}
 pub struct EstimateView {
     /// Position, velocity, acceleration and heading of the estimate.
     pub point: PointState,
+    /// m/s along the heading (the constant-turn model's s, which may be
+    /// negative; |v| for constant velocity).
+    pub speed: f64,
     /// rad/s (0 for constant velocity).
     pub turn_rate: f64,
     /// The position block of the covariance (xx, xy, yy), m².
@@ -114,6 +117,7 @@ impl TargetSensing {
         let p = filter.position_covariance();
         EstimateView {
             point: filter.point(),
+            speed: filter.speed(),
             turn_rate: filter.turn_rate(),
             position_covariance: [p[(0, 0)], p[(0, 1)], p[(1, 1)]],
         }

@@ -137,6 +137,16 @@ mod tests {
     }
 
     #[test]
+    fn the_bearing_innovation_is_wrapped_across_the_cut() {
+        use std::f64::consts::PI;
+        let det = Detection { from: Vec2::zeros(), heading: (0.0, 1.0), range: 5.0, bearing: PI - 0.01 };
+        let y = det.innovation((5.0, -PI + 0.01));
+        assert!((y.y + 0.02).abs() < 1e-12, "{y:?}");
+        let y = det.innovation((5.0, PI - 0.03));
+        assert!((y.y - 0.02).abs() < 1e-12, "{y:?}");
+    }
+
+    #[test]
     fn detections_are_noisy_and_lost_as_asked() {
         let model = DetectionModel { range_sigma: 0.1, bearing_sigma: 0.02, drop: 0.25 };
         let mut rng = Rng::new(9);

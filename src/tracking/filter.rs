@@ -86,7 +86,9 @@ impl<const N: usize, M: MotionModel<N>> Ekf<N, M> {
         match linear.update(&prior, &observation, CovarianceUpdateMethod::JosephForm) {
             Ok(posterior) => {
                 self.state = *posterior.state();
-                self.covariance = *posterior.covariance();
+                let p = *posterior.covariance();
+                // Symmetric to the last bit, so the next update's check of P holds.
+                self.covariance = (p + p.transpose()) * 0.5;
                 true
             }
             Err(_) => false,
@@ -248,6 +250,15 @@ impl TargetFilter {
         each!(self, f => f.point())
     }
 
+    /// The estimate's speed along its heading, m/s (signed for constant turn).
+    #[must_use]
+    pub fn speed(&self) -> f64 {
+        match self {
+            Self::ConstantVelocity(f) => f.point().velocity.norm(),
+            Self::ConstantTurn(f) => f.state()[3],
+        }
+    }
+
     /// The estimate's turn rate, rad/s (0 for constant velocity).
     #[must_use]
     pub fn turn_rate(&self) -> f64 {
@@ -297,6 +308,32 @@ pub fn ellipse(covariance: &Matrix2<f64>, k: f64) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_update_across_the_bearing_cut_moves_the_estimate_a_little() {
+        use crate::tracking::detection::{Detection, DetectionModel};
+        // The agent at the origin looking along +x; the target behind it,
+        // just above the −x axis (bearing π − ε); the estimate just below
+        // (bearing −π + ε).
+        let prior = Prior {
+            position: Vec2::new(-5.0, -0.02),
+            heading: 0.0,
+            speed: 1.0,
+            turn_rate: 0.0,
+            sigma: PriorSigma { position: 0.1, heading: 0.1, speed: 0.1, turn_rate: 0.01 },
+        };
+        let noise = DetectionModel { range_sigma: 0.05, bearing_sigma: 0.002, drop: 0.0 };
+        for kind in [ModelKind::ConstantTurn, ModelKind::ConstantVelocity] {
+            let mut filter = TargetFilter::new(kind, 0.5, 0.1, &prior);
+            let truth = Vec2::new(-5.0, 0.01);
+            let (range, bearing) = crate::tracking::range_bearing(Vec2::zeros(), (0.0, 1.0), truth);
+            assert!(bearing > 3.1);
+            let det = Detection { from: Vec2::zeros(), heading: (0.0, 1.0), range, bearing };
+            assert!(filter.update(&det, &noise));
+            let p = filter.point().position;
+            assert!((p - truth).norm() < 0.01, "{kind:?}: the estimate went to {p:?}");
+        }
+    }
 
     #[test]
     fn ellipse_axes_are_the_eigenvalues() {

@@ -1,14 +1,19 @@
 //! Target motion models: how the shared filter believes the target moves
 //! between detections, as a stochastic differential equation driven by
-//! white noise, discretised exactly over a step of τ seconds.
+//! white noise, over a step of τ seconds. The means are exact; Q(τ) is the
+//! exact covariance of the noise chains linearised about the step's start
+//! (for constant turn: a straight track, good while ωτ is small; the
+//! filter predicts in steps of dt, ωτ ≤ 0.008 for the shipped worlds).
 //!
 //! | model | state | between detections |
 //! | --- | --- | --- |
 //! | [`ConstantVelocity`] | (x, y, vx, vy) | ṙ = v, v̇ = w, w white, PSD q² per axis |
 //! | [`ConstantTurn`] | (x, y, ψ, s, ω) | eq. (7) with ṡ = w_t, ω̇ = w_ω, and a lateral white acceleration w_n |
 //!
-//! q is `process_noise` (m/s²), the σ of the white acceleration; σ_ω is
-//! `turn_noise_deg_s2` (rad/s²), that of the turn rate's. The constant-turn
+//! q is `process_noise`, the white acceleration's intensity: the square
+//! root of its power spectral density, m/s² per √Hz (m/s^{3/2}); over a
+//! step of dt it acts as a per-step σ of q/√dt m/s². σ_ω is
+//! `turn_noise_deg_s2`, the turn rate's, rad/s² per √Hz. The constant-turn
 //! mean follows the target's own eq. (7) exactly (arcs of constant speed and
 //! turn rate), so a target between maneuvers is predicted without error.
 
@@ -279,50 +284,56 @@ mod tests {
     }
 
     /// Q(τ) against a Monte Carlo of the linear chains it integrates, fine
-    /// Euler–Maruyama steps from the same state.
+    /// Euler–Maruyama steps from the same state: once with the white
+    /// accelerations dominating, once with the turn-rate noise dominating
+    /// (then the lateral position is mostly its σ_ω²·s²·τ⁵/20 term). Each
+    /// element within 5 standard errors of the sample, plus 1 % of its
+    /// scale for the Euler steps.
     #[test]
     fn constant_turn_noise_is_the_integrated_chain() {
-        let ct = ConstantTurn { process_noise: 0.4, turn_noise: 0.3 };
-        let x0 = SVector::<f64, 5>::new(0.0, 0.0, 0.4, 1.5, 0.0);
-        let tau = 0.5;
-        let q = ct.process_noise(&x0, tau);
-        // Q is a covariance: symmetric, positive definite.
-        assert!((q - q.transpose()).norm() < 1e-15);
-        assert!(q.cholesky().is_some());
-        let mut rng = crate::rng::Rng::new(3);
-        let (runs, sub) = (20_000, 100);
-        let h = tau / sub as f64;
-        let mut sum = SMatrix::<f64, 5, 5>::zeros();
-        for _ in 0..runs {
-            // Deviations from the mean, linearised: δr, δψ, δs, δω.
-            let (mut dr, mut dpsi, mut ds, mut dw) = (Vec2::zeros(), 0.0, 0.0, 0.0);
+        for (q_acc, q_turn, speed, tau) in [(0.4, 0.3, 1.5, 0.5), (0.05, 0.8, 2.0, 1.0)] {
+            let ct = ConstantTurn { process_noise: q_acc, turn_noise: q_turn };
+            let x0 = SVector::<f64, 5>::new(0.0, 0.0, 0.4, speed, 0.0);
+            let q = ct.process_noise(&x0, tau);
+            // Q is a covariance: symmetric, positive definite.
+            assert!((q - q.transpose()).norm() < 1e-15);
+            assert!(q.cholesky().is_some());
+            let mut rng = crate::rng::Rng::new(3);
+            let (runs, sub) = (20_000, 200);
+            let h = tau / sub as f64;
+            let sq = h.sqrt();
             let (along, across) = (unit(x0[2]), perp(unit(x0[2])));
-            let (mut v_along, mut v_across) = (0.0, 0.0);
-            for _ in 0..sub {
-                let (wt, wn, ww) = (rng.normal(), rng.normal(), rng.normal());
-                let sq = h.sqrt();
-                dr += h * (v_along * along + v_across * across);
-                dpsi += h * dw;
-                let lateral_kick = 0.4 * wn * sq;
-                v_across += lateral_kick + x0[3] * h * dw;
-                dpsi += lateral_kick / x0[3];
-                ds += 0.4 * wt * sq;
-                v_along += 0.4 * wt * sq;
-                dw += 0.3 * ww * sq;
+            let mut sum = SMatrix::<f64, 5, 5>::zeros();
+            for _ in 0..runs {
+                // Deviations from the mean, linearised: δr, δψ, δs, δω.
+                let (mut dr, mut dpsi, mut ds, mut dw) = (Vec2::zeros(), 0.0, 0.0, 0.0);
+                let (mut v_along, mut v_across) = (0.0, 0.0);
+                for _ in 0..sub {
+                    let (wt, wn, ww) = (rng.normal(), rng.normal(), rng.normal());
+                    dr += h * (v_along * along + v_across * across);
+                    dpsi += h * dw;
+                    let lateral_kick = q_acc * wn * sq;
+                    v_across += lateral_kick + speed * h * dw;
+                    dpsi += lateral_kick / speed;
+                    ds += q_acc * wt * sq;
+                    v_along += q_acc * wt * sq;
+                    dw += q_turn * ww * sq;
+                }
+                let e = SVector::<f64, 5>::new(dr.x, dr.y, dpsi, ds, dw);
+                sum += e * e.transpose();
             }
-            let e = SVector::<f64, 5>::new(dr.x, dr.y, dpsi, ds, dw);
-            sum += e * e.transpose();
-        }
-        let sample = sum / runs as f64;
-        for r in 0..5 {
-            for c in 0..5 {
-                let scale = (q[(r, r)] * q[(c, c)]).sqrt();
-                assert!(
-                    (sample[(r, c)] - q[(r, c)]).abs() < 0.06 * scale,
-                    "Q[{r},{c}] = {} vs sampled {}",
-                    q[(r, c)],
-                    sample[(r, c)]
-                );
+            let sample = sum / runs as f64;
+            for r in 0..5 {
+                for c in 0..5 {
+                    let scale = (q[(r, r)] * q[(c, c)]).sqrt();
+                    let standard_error = ((q[(r, r)] * q[(c, c)] + q[(r, c)] * q[(r, c)]) / runs as f64).sqrt();
+                    assert!(
+                        (sample[(r, c)] - q[(r, c)]).abs() < 5.0 * standard_error + 0.01 * scale,
+                        "q = {q_acc}, σ_ω = {q_turn}: Q[{r},{c}] = {} vs sampled {}",
+                        q[(r, c)],
+                        sample[(r, c)]
+                    );
+                }
             }
         }
     }

@@ -5,12 +5,13 @@
 //! k the team therefore holds exactly the detections taken at steps ≤ k − L,
 //! and no later ones. The tracker keeps one filter at step k − L (the
 //! *fused* filter), which has taken every detection of steps ≤ k − L in
-//! time order, and predicts it L steps forward, without detections, for the
-//! estimate at step k. That is the estimate a filter fed on time and then
-//! re-predicted from its history would give, by construction: nothing
-//! taken after k − L has arrived, and nothing taken before has been left
-//! out. Each step costs one prediction of the fused filter over dt, one
-//! update per arriving detection, and one prediction over L·dt.
+//! time order, and predicts a copy of it L steps of dt forward, without
+//! detections, for the estimate at step k. That is the estimate a filter
+//! fed on time and then re-predicted from its history would give, by
+//! construction: nothing taken after k − L has arrived, and nothing taken
+//! before has been left out. Each step costs one prediction of the fused
+//! filter, one update per arriving detection, and L predictions of the
+//! copy (5×5 products: about 2 µs for L = 5).
 //!
 //! Before step L nothing has arrived: the estimate is the prior, predicted.
 
@@ -55,6 +56,7 @@ pub struct Tracker {
     estimate: TargetFilter,
     step: u64,
     fused_count: u64,
+    refused_count: u64,
     arrived_now: u32,
 }
 
@@ -70,6 +72,7 @@ impl Tracker {
             estimate: prior,
             step: 0,
             fused_count: 0,
+            refused_count: 0,
             arrived_now: 0,
         }
     }
@@ -102,13 +105,18 @@ impl Tracker {
                 debug_assert_eq!(at, taken);
                 self.in_flight.pop_front();
                 self.arrived_now += 1;
-                self.fused_count += u64::from(self.fused.update(&detection, &self.config.detection));
+                if self.fused.update(&detection, &self.config.detection) {
+                    self.fused_count += 1;
+                } else {
+                    self.refused_count += 1;
+                }
             }
         }
         self.estimate.clone_from(&self.fused);
-        let ahead = step - self.fused_step;
-        if ahead > 0 {
-            self.estimate.predict(ahead as f64 * dt);
+        // Step by step, as a filter fed on time would have predicted (the
+        // constant-turn covariance over L·dt in one go is not the same).
+        for _ in self.fused_step..step {
+            self.estimate.predict(dt);
         }
         self.step = step;
         &self.estimate
@@ -130,6 +138,13 @@ impl Tracker {
     #[must_use]
     pub fn fused_count(&self) -> u64 {
         self.fused_count
+    }
+
+    /// Detections that arrived but could not be fused (the estimate on the
+    /// detecting agent, or an innovation covariance not positive definite).
+    #[must_use]
+    pub fn refused_count(&self) -> u64 {
+        self.refused_count
     }
 
     /// Detections that arrived at the last step.

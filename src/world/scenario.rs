@@ -258,6 +258,16 @@ impl Scenario {
                 self.control_latency_steps
             ));
         }
+        if let Some(t) = &self.tracking
+            && t.process_noise == 0.0
+            && (t.model == crate::tracking::ModelKind::ConstantVelocity || t.turn_noise == 0.0)
+        {
+            out.push(
+                "[tracking] without process noise: the estimate's covariance shrinks to nothing and later \
+                 detections stop moving it; a target that manoeuvres is lost"
+                    .to_owned(),
+            );
+        }
         if self.tracking.is_some() && self.agent.sensor.is_none() {
             out.push(
                 "[tracking] without an [agent] sensor: nobody ever detects the target, the estimate is only predicted"

@@ -493,10 +493,11 @@ impl PhysicsPlant {
             agents.angle_error.push(0.0);
             agents.saturated.push(false);
         }
-        let sensing = b
-            .tracking
-            .zip(target.as_ref())
-            .map(|((spec, seed), t)| TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed));
+        let sensing = b.tracking.zip(target.as_ref()).map(|((spec, seed), t)| {
+            let mut sensing = TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed);
+            sensing.reserve_for(b.agents.len());
+            sensing
+        });
         let mut plant = Self {
             world,
             events: ContactCounter::default(),

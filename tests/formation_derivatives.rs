@@ -264,3 +264,45 @@ fn below_the_speed_floor_the_law_turns_with_the_floor_and_drives_forwards() {
     }
     assert!(seen > 100, "only {seen} low-speed cases");
 }
+
+/// A slot whose angle moves along a respacing ramp: α̇ in ė_θ and α̈ in AA,
+/// against central differences along the exact model.
+#[test]
+fn a_moving_slot_angle_enters_the_rate_and_the_drift() {
+    use vigil::formation::respace::AngleRamp;
+    use vigil::formation::slot_error_terms;
+    let mut rng = Rng::new(13);
+    let mut worst: f64 = 0.0;
+    for _ in 0..STATES {
+        let case = random_case(&mut rng);
+        // Mid-ramp at t: a ramp of 0.2–0.8 rad at 2–6°/s (4–25 s long, as
+        // a respacing is) started up to 3 s before.
+        let delta = rng.uniform(0.2, 0.8) * if rng.unit() < 0.5 { -1.0 } else { 1.0 };
+        let ramp = AngleRamp::to(
+            case.t - rng.uniform(0.1, 3.0),
+            (case.slot.alpha, rng.uniform(-0.02, 0.02), 0.0),
+            delta,
+            rng.uniform(2.0, 6.0).to_radians(),
+        );
+        let slot_at = |t: f64| {
+            let (a, v, c) = ramp.at(t);
+            Slot::moving(case.slot.distance, a, v, c)
+        };
+        if !ramp.moving_at(case.t + 3.0 * H) {
+            continue;
+        }
+        let (w, u) = (rng.uniform(-2.0, 2.0), rng.uniform(-3.0, 3.0));
+        let at = |tau: f64| {
+            let z = exact_unicycle(case.agent, w, u, tau);
+            formation_error(&slot_at(case.t + tau), &z, &case.leaders.at(case.t + tau)).unwrap()
+        };
+        let now = at(0.0);
+        let d_th = central(|tau| wrap_angle(at(tau).angle - now.angle));
+        assert_term("ė_θ with α̇", now.angle_rate, d_th, now.angle_rate.abs() + 1e-2, &mut worst);
+        let terms = slot_error_terms(&slot_at(case.t), &case.agent, &case.leaders.at(case.t)).unwrap();
+        let dd_th = central(|tau| at(tau).angle_rate);
+        let scale = terms.aa.abs() + terms.bb.abs() + terms.cc.abs();
+        assert_term("ë_θ with α̈", terms.aa + terms.bb * u + terms.cc * w, dd_th, scale * 3.0, &mut worst);
+    }
+    println!("worst relative error with a moving slot: {worst:.2e}");
+}

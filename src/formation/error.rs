@@ -6,15 +6,17 @@
 //!
 //! ```text
 //! e_l  = R − d²                          ė_l = 2 r̃·ṽ
-//! e_θ  = wrap(∠r̃ − ∠(r_v2 − r_v1) − α)    ė_θ = (r̃ × ṽ)/R − φ̇_B
+//! e_θ  = wrap(∠r̃ − ∠(r_v2 − r_v1) − α)    ė_θ = (r̃ × ṽ)/R − φ̇_B − α̇
 //! ë_l  = A  + B·u  + C·ω      ë_θ = AA + BB·u + CC·ω
 //! A  = 2‖ṽ‖² − 2 r̃·r̈_v1                 B  = 2 r̃·h      C  = 2v (r̃·n)
-//! AA = −(r̃ × r̈_v1)/R − (r̃ × ṽ)(2 r̃·ṽ)/R² − φ̈_B
+//! AA = −(r̃ × r̈_v1)/R − (r̃ × ṽ)(2 r̃·ṽ)/R² − φ̈_B − α̈
 //! BB = (r̃ × h)/R = −(r̃·n)/R             CC = v (r̃·h)/R
 //! ```
 //!
 //! where φ_B = ∠(r_v2 − r_v1) is the frame angle and × the planar cross
-//! product. Corrections to the printed eq. (4):
+//! product. A slot whose angle moves (respacing) adds −α̇ to ė_θ and −α̈ to
+//! AA: e_θ has −α(t) in it, and nothing else does (the paper's slots are
+//! fixed: α̇ = α̈ = 0). Corrections to the printed eq. (4):
 //!
 //! - BB is printed (x̃ cos θ − ỹ sin θ)/R; the derivative of
 //!   (x̃ỹ' − ỹx̃')/R with respect to u is (x̃ sin θ − ỹ cos θ)/R.
@@ -90,19 +92,25 @@ impl Relative {
         let range_sq_rate = 2.0 * rel.dot(&rel_vel); // R' = ė_l
         let accel1 = leaders.first.acceleration;
         let d = slot.distance;
-        let error = FormationError {
+        let mut error = FormationError {
             distance_sq: range_sq - d * d,
             angle: wrap_angle(bearing - leaders.frame_angle() - slot.alpha),
             distance_sq_rate: range_sq_rate,
             angle_rate: angular_momentum * inv_range_sq - leaders.frame_rate(),
             distance: range_sq.sqrt() - d,
         };
+        if slot.is_moving() {
+            error.angle_rate -= slot.alpha_rate;
+        }
         // A = 2‖ṽ‖² − 2 r̃·r̈_v1
         let a = 2.0 * rel_vel.norm_squared() - 2.0 * rel.dot(&accel1);
         // AA = −(r̃ × r̈_v1)/R − N·R'/R² − φ̈_B
-        let aa = -cross(rel, accel1) * inv_range_sq
+        let mut aa = -cross(rel, accel1) * inv_range_sq
             - angular_momentum * range_sq_rate * (inv_range_sq * inv_range_sq)
             - leaders.frame_accel();
+        if slot.is_moving() {
+            aa -= slot.alpha_accel;
+        }
         Ok(Self { position: rel, range_sq, inv_range_sq, error, a, aa })
     }
 }
@@ -116,12 +124,17 @@ pub fn formation_error(
     Relative::new(slot, &agent.into(), leaders).map(|r| r.error)
 }
 
-/// Eq. (4), corrected: the drift and control terms of ë_l and ë_θ.
+/// Eq. (4), corrected: the drift and control terms of ë_l and ë_θ, for a
+/// fixed slot (the terms do not depend on which).
 pub fn error_terms(agent: &AgentState, leaders: &LeaderState) -> Result<ErrorTerms, UndefinedAngle> {
-    // The terms do not depend on the slot; any slot gives the same drift.
+    slot_error_terms(&Slot::new(0.0, 0.0), agent, leaders)
+}
+
+/// Eq. (4) for `slot`: a slot whose angle moves adds −α̈ to AA.
+pub fn slot_error_terms(slot: &Slot, agent: &AgentState, leaders: &LeaderState) -> Result<ErrorTerms, UndefinedAngle> {
     let state = HeadingVectorState::from(agent);
     let (sin, cos) = state.sin_cos;
-    let rel = Relative::new(&Slot::new(0.0, 0.0), &state, leaders)?;
+    let rel = Relative::new(slot, &state, leaders)?;
     let along = rel.position.dot(&Vec2::new(cos, sin)); // r̃·h
     let across = rel.position.dot(&Vec2::new(-sin, cos)); // r̃·n
     let v = agent.speed;

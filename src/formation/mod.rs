@@ -13,6 +13,7 @@
 //! | eq. (4), A, B, C, AA, BB, CC | [`error_terms`] (two printed typos corrected, see [`error`]) |
 //! | eq. (5), the 2×2 solve | [`Law::command`] (closed form, singular cases in [`law`]) |
 //! | agent limits | [`Limits::saturate`] |
+//! | a ring respaced after a failure: slots whose α moves | [`respace`], [`Slot::moving`] |
 //!
 //! The errors are
 //!
@@ -29,10 +30,11 @@ pub mod law;
 pub mod leaders;
 pub mod limits;
 pub mod path;
+pub mod respace;
 pub mod slot;
 
 pub use agent::{AgentState, Controls};
-pub use error::{ErrorTerms, FormationError, error_terms, formation_error};
+pub use error::{ErrorTerms, FormationError, error_terms, formation_error, slot_error_terms};
 pub use law::{Command, Gains, Law, LawCase};
 pub use leaders::{LeaderState, Leaders};
 pub use limits::{Limits, Saturation};

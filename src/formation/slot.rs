@@ -1,4 +1,8 @@
 //! A formation slot: where one agent sits in the leaders' frame B (§2.1).
+//!
+//! A slot's angle may move (a ring respacing after a failure, see
+//! [`respace`](super::respace)): the slot then carries α̇ and α̈ at the
+//! instant, which enter the error's rate and eq. (4)'s drift.
 
 use super::leaders::LeaderState;
 use super::path::PointState;
@@ -10,12 +14,29 @@ use crate::geometry::{Vec2, perp, unit};
 pub struct Slot {
     pub distance: f64,
     pub alpha: f64,
+    /// α̇, rad/s (0 for a fixed slot).
+    pub alpha_rate: f64,
+    /// α̈, rad/s² (0 for a fixed slot).
+    pub alpha_accel: f64,
 }
 
 impl Slot {
+    /// A fixed slot.
     #[must_use]
     pub fn new(distance: f64, alpha: f64) -> Self {
-        Self { distance, alpha }
+        Self { distance, alpha, alpha_rate: 0.0, alpha_accel: 0.0 }
+    }
+
+    /// A slot whose angle moves at α̇ (rad/s), accelerating at α̈ (rad/s²).
+    #[must_use]
+    pub fn moving(distance: f64, alpha: f64, alpha_rate: f64, alpha_accel: f64) -> Self {
+        Self { distance, alpha, alpha_rate, alpha_accel }
+    }
+
+    /// Whether the angle moves now.
+    #[must_use]
+    pub fn is_moving(&self) -> bool {
+        self.alpha_rate != 0.0 || self.alpha_accel != 0.0
     }
 
     /// The slot's offset from VL1 in the inertial frame, for a frame at angle φ.
@@ -25,10 +46,15 @@ impl Slot {
     }
 
     /// Where an agent with zero error is: r* = r_v1 + dᵢ·e(φ_B + αᵢ), with
-    /// its velocity and acceleration (the frame turning at φ̇_B, φ̈_B).
+    /// its velocity and acceleration (the slot turning at φ̇_B + α̇ᵢ,
+    /// accelerating at φ̈_B + α̈ᵢ).
     #[must_use]
     pub fn point(&self, leaders: &LeaderState) -> PointState {
-        let (rate, accel) = (leaders.frame_rate(), leaders.frame_accel());
+        let (rate, accel) = if self.is_moving() {
+            (leaders.frame_rate() + self.alpha_rate, leaders.frame_accel() + self.alpha_accel)
+        } else {
+            (leaders.frame_rate(), leaders.frame_accel())
+        };
         let radial = unit(leaders.frame_angle() + self.alpha);
         let tangent = perp(radial);
         let (d, first) = (self.distance, &leaders.first);

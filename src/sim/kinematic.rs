@@ -24,6 +24,7 @@
 
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
+use super::ring::{LiveRing, coast};
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
 use crate::formation::Path;
@@ -31,6 +32,7 @@ use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, 
 use crate::geometry::{Vec2, wrap_angle};
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
+use crate::world::{Event, EventKind, FailurePolicy};
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug, Clone)]
@@ -58,8 +60,12 @@ pub struct KinematicPlant {
     time: f64,
     time_carry: f64,
     last_dt: f64,
+    /// The step the events are applied in, s.
+    event_dt: f64,
     /// The agents that see the target, by pose (reused each step).
     seen: Vec<(Vec2, (f64, f64))>,
+    /// Who is alive and can see, and each slot over time, under `[[event]]`s.
+    ring: LiveRing,
 }
 
 impl KinematicPlant {
@@ -87,7 +93,9 @@ impl KinematicPlant {
             time: 0.0,
             time_carry: 0.0,
             last_dt: 0.0,
+            event_dt: 0.01,
             seen: Vec::new(),
+            ring: LiveRing::fixed(&[]),
         }
     }
 
@@ -135,9 +143,56 @@ impl KinematicPlant {
         self.sense();
     }
 
+    /// Scripted faults and joins (`[[event]]`, in time order) and what the
+    /// ring does when the agents that can see change; `respace_rate`
+    /// bounds a respacing slot's α̇ (rad/s). Set it after adding the agents
+    /// (and before `track`).
+    pub fn events(&mut self, events: Vec<Event>, on_failure: FailurePolicy, respace_rate: f64, dt: f64) {
+        self.ring = LiveRing::new(&self.slots, events, on_failure, respace_rate);
+        self.event_dt = dt;
+    }
+
+    /// The `[[event]]`s due now.
+    fn apply_events(&mut self) {
+        while let Some(event) = self.ring.due(self.time, self.event_dt) {
+            let joiner = match event.kind {
+                EventKind::AgentJoin { pose } => {
+                    self.add_agent_to_plant(Slot::new(0.0, 0.0), pose);
+                    Some(Vec2::new(pose.x, pose.y))
+                }
+                _ => None,
+            };
+            let leaders = self.leader_now;
+            self.ring.apply(&event, self.time, &leaders, joiner);
+            if joiner.is_some() {
+                let i = self.slots.len() - 1;
+                self.slots[i] = self.ring.slot(i, self.time);
+            }
+        }
+    }
+
+    /// Agent `i`'s slot now (moving while the ring respaces).
+    #[must_use]
+    pub fn slot_now(&self, i: usize) -> Slot {
+        if self.ring.is_still() { self.slots[i] } else { self.ring.slot(i, self.time) }
+    }
+
+    /// Whether agent `i` is alive and its sensor works.
+    #[must_use]
+    pub fn can_see(&self, i: usize) -> bool {
+        i >= self.ring.len() || self.ring.can_see(i)
+    }
+
+    /// The live ring: who is alive and can see, each slot over time.
+    #[must_use]
+    pub fn ring(&self) -> &LiveRing {
+        &self.ring
+    }
+
     /// The leaders for the law at the time now: takes the detections of
     /// the state now when tracking.
     fn sense(&mut self) {
+        self.apply_events();
         self.leader_now = match &mut self.sensing {
             Some(sensing) => {
                 let target = sensing.target_position(self.time);
@@ -145,7 +200,7 @@ impl KinematicPlant {
                 seen.clear();
                 for i in 0..self.x.len() {
                     let (p, trig) = (Vec2::new(self.x[i], self.y[i]), self.heading[i].sin_cos());
-                    if sensing.sees(p, trig, target) {
+                    if (i >= self.ring.len() || self.ring.can_see(i)) && sensing.sees(p, trig, target) {
                         seen.push((p, trig));
                     }
                 }
@@ -169,6 +224,12 @@ impl KinematicPlant {
 
     /// Adds an agent holding `slot`, starting at `state`; returns its index.
     pub fn add_agent(&mut self, slot: Slot, state: AgentState) -> usize {
+        let i = self.add_agent_to_plant(slot, state);
+        self.ring.push_fixed(slot);
+        i
+    }
+
+    fn add_agent_to_plant(&mut self, slot: Slot, state: AgentState) -> usize {
         self.slots.push(slot);
         self.x.push(state.x);
         self.y.push(state.y);
@@ -272,22 +333,31 @@ impl KinematicPlant {
         let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
         let (delay, noise) = (&mut self.delay, &mut self.noise);
         delay.release(step);
+        let (ring, time) = (&self.ring, self.time);
+        let still = ring.is_still();
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
-            if tick {
+            let alive = still || ring.alive(i);
+            let moving_slot = if still { slots[i] } else { ring.slot(i, time) };
+            if tick && alive {
                 let believed = if noise.is_none() {
                     state
                 } else {
                     let e = noise.draw(i);
                     AgentState::new(state.x + e.x, state.y + e.y, state.heading + e.heading, state.speed + e.speed)
                 };
-                let wanted = self.law.command(&slots[i], &believed, &leaders);
+                let wanted = self.law.command(&moving_slot, &believed, &leaders);
                 delay.offer(step, i, self.limits.saturate(wanted, believed.speed, hold));
             }
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed.
-            let command =
-                if late_or_noisy { self.limits.saturate(*delay.acting(i), state.speed, dt) } else { *delay.acting(i) };
+            let command = if !alive {
+                coast(state.speed, dt)
+            } else if late_or_noisy {
+                self.limits.saturate(*delay.acting(i), state.speed, dt)
+            } else {
+                *delay.acting(i)
+            };
             let drive = train.step(&command, state.speed, rates[i], dt);
             commands[i] = Command { accel: drive.accel, ..command };
             actuator[i] = drive.saturation;

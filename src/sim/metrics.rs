@@ -69,6 +69,9 @@ pub struct StepView<'a> {
     pub turn_rate: &'a [f64],
     /// u, m/s².
     pub accel: &'a [f64],
+    /// Which agents are alive (None: all): a failed agent counts in no
+    /// formation metric, only in contacts, slip and ground speed.
+    pub active: Option<&'a [bool]>,
     pub target: Option<PointState>,
     /// The team's estimate of the target, with `[tracking]`.
     pub estimate: Option<EstimateView>,
@@ -153,12 +156,33 @@ pub struct Summary {
     pub track_error_max: Option<f64>,
     pub track_error_rms: Option<f64>,
     pub track_lost_s: Option<f64>,
+    /// One entry per `[[event]]` (null without events).
+    pub events: Option<Vec<EventMetric>>,
     pub reversed: u64,
     pub steps: u64,
     pub agents: u64,
     pub wall_s: f64,
     pub agent_steps_per_s: f64,
 }
+
+/// What an event did to coverage.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EventMetric {
+    /// s
+    pub time: f64,
+    pub kind: &'static str,
+    pub agent: Option<usize>,
+    /// Share of steps with the target seen over the 30 s before and after
+    /// the event (clipped to the run; null if the window is empty).
+    pub coverage_before: Option<f64>,
+    pub coverage_after: Option<f64>,
+    /// s from the event until coverage is unbroken for a whole ring
+    /// revolution (null if never, within the run).
+    pub recovered_after_s: Option<f64>,
+}
+
+/// Seconds either side of an event over which its coverage is measured.
+pub const EVENT_WINDOW_S: f64 = 30.0;
 
 /// Running metrics over a run (see the module docs).
 #[derive(Debug, Clone)]
@@ -191,6 +215,12 @@ pub struct MetricsRecorder {
     /// m: an estimate farther than this from the target has lost it.
     ring_radius: f64,
     tracked: bool,
+    /// Per step, whether anyone saw the target (bit k of word k/64), kept
+    /// only when there are events to measure.
+    covered_bits: Option<Vec<u64>>,
+    /// The events, and one ring revolution, s.
+    events: Vec<(f64, &'static str, Option<usize>)>,
+    revolution: f64,
     track_samples: u64,
     track_max: f64,
     track_sq_sum: f64,
@@ -232,6 +262,9 @@ impl MetricsRecorder {
             traction_steps: None,
             ring_radius: f64::INFINITY,
             tracked: false,
+            covered_bits: None,
+            events: Vec::new(),
+            revolution: 30.0,
             track_samples: 0,
             track_max: 0.0,
             track_sq_sum: 0.0,
@@ -239,6 +272,18 @@ impl MetricsRecorder {
             reversed: 0,
             trajectory: None,
         }
+    }
+
+    /// The world's events (time s, kind, agent), measured in `events`;
+    /// coverage counts as recovered once unbroken for `revolution` s.
+    #[must_use]
+    pub fn events(mut self, events: Vec<(f64, &'static str, Option<usize>)>, revolution: f64) -> Self {
+        if !events.is_empty() {
+            self.covered_bits = Some(Vec::new());
+        }
+        self.events = events;
+        self.revolution = revolution;
+        self
     }
 
     /// The ring's radius (m): settled steps whose estimate is farther than
@@ -275,9 +320,25 @@ impl MetricsRecorder {
         } else if settled {
             self.settled_steps += 1;
         }
+        if let Some(bits) = self.covered_bits.as_mut() {
+            let covered = view.sees_target.is_some_and(|s| s.iter().any(|&x| x));
+            let k = (self.steps - 1) as usize;
+            if k / 64 >= bits.len() {
+                bits.push(0);
+            }
+            bits[k / 64] |= u64::from(covered) << (k % 64);
+        }
         let mut all_within = true;
         let mut reversed = 0;
+        let mut active_agents = 0u64;
         for i in 0..n {
+            if view.active.is_some_and(|a| !a[i]) {
+                // A failed agent: out of the formation, still a body.
+                self.max_slip = self.max_slip.max(view.slip[i].abs());
+                self.max_ground_speed = self.max_ground_speed.max(view.ground_speed[i]);
+                continue;
+            }
+            active_agents += 1;
             let (d, e) = (view.distance_error[i].abs(), view.angle_error[i].abs());
             all_within &= d < DISTANCE_TOLERANCE * view.slot_distance[i] && e < ANGLE_TOLERANCE;
             if settled {
@@ -292,7 +353,7 @@ impl MetricsRecorder {
             reversed += u64::from(view.speed[i] < 0.0);
         }
         if settled {
-            self.settled_samples += n as u64;
+            self.settled_samples += active_agents;
         }
         if let (Some(estimate), Some(target)) = (view.estimate, view.target) {
             self.tracked = true;
@@ -308,7 +369,7 @@ impl MetricsRecorder {
             *self.traction_steps.get_or_insert(0) += limited.iter().filter(|&&l| l).count() as u64;
         }
         self.reversed = reversed;
-        self.agent_steps += n as u64;
+        self.agent_steps += active_agents;
         self.converged_since = match (all_within, self.converged_since) {
             (true, None) => Some(view.time),
             (true, since) => since,
@@ -381,12 +442,47 @@ impl MetricsRecorder {
             track_error_rms: (self.tracked && self.track_samples > 0)
                 .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
             track_lost_s: (self.tracked && self.track_samples > 0).then_some(self.track_lost as f64 * self.dt),
+            events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits)),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,
             wall_s,
             agent_steps_per_s: if wall_s > 0.0 { self.agent_steps as f64 / wall_s } else { 0.0 },
         }
+    }
+
+    fn event_metrics(&self, bits: &[u64]) -> Vec<EventMetric> {
+        let steps = self.steps as usize;
+        let covered = |k: usize| bits[k / 64] >> (k % 64) & 1 == 1;
+        let share = |from: usize, to: usize| {
+            (to > from).then(|| (from..to).filter(|&k| covered(k)).count() as f64 / (to - from) as f64)
+        };
+        let window = (EVENT_WINDOW_S / self.dt).round() as usize;
+        let revolution = ((self.revolution / self.dt).round() as usize).max(1);
+        self.events
+            .iter()
+            .map(|&(time, kind, agent)| {
+                // Step k (0-based) ends at (k + 1)·dt; the event acts from the step at its time.
+                let at = ((time / self.dt).round() as usize).min(steps);
+                let mut run = 0;
+                let mut recovered = None;
+                for k in at..steps {
+                    run = if covered(k) { run + 1 } else { 0 };
+                    if run >= revolution {
+                        recovered = Some((k + 1 - revolution - at) as f64 * self.dt);
+                        break;
+                    }
+                }
+                EventMetric {
+                    time,
+                    kind,
+                    agent,
+                    coverage_before: share(at.saturating_sub(window), at),
+                    coverage_after: share(at, (at + window).min(steps)),
+                    recovered_after_s: recovered,
+                }
+            })
+            .collect()
     }
 
     /// The trajectory rows, if asked for.
@@ -544,11 +640,13 @@ impl KinematicProbe {
         self.saturated.resize(n, false);
         let leaders = plant.leader_state();
         let target = self.target.as_ref().map(|p| p.at(plant.time()));
+        let ring = plant.ring();
         for i in 0..n {
             let z: AgentState = plant.agent(i);
-            let slot = plant.slots()[i];
+            let slot = plant.slot_now(i);
             let command = plant.commands()[i];
             let (d, e) = match formation_error(&slot, &z, &leaders) {
+                _ if !ring.alive(i) => (0.0, 0.0),
                 Ok(e) => (e.distance, e.angle),
                 Err(_) => (-slot.distance, std::f64::consts::PI),
             };
@@ -565,7 +663,9 @@ impl KinematicProbe {
             self.accel[i] = command.accel;
             self.saturated[i] = command.saturation.any() || plant.actuator_saturation(i).any();
             self.sees_target[i] = match (&self.sensor, &target) {
-                (Some(s), Some(t)) => s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos()),
+                (Some(s), Some(t)) => {
+                    plant.can_see(i) && s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos())
+                }
                 _ => false,
             };
         }
@@ -588,6 +688,7 @@ impl KinematicProbe {
             speed: &self.speed,
             turn_rate: &self.turn_rate,
             accel: &self.accel,
+            active: (!ring.is_still()).then_some(ring.alive_mask()),
             target,
             estimate: plant.estimate(),
             min_separation: self.proximity.min_separation(),

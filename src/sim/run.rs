@@ -157,6 +157,9 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     if let Some(spec) = s.tracking {
         builder = builder.tracking(spec, s.seed);
     }
+    if !s.events.is_empty() {
+        builder = builder.events(s.events.clone(), s.on_failure, s.respace_rate);
+    }
     builder.build()
 }
 
@@ -181,6 +184,9 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }
+    if !s.events.is_empty() {
+        plant.events(s.events.clone(), s.on_failure, s.respace_rate, s.dt);
+    }
     if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
         plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);
     }
@@ -199,6 +205,12 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
 #[must_use]
 pub fn ring_radius(s: &Scenario) -> f64 {
     s.slots.iter().map(|slot| slot.distance).fold(f64::INFINITY, f64::min)
+}
+
+/// One revolution of the ring, s: 2π/|φ̇|; 30 s for a ring that does not spin.
+#[must_use]
+pub fn revolution(s: &Scenario) -> f64 {
+    if s.leaders.spin == 0.0 { 30.0 } else { std::f64::consts::TAU / s.leaders.spin.abs() }
 }
 
 /// Steps between two calls of a run's progress callback.
@@ -221,7 +233,10 @@ pub fn run(
 ) -> Result<Summary, RunError> {
     let steps = step_count(scenario);
     let mut sink = Fanout {
-        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time).ring_radius(ring_radius(scenario)),
+        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time).ring_radius(ring_radius(scenario)).events(
+            scenario.events.iter().map(|e| (e.at, e.kind.name(), e.kind.agent())).collect(),
+            revolution(scenario),
+        ),
         observer,
         every: scenario.record_every.max(1) as u64,
         step: 0,

@@ -37,7 +37,75 @@ pub struct Scenario {
     /// One initial state per agent.
     pub initial: Vec<AgentState>,
     pub obstacles: Vec<Obstacle>,
+    /// Scripted faults and joins, in time order.
+    pub events: Vec<Event>,
+    /// What the ring does when the agents that can see change.
+    pub on_failure: FailurePolicy,
+    /// Bound on |α̇| of a respacing slot, rad/s.
+    pub respace_rate: f64,
     pub expect: Vec<Expectation>,
+}
+
+/// What the ring does when the set of agents that can see changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FailurePolicy {
+    /// Survivors keep their slots (a newcomer takes the middle of the widest gap).
+    Hold,
+    /// The live, seeing agents spread evenly over the ring.
+    Respace,
+}
+
+impl FailurePolicy {
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Hold => "hold",
+            Self::Respace => "respace",
+        }
+    }
+}
+
+/// A scripted event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    /// s
+    pub at: f64,
+    pub kind: EventKind,
+}
+
+/// What happens at an event; agents are named by index (ring order, as
+/// `vigil check` lists the slots; joined agents take the next indices).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EventKind {
+    /// The agent's actuators stop for good; its body stays.
+    AgentFail { agent: usize },
+    /// Its footprint stops counting.
+    SensorFail { agent: usize },
+    /// Its footprint counts again.
+    SensorRestore { agent: usize },
+    /// A new agent appears with this pose and enters the ring.
+    AgentJoin { pose: AgentState },
+}
+
+impl EventKind {
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::AgentFail { .. } => "agent_fail",
+            Self::SensorFail { .. } => "sensor_fail",
+            Self::SensorRestore { .. } => "sensor_restore",
+            Self::AgentJoin { .. } => "agent_join",
+        }
+    }
+
+    /// The agent the event names (None for a join).
+    #[must_use]
+    pub fn agent(&self) -> Option<usize> {
+        match *self {
+            Self::AgentFail { agent } | Self::SensorFail { agent } | Self::SensorRestore { agent } => Some(agent),
+            Self::AgentJoin { .. } => None,
+        }
+    }
 }
 
 /// Properties shared by every agent.

@@ -24,6 +24,8 @@ pub struct WorldFile {
     pub tracking: Option<Spanned<TrackingSection>>,
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
+    #[serde(default)]
+    pub event: Vec<Spanned<EventSection>>,
     pub expect: Option<Spanned<toml::Table>>,
 }
 
@@ -151,6 +153,9 @@ pub struct FormationSection {
     pub first_alpha_deg: Option<Number>,
     pub slots: Option<Spanned<Vec<Spanned<SlotSection>>>>,
     pub path: Option<Spanned<PathSection>>,
+    /// `"hold"` or `"respace"`.
+    pub on_failure: Option<Spanned<String>>,
+    pub respace_rate_deg_s: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -194,6 +199,16 @@ pub struct PoseSection {
     pub y: Number,
     pub heading_deg: Option<Number>,
     pub speed: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSection {
+    pub at: Number,
+    /// `agent_fail`, `sensor_fail`, `sensor_restore` or `agent_join`.
+    pub kind: Spanned<String>,
+    pub agent: Option<Spanned<i64>>,
+    pub pose: Option<Spanned<PoseSection>>,
 }
 
 #[derive(Debug, Deserialize)]

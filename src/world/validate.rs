@@ -11,7 +11,8 @@ use toml::Spanned;
 use super::error::{Source, WorldError};
 use super::ring;
 use super::scenario::{
-    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Expectation, NoSlip, Obstacle, Scenario, TargetSpec,
+    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Event, EventKind, Expectation, FailurePolicy, NoSlip, Obstacle,
+    Scenario, TargetSpec,
 };
 use super::schema::{self, Number, WorldFile};
 use crate::formation::{AgentState, Gains, Law, Leaders, Limits, Maneuver, Path, Slot, UnicycleTrack};
@@ -214,6 +215,8 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     }
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
+    let (on_failure, respace_rate) = resolve_failure_policy(&c, formation)?;
+    let events = resolve_events(&c, &file.event, duration, slots.len())?;
     // Bound the commands in flight under a latency: one per agent per tick.
     if control_latency_steps > 0 {
         let in_flight = (control_latency_steps / control_period_steps + 2) as f64 * slots.len() as f64;
@@ -266,8 +269,154 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         ring,
         initial,
         obstacles,
+        events,
+        on_failure,
+        respace_rate,
         expect,
     })
+}
+
+/// Default bound on a respacing slot's α̇: 3°/s. On the Fig. 5 ring (d = 5 m)
+/// a slot then moves at most 0.26 m/s along the ring on top of the ring's
+/// own motion (|V_t ± φ̇d| ∈ [1.01, 1.79] m/s against a window of [1, 2]):
+/// the agents stay inside their speed window through a respace, and one
+/// failure out of seven (a move of at most 25.7°) is absorbed in 16 s.
+pub const RESPACE_RATE_DEG_S: f64 = 3.0;
+
+fn resolve_failure_policy(c: &Checker<'_>, f: &schema::FormationSection) -> Result<(FailurePolicy, f64)> {
+    let policy = match f.on_failure.as_ref().map(|p| (p.get_ref().as_str(), p.span())) {
+        None | Some(("hold", _)) => FailurePolicy::Hold,
+        Some(("respace", _)) => FailurePolicy::Respace,
+        Some((other, span)) => {
+            return Err(c.fail(
+                span,
+                "formation.on_failure",
+                format!("expected \"hold\" or \"respace\", got \"{other}\""),
+            ));
+        }
+    };
+    let rate =
+        c.or(f.respace_rate_deg_s.as_ref(), RESPACE_RATE_DEG_S, |v| c.positive(v, "formation.respace_rate_deg_s"))?;
+    Ok((policy, deg(rate)))
+}
+
+fn resolve_events(
+    c: &Checker<'_>,
+    events: &[Spanned<schema::EventSection>],
+    duration: f64,
+    agents: usize,
+) -> Result<Vec<Event>> {
+    if let Some(e) = events.get(MAX_MANEUVERS) {
+        return Err(c.fail(
+            e.span(),
+            "event",
+            format!("expected at most {MAX_MANEUVERS} events, got {}", events.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(events.len());
+    // What each agent is now, as the events go: alive, and its sensor on.
+    let mut alive = vec![true; agents];
+    let mut seeing = vec![true; agents];
+    let mut last = 0.0;
+    for (i, spanned) in events.iter().enumerate() {
+        let e = spanned.get_ref();
+        let key = |k: &str| format!("event[{i}].{k}");
+        let at = c.check(
+            &e.at,
+            &key("at"),
+            |v| v > 0.0 && v >= last && v <= duration,
+            &format!("a time in ({last}, {duration}] s: after the events before it and within the run"),
+        )?;
+        last = at;
+        let agent = |kind: &str| -> Result<usize> {
+            let a = e
+                .agent
+                .as_ref()
+                .ok_or_else(|| c.fail(spanned.span(), &key("agent"), format!("`{kind}` needs `agent = index`")))?;
+            let index = *a.get_ref();
+            if index < 0 || index as usize >= alive.len() {
+                return Err(c.fail(
+                    a.span(),
+                    &key("agent"),
+                    format!(
+                        "expected an agent index in 0 … {} (agents by ring order, then joined ones), got {index}",
+                        alive.len().saturating_sub(1)
+                    ),
+                ));
+            }
+            let index = index as usize;
+            if !alive[index] {
+                return Err(c.fail(a.span(), &key("agent"), format!("agent {index} has already failed")));
+            }
+            Ok(index)
+        };
+        let no_pose = |kind: &str| -> Result<()> {
+            match &e.pose {
+                Some(p) => {
+                    Err(c.fail(p.span(), &key("pose"), format!("`{kind}` takes no pose (only agent_join does)")))
+                }
+                None => Ok(()),
+            }
+        };
+        let kind = match e.kind.get_ref().as_str() {
+            "agent_fail" => {
+                no_pose("agent_fail")?;
+                let a = agent("agent_fail")?;
+                alive[a] = false;
+                EventKind::AgentFail { agent: a }
+            }
+            "sensor_fail" => {
+                no_pose("sensor_fail")?;
+                let a = agent("sensor_fail")?;
+                if !seeing[a] {
+                    return Err(c.fail(e.kind.span(), &key("kind"), format!("agent {a}'s sensor has already failed")));
+                }
+                seeing[a] = false;
+                EventKind::SensorFail { agent: a }
+            }
+            "sensor_restore" => {
+                no_pose("sensor_restore")?;
+                let a = agent("sensor_restore")?;
+                if seeing[a] {
+                    return Err(c.fail(e.kind.span(), &key("kind"), format!("agent {a}'s sensor has not failed")));
+                }
+                seeing[a] = true;
+                EventKind::SensorRestore { agent: a }
+            }
+            "agent_join" => {
+                if let Some(a) = &e.agent {
+                    return Err(c.fail(
+                        a.span(),
+                        &key("agent"),
+                        "a joining agent takes the next index: give no `agent`",
+                    ));
+                }
+                let p = e.pose.as_ref().ok_or_else(|| {
+                    c.fail(spanned.span(), &key("pose"), "`agent_join` needs `pose = { x, y, heading_deg, speed }`")
+                })?;
+                let pose = p.get_ref();
+                let x = c.finite(&pose.x, &key("pose.x"))?;
+                let y = c.finite(&pose.y, &key("pose.y"))?;
+                let heading = deg(c.or(pose.heading_deg.as_ref(), 0.0, |v| c.finite(v, &key("pose.heading_deg")))?);
+                let speed = c.or(pose.speed.as_ref(), 0.0, |v| c.finite(v, &key("pose.speed")))?;
+                alive.push(true);
+                seeing.push(true);
+                if alive.len() > MAX_AGENTS {
+                    return Err(c.fail(spanned.span(), "event", format!("expected at most {MAX_AGENTS} agents")));
+                }
+                EventKind::AgentJoin { pose: AgentState::new(x, y, heading, speed) }
+            }
+            other => {
+                return Err(c.fail(
+                    e.kind.span(),
+                    &key("kind"),
+                    format!("expected \"agent_fail\", \"sensor_fail\", \"sensor_restore\" or \"agent_join\", got \"{other}\""),
+                ));
+            }
+        };
+        out.push(Event { at, kind });
+    }
+    Ok(out)
 }
 
 fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec> {

@@ -44,7 +44,7 @@ use crate::sim::noise::SelfNoise;
 use crate::sim::timing::ControlTiming;
 use crate::tracking::TrackingSpec;
 pub use crate::world::Obstacle;
-use crate::world::{AgentSpec, DriveKind};
+use crate::world::{AgentSpec, DriveKind, Event, FailurePolicy};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,6 +110,9 @@ pub struct PhysicsPlantBuilder {
     pub(super) timing: ControlTiming,
     pub(super) noise: (SelfNoise, u64),
     pub(super) tracking: Option<(TrackingSpec, u64)>,
+    pub(super) events: Vec<Event>,
+    pub(super) on_failure: FailurePolicy,
+    pub(super) respace_rate: f64,
 }
 
 impl PhysicsPlantBuilder {
@@ -131,6 +134,9 @@ impl PhysicsPlantBuilder {
             timing: ControlTiming::default(),
             noise: (SelfNoise::NONE, 0),
             tracking: None,
+            events: Vec::new(),
+            on_failure: FailurePolicy::Hold,
+            respace_rate: crate::world::validate::RESPACE_RATE_DEG_S.to_radians(),
         }
     }
 
@@ -201,6 +207,16 @@ impl PhysicsPlantBuilder {
     /// the estimate (default: the exact target). Needs a target.
     pub fn tracking(mut self, spec: TrackingSpec, seed: u64) -> Self {
         self.tracking = Some((spec, seed));
+        self
+    }
+
+    /// Scripted faults and joins (`[[event]]`, in time order), and what the
+    /// ring does when the agents that can see change; `respace_rate` bounds
+    /// a respacing slot's α̇ (rad/s).
+    pub fn events(mut self, events: Vec<Event>, on_failure: FailurePolicy, respace_rate: f64) -> Self {
+        self.events = events;
+        self.on_failure = on_failure;
+        self.respace_rate = respace_rate;
         self
     }
 

@@ -101,10 +101,12 @@ use crate::formation::{
 };
 use crate::geometry::Vec2;
 use crate::sim::noise::NoiseStreams;
+use crate::sim::ring::{LiveRing, coast};
 use crate::sim::sensing::{EstimateView, TargetSensing};
 use crate::sim::timing::{CommandDelay, IDLE as IDLE_COMMAND};
 use crate::small_angle;
 use crate::surveillance::FootprintTest;
+use crate::world::EventKind;
 use rapier2d_f64::prelude::*;
 use std::sync::Mutex;
 
@@ -136,6 +138,9 @@ pub struct PhysicsPlant {
     sensing: Option<TargetSensing>,
     /// The leaders the law used last: analytic, or around the estimate.
     leader_now: LeaderState,
+    /// Who is alive and can see, and each slot over time, under `[[event]]`s.
+    ring: LiveRing,
+    spawn: Spawn,
 }
 
 struct Target {
@@ -177,6 +182,62 @@ struct Agents {
     angle_error: Vec<f64>,
     // Filled when recording.
     saturated: Vec<bool>,
+}
+
+/// How an agent's body is made, at the start or when it joins.
+#[derive(Debug, Clone, Copy)]
+struct Spawn {
+    body: AgentBody,
+    ccd: bool,
+    /// Soft-CCD prediction distance, m.
+    soft_ccd: f64,
+}
+
+impl Spawn {
+    /// Inserts an agent's body and its state; returns the body's mass (kg)
+    /// and moment of inertia (kg·m²) from its collider.
+    fn insert(&self, world: &mut PhysicsWorld, agents: &mut Agents, slot: Slot, state: AgentState) -> (f64, f64) {
+        let velocity = state.velocity();
+        let (friction, restitution) = (self.body.contact_friction, self.body.restitution);
+        let body = RigidBodyBuilder::dynamic()
+            .translation(Vector::new(state.x, state.y))
+            .rotation(state.heading)
+            .linvel(vector(velocity))
+            .can_sleep(false)
+            // ω is the controller's, bounded by its limits, not the engine's 45°/step cap.
+            .allow_fast_rotation(true)
+            .ccd_enabled(self.ccd)
+            .soft_ccd_prediction(self.soft_ccd);
+        let collider = ColliderBuilder::ball(self.body.radius)
+            .friction(friction)
+            .restitution(restitution)
+            .mass(self.body.mass)
+            .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+            .contact_force_event_threshold(0.0)
+            .user_data(AGENT_COLLIDER);
+        let (handle, collider) = world.insert(body, collider);
+        agents.collider.push(collider);
+        let props = world.bodies[handle].mass_properties().local_mprops;
+        agents.handle.push(handle);
+        agents.slot.push(slot);
+        agents.slot_distance.push(slot.distance);
+        agents.x.push(state.x);
+        agents.y.push(state.y);
+        let rot = *world.bodies[handle].rotation();
+        agents.trig.push((rot.sin(), rot.cos()));
+        agents.speed.push(state.speed);
+        agents.velocity.push(velocity);
+        agents.turn_rate.push(0.0);
+        agents.slip.push(0.0);
+        agents.ground_speed.push(velocity.norm());
+        agents.applied.push_idle();
+        agents.planned.push_idle();
+        agents.sees_target.push(false);
+        agents.distance_error.push(0.0);
+        agents.angle_error.push(0.0);
+        agents.saturated.push(false);
+        (props.mass(), props.principal_inertia())
+    }
 }
 
 /// One step's actuator effort, by agent index.
@@ -454,44 +515,9 @@ impl PhysicsPlant {
         });
         let mut agents = Agents::default();
         let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
+        let spawn = Spawn { body: b.body, ccd: b.ccd, soft_ccd: if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 } };
         for &(slot, state) in &b.agents {
-            let velocity = state.velocity();
-            let body = RigidBodyBuilder::dynamic()
-                .translation(Vector::new(state.x, state.y))
-                .rotation(state.heading)
-                .linvel(vector(velocity))
-                .can_sleep(false)
-                // ω is the controller's, bounded by its limits, not the engine's 45°/step cap.
-                .allow_fast_rotation(true)
-                .ccd_enabled(b.ccd)
-                .soft_ccd_prediction(if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 });
-            let collider = bumper(ColliderBuilder::ball(b.body.radius))
-                .mass(b.body.mass)
-                .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
-                .contact_force_event_threshold(0.0)
-                .user_data(AGENT_COLLIDER);
-            let (handle, collider) = world.insert(body, collider);
-            agents.collider.push(collider);
-            let props = world.bodies[handle].mass_properties().local_mprops;
-            (mass, inertia) = (props.mass(), props.principal_inertia());
-            agents.handle.push(handle);
-            agents.slot.push(slot);
-            agents.slot_distance.push(slot.distance);
-            agents.x.push(state.x);
-            agents.y.push(state.y);
-            let rot = *world.bodies[handle].rotation();
-            agents.trig.push((rot.sin(), rot.cos()));
-            agents.speed.push(state.speed);
-            agents.velocity.push(velocity);
-            agents.turn_rate.push(0.0);
-            agents.slip.push(0.0);
-            agents.ground_speed.push(velocity.norm());
-            agents.applied.push_idle();
-            agents.planned.push_idle();
-            agents.sees_target.push(false);
-            agents.distance_error.push(0.0);
-            agents.angle_error.push(0.0);
-            agents.saturated.push(false);
+            (mass, inertia) = spawn.insert(&mut world, &mut agents, slot, state);
         }
         let sensing = b.tracking.zip(target.as_ref()).map(|((spec, seed), t)| {
             let mut sensing = TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed);
@@ -542,6 +568,13 @@ impl PhysicsPlant {
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
             sensing,
             leader_now: b.leaders.at(0.0),
+            ring: LiveRing::new(
+                &b.agents.iter().map(|a| a.0).collect::<Vec<_>>(),
+                b.events.clone(),
+                b.on_failure,
+                b.respace_rate,
+            ),
+            spawn,
         };
         plant.observe(false);
         plant
@@ -604,6 +637,7 @@ impl PhysicsPlant {
     /// and sets the law's effort for the next step, and updates proximity:
     /// steps 3–4 of the module docs.
     fn observe(&mut self, stepped: bool) {
+        self.apply_events();
         let target = self.target.as_ref().map(|t| t.path.at(self.time).position);
         self.read_back(stepped, target);
         let a = &self.agents;
@@ -618,6 +652,30 @@ impl PhysicsPlant {
         self.plan();
         let a = &self.agents;
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
+    }
+
+    /// The `[[event]]`s due now: a failed agent's actuators stop (it coasts
+    /// from the next step), a joiner's body appears, the ring relays.
+    fn apply_events(&mut self) {
+        while let Some(event) = self.ring.due(self.time, self.dt) {
+            let leaders = self.leader_now;
+            let joiner = match event.kind {
+                EventKind::AgentJoin { pose } => {
+                    self.spawn.insert(&mut self.world, &mut self.agents, Slot::new(0.0, 0.0), pose);
+                    self.delay.add_agent();
+                    self.noise.add_agent();
+                    Some(Vec2::new(pose.x, pose.y))
+                }
+                _ => None,
+            };
+            self.ring.apply(&event, self.time, &leaders, joiner);
+            if joiner.is_some() {
+                let i = self.agents.handle.len() - 1;
+                let slot = self.ring.slot(i, self.time);
+                self.agents.slot[i] = slot;
+                self.agents.slot_distance[i] = slot.distance;
+            }
+        }
     }
 
     /// Each body's state after a step (see [`observe`](Self::observe)),
@@ -679,7 +737,7 @@ impl PhysicsPlant {
             a.velocity[i] = velocity;
             a.turn_rate[i] = turn_rate;
             a.sees_target[i] = match (&self.sensor, target) {
-                (Some(sensor), Some(t)) => sensor.contains(t - p, (sin, cos)),
+                (Some(sensor), Some(t)) => sensor.contains(t - p, (sin, cos)) && self.ring.can_see(i),
                 _ => false,
             };
         }
@@ -700,9 +758,23 @@ impl PhysicsPlant {
         let hold = timing.period_steps as f64 * self.dt;
         let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
         self.delay.release(step);
+        let still = self.ring.is_still();
         for i in 0..a.handle.len() {
             let (p, speed, (sin, cos)) = (Vec2::new(a.x[i], a.y[i]), a.speed[i], a.trig[i]);
-            let slot = &a.slot[i];
+            if !still && !self.ring.alive(i) {
+                // Failed: no law, no actuators; it rolls to a stop.
+                (a.distance_error[i], a.angle_error[i]) = (0.0, 0.0);
+                let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: (sin, cos) };
+                self.actuation.apply(&mut bodies[a.handle[i]], &coast(speed, self.dt), &motion, &mut a.planned, i);
+                continue;
+            }
+            let moving_slot;
+            let slot = if still {
+                &a.slot[i]
+            } else {
+                moving_slot = self.ring.slot(i, self.time);
+                &moving_slot
+            };
             // θ as (sin θ, cos θ), straight from the rotation.
             let state = HeadingVectorState { position: p, speed, sin_cos: (sin, cos) };
             // The true state's command only at a tick without noise; otherwise
@@ -772,6 +844,7 @@ impl PhysicsPlant {
             speed: &a.speed,
             turn_rate: &a.turn_rate,
             accel: &a.applied.accel,
+            active: (!self.ring.is_still()).then_some(self.ring.alive_mask()),
             target,
             estimate: self.sensing.as_ref().map(TargetSensing::view),
             min_separation: self.proximity.min_separation(),
@@ -899,6 +972,12 @@ impl PhysicsPlant {
     #[must_use]
     pub fn leader_state(&self) -> LeaderState {
         self.leader_now
+    }
+
+    /// The live ring: who is alive and can see, each slot over time.
+    #[must_use]
+    pub fn ring(&self) -> &LiveRing {
+        &self.ring
     }
 
     /// The team's estimate of the target now, with `[tracking]`.

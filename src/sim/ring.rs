@@ -1,0 +1,181 @@
+//! The live ring under scripted events (`[[event]]`): which agents are
+//! alive and which can see, each agent's slot over time, and the events
+//! still to come. Both plants own one and apply its events at the first
+//! step at or after their time, before the law reads the state.
+//!
+//! When the set of agents that can see changes, `on_failure = "respace"`
+//! spreads the live, seeing agents evenly over the ring, keeping their
+//! cyclic order ([`even_layout`]), each slot angle moving along a quintic
+//! ramp at most `respace_rate_deg_s` fast ([`AngleRamp`]); explicit `slots`
+//! layouts respace the same way, in α, each at its own d. A blind agent
+//! (sensor failed) keeps its slot. A failed agent leaves the formation:
+//! its actuators stop and it coasts, braking by rolling resistance
+//! ([`FAILED_ROLLING_RESISTANCE`]). With `hold` the survivors keep their
+//! slots and a newcomer takes the middle of the widest gap.
+
+use crate::formation::respace::{AngleRamp, even_layout, widest_gap_middle};
+use crate::formation::{LeaderState, Slot};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::world::{Event, EventKind, FailurePolicy};
+
+/// Rolling resistance of a failed agent, as a share of its weight: an
+/// unpowered robot on rubber wheels on a hard floor (0.01–0.03; carpet is
+/// more). It brakes at 0.03·g ≈ 0.29 m/s², so from 1.4 m/s it stops in
+/// about 5 s, within 3.4 m.
+pub const FAILED_ROLLING_RESISTANCE: f64 = 0.03;
+
+/// A failed agent's command: no turn, braking by rolling resistance to rest.
+#[must_use]
+pub fn coast(speed: f64, dt: f64) -> crate::formation::Command {
+    let brake = (FAILED_ROLLING_RESISTANCE * crate::sim::physics::GRAVITY).min(speed.abs() / dt);
+    crate::formation::Command {
+        turn_rate: 0.0,
+        accel: -brake * speed.signum(),
+        case: crate::formation::LawCase::Regular,
+        saturation: crate::formation::Saturation::NONE,
+    }
+}
+
+/// The live ring: slots over time, who is alive and who can see.
+#[derive(Debug, Clone)]
+pub struct LiveRing {
+    policy: FailurePolicy,
+    /// rad/s
+    rate: f64,
+    distance: Vec<f64>,
+    ramps: Vec<AngleRamp>,
+    alive: Vec<bool>,
+    sensor: Vec<bool>,
+    events: Vec<Event>,
+    next: usize,
+    /// Nothing ever happened: every slot is fixed as built.
+    still: bool,
+}
+
+impl LiveRing {
+    /// The ring of `slots`, with `events` to come.
+    #[must_use]
+    pub fn new(slots: &[Slot], events: Vec<Event>, policy: FailurePolicy, rate: f64) -> Self {
+        Self {
+            policy,
+            rate,
+            distance: slots.iter().map(|s| s.distance).collect(),
+            ramps: slots.iter().map(|s| AngleRamp::fixed(s.alpha)).collect(),
+            alive: vec![true; slots.len()],
+            sensor: vec![true; slots.len()],
+            events,
+            next: 0,
+            still: true,
+        }
+    }
+
+    /// A ring without events.
+    #[must_use]
+    pub fn fixed(slots: &[Slot]) -> Self {
+        Self::new(slots, Vec::new(), FailurePolicy::Hold, 1.0)
+    }
+
+    /// Agent `i`'s slot at `t` (s), moving while it respaces.
+    #[must_use]
+    pub fn slot(&self, i: usize, t: f64) -> Slot {
+        let (alpha, rate, accel) = self.ramps[i].at(t);
+        Slot::moving(self.distance[i], alpha, rate, accel)
+    }
+
+    /// Whether nothing has happened yet (every slot fixed as built).
+    #[must_use]
+    pub fn is_still(&self) -> bool {
+        self.still
+    }
+
+    #[must_use]
+    pub fn alive(&self, i: usize) -> bool {
+        self.alive[i]
+    }
+
+    /// Alive and its sensor working.
+    #[must_use]
+    pub fn can_see(&self, i: usize) -> bool {
+        self.alive[i] && self.sensor[i]
+    }
+
+    /// Who is alive, by agent index.
+    #[must_use]
+    pub fn alive_mask(&self) -> &[bool] {
+        &self.alive
+    }
+
+    /// The next event, if it is due at a step at `t` (s) of `dt`: the first
+    /// step at or after its time (to half a step).
+    #[must_use]
+    pub fn due(&self, t: f64, dt: f64) -> Option<Event> {
+        self.events.get(self.next).copied().filter(|e| e.at <= t + 0.5 * dt)
+    }
+
+    /// Marks the next event applied; the plant has done its part (a failed
+    /// agent's actuators, a joiner's body) and this updates the ring at
+    /// `t`, the joiner at `joiner` (its position, with the leaders now).
+    pub fn apply(&mut self, event: &Event, t: f64, leaders: &LeaderState, joiner: Option<Vec2>) {
+        self.next += 1;
+        self.still = false;
+        let changed = match event.kind {
+            EventKind::AgentFail { agent } => std::mem::replace(&mut self.alive[agent], false) && self.sensor[agent],
+            EventKind::SensorFail { agent } => std::mem::replace(&mut self.sensor[agent], false) && self.alive[agent],
+            EventKind::SensorRestore { agent } => {
+                !std::mem::replace(&mut self.sensor[agent], true) && self.alive[agent]
+            }
+            EventKind::AgentJoin { .. } => {
+                let distance = self.distance.first().copied().unwrap_or(1.0);
+                let alpha = match (self.policy, joiner) {
+                    // Its own bearing in frame B: the respacing then moves it least.
+                    (FailurePolicy::Respace, Some(p)) => {
+                        let r = p - leaders.first.position;
+                        wrap_angle(r.y.atan2(r.x) - leaders.frame_angle())
+                    }
+                    _ => {
+                        let seeing: Vec<f64> =
+                            (0..self.alive.len()).filter(|&i| self.can_see(i)).map(|i| self.ramps[i].at(t).0).collect();
+                        widest_gap_middle(&seeing)
+                    }
+                };
+                self.distance.push(distance);
+                self.ramps.push(AngleRamp::fixed(alpha));
+                self.alive.push(true);
+                self.sensor.push(true);
+                true
+            }
+        };
+        if changed && self.policy == FailurePolicy::Respace {
+            self.respace(t);
+        }
+    }
+
+    /// Spreads the live, seeing agents evenly, from where their slots are now.
+    fn respace(&mut self, t: f64) {
+        let who: Vec<usize> = (0..self.alive.len()).filter(|&i| self.can_see(i)).collect();
+        let now: Vec<(f64, f64, f64)> = who.iter().map(|&i| self.ramps[i].at(t)).collect();
+        let moves = even_layout(&now.iter().map(|s| s.0).collect::<Vec<_>>());
+        for ((&i, state), delta) in who.iter().zip(&now).zip(moves) {
+            self.ramps[i] = AngleRamp::to(t, *state, delta, self.rate);
+        }
+    }
+
+    /// Adds a fixed slot for an agent added while building.
+    pub fn push_fixed(&mut self, slot: Slot) {
+        self.distance.push(slot.distance);
+        self.ramps.push(AngleRamp::fixed(slot.alpha));
+        self.alive.push(true);
+        self.sensor.push(true);
+    }
+
+    /// Number of agents (joined ones included).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.alive.len()
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.alive.is_empty()
+    }
+}

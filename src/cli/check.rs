@@ -135,6 +135,22 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
         say!(out, "  … and {} more", s.slots.len() - 12);
     }
     say!(out, "  obstacles: {}, expectations: {}", s.obstacles.len(), s.expect.len());
+    if !s.events.is_empty() {
+        say!(out, "  events ({} on failure, respacing at most {}°/s):", s.on_failure.name(), angle_deg(s.respace_rate));
+        for e in &s.events {
+            let what = match e.kind {
+                crate::world::EventKind::AgentJoin { pose } => format!(
+                    "a new agent at ({}, {}) heading {}° at {} m/s",
+                    pose.x,
+                    pose.y,
+                    angle_deg(pose.heading),
+                    pose.speed
+                ),
+                k => format!("agent {}", k.agent().unwrap_or(0)),
+            };
+            say!(out, "    {} s: {} {what}", time_text(e.at), e.kind.name());
+        }
+    }
     for warning in s.warnings() {
         say!(out, "  warning: {warning}");
     }

@@ -20,13 +20,15 @@ pub struct PlanFlags {
     pub target_speed: Option<f64>,
 }
 
-fn request_from_world(path: &Path) -> Result<PlanRequest, CliError> {
-    world::load(path)?.plan_request().ok_or_else(|| {
+fn request_from_world(path: &Path) -> Result<(PlanRequest, world::Scenario), CliError> {
+    let s = world::load(path)?;
+    let request = s.plan_request().ok_or_else(|| {
         CliError::Input(format!(
             "{}: `agent.sensor`: plan sizes a sensor ring; the world has no sensor",
             path.display()
         ))
-    })
+    })?;
+    Ok((request, s))
 }
 
 fn request_from_flags(f: &PlanFlags) -> Result<PlanRequest, CliError> {
@@ -54,11 +56,23 @@ fn request_from_flags(f: &PlanFlags) -> Result<PlanRequest, CliError> {
 }
 
 pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitCode, CliError> {
-    let request = match world {
-        Some(path) => request_from_world(path)?,
-        None => request_from_flags(flags)?,
+    let (request, scenario) = match world {
+        Some(path) => {
+            let (r, s) = request_from_world(path)?;
+            (r, Some(s))
+        }
+        None => (request_from_flags(flags)?, None),
     };
-    let plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
+    let mut plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
+    // A world's ring round its target: what it can lose.
+    if let Some(s) = scenario.filter(|s| s.target.is_some() && !s.slots.is_empty()) {
+        let alphas: Vec<f64> = s.slots.iter().map(|slot| slot.alpha).collect();
+        plan.fault = Some(
+            request
+                .fault_margin(&alphas, s.leaders.spin)
+                .map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?,
+        );
+    }
     if json {
         let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
         super::emit_json(&format!("{text}\n"))?;

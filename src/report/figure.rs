@@ -65,10 +65,14 @@ pub struct FigureData {
     pub errors: Vec<(f64, f64)>,
     pub has_target: bool,
     pub settle_time: f64,
+    /// `[[event]]`s: time (s) and a label, marked on the timeline.
+    pub events: Vec<(f64, String)>,
 }
 
 const PALETTE: [&str; 10] =
     ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+/// Event marks on the timeline.
+const EVENT_COLOUR: &str = "#8a2be2";
 /// The estimate's path and ellipses.
 const ESTIMATE_COLOUR: &str = "#d6307a";
 /// Pixels: a 2σ ellipse with a larger semi-major axis is labelled, not drawn.
@@ -532,6 +536,19 @@ fn coverage_raster(svg: &mut String, data: &FigureData, top: f64, row_h: f64) {
             r##"<line x1="{x:.1}" y1="{first:.1}" x2="{x:.1}" y2="{bottom:.1}" stroke="#333" stroke-dasharray="3 3"/><text x="{:.1}" y="{:.1}" fill="#333">settle</text>"##,
             x + 3.0,
             first - 2.0
+        );
+    }
+    for (k, (t, label)) in data.events.iter().enumerate() {
+        if *t < axis.t0 {
+            continue;
+        }
+        let x = axis.x(*t);
+        let _ = writeln!(
+            svg,
+            r##"<g class="event"><line x1="{x:.1}" y1="{first:.1}" x2="{x:.1}" y2="{bottom:.1}" stroke="{EVENT_COLOUR}" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" fill="{EVENT_COLOUR}" font-size="11">{}</text></g>"##,
+            x + 3.0,
+            first - 4.0 - 11.0 * (k % 2) as f64,
+            escape(label)
         );
     }
     if data.agent_paths.len() > rows {

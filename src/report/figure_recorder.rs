@@ -73,6 +73,14 @@ impl FigureRecorder {
             obstacles: s.obstacles.clone(),
             has_target: s.target.is_some() && s.agent.sensor.is_some(),
             settle_time: s.settle_time,
+            events: s
+                .events
+                .iter()
+                .map(|e| {
+                    let who = e.kind.agent().map_or_else(String::new, |a| format!(" {a}"));
+                    (e.at, format!("{}{who}", e.kind.name()))
+                })
+                .collect(),
             ..FigureData::default()
         };
         Self {

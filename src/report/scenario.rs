@@ -124,6 +124,19 @@ pub fn scenario_json(s: &Scenario) -> Value {
             "x": p.x, "y": p.y, "heading_deg": p.heading.to_degrees(), "speed": p.speed
         })).collect::<Vec<_>>(),
         "obstacles": obstacles,
+        "on_failure": s.on_failure.name(),
+        "respace_rate_deg_s": s.respace_rate.to_degrees(),
+        "events": s.events.iter().map(|e| json!({
+            "at": e.at,
+            "kind": e.kind.name(),
+            "agent": e.kind.agent(),
+            "pose": match e.kind {
+                crate::world::EventKind::AgentJoin { pose } => json!({
+                    "x": pose.x, "y": pose.y, "heading_deg": pose.heading.to_degrees(), "speed": pose.speed
+                }),
+                _ => Value::Null,
+            },
+        })).collect::<Vec<_>>(),
         "expect": s.expect.iter().map(|e| json!({
             "key": e.key, "bound": match e.bound { crate::world::Bound::Min => "min", crate::world::Bound::Max => "max" }, "value": e.value
         })).collect::<Vec<_>>(),

@@ -207,10 +207,14 @@ pub fn ring_radius(s: &Scenario) -> f64 {
     s.slots.iter().map(|slot| slot.distance).fold(f64::INFINITY, f64::min)
 }
 
-/// One revolution of the ring, s: 2π/|φ̇|; 30 s for a ring that does not spin.
+/// One revolution of the ring about the target's heading, s: 2π/|φ̇ − θ̇_t|
+/// (the rate at which the footprints sweep round the target, at the
+/// target's initial turn rate); 30 s when they do not.
 #[must_use]
 pub fn revolution(s: &Scenario) -> f64 {
-    if s.leaders.spin == 0.0 { 30.0 } else { std::f64::consts::TAU / s.leaders.spin.abs() }
+    let turn = s.target.as_ref().map_or(0.0, |t| t.turn_rate);
+    let rate = (s.leaders.spin - turn).abs();
+    if rate == 0.0 { 30.0 } else { std::f64::consts::TAU / rate }
 }
 
 /// Steps between two calls of a run's progress callback.

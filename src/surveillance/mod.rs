@@ -60,9 +60,11 @@
 //! | [`envelope`] | the (V_t, φ̇d) set a ring must handle |
 //! | [`sizing`] | the exact minimal ring and its minimality witnesses |
 //! | [`plan`] | `vigil plan`'s table and the world file's ring slots |
+//! | [`fault`] | the fault margin: failures a respaced ring survives, the gap one leaves in a held ring |
 
 pub mod arcs;
 pub mod envelope;
+pub mod fault;
 pub mod feasible;
 pub mod paper;
 pub mod plan;
@@ -72,6 +74,7 @@ pub mod sizing;
 pub mod visibility;
 
 pub use envelope::{Envelope, EnvelopeError};
+pub use fault::{FaultMargin, HoldGap, fault_margin};
 pub use feasible::{Case, Infeasible, LimitsError, SpeedLimits};
 pub use plan::{AgentRule, Plan, PlanError, PlanRequest, RingSpec, ring_slots};
 pub use sensor::{Aabb, Aperture, EDGE_TOL, FootprintTest, PieceFit, Sensor, SensorError};

@@ -9,6 +9,7 @@
 //! ```
 
 use super::envelope::Envelope;
+use super::fault::{FaultMargin, fault_margin};
 use super::feasible::{Case, LimitsError, SpeedLimits};
 use super::paper::{PaperCount, max_separation_case_ii, naive_count, paper_case_ii, paper_count};
 use super::sensor::{Aperture, SensorError};
@@ -113,6 +114,16 @@ impl PlanRequest {
         let limits = SpeedLimits::new(self.v_min, self.v_max)?;
         Plan::new(&ap, &limits, &self.envelope)
     }
+
+    /// The fault margin of a ring with slot angles `alphas` (rad, ring
+    /// order) spinning at `spin` (rad/s), in this envelope.
+    pub fn fault_margin(&self, alphas: &[f64], spin: f64) -> Result<FaultMargin, PlanError> {
+        let ap = Aperture::new(self.fov_rad, self.axis_rad)?;
+        let limits = SpeedLimits::new(self.v_min, self.v_max)?;
+        let r = self.envelope.resolve(&limits).map_err(SizingError::from)?;
+        let points: Vec<_> = (0..=16).map(|k| r.along(f64::from(k) / 16.0)).collect();
+        Ok(fault_margin(&ap, &limits, &self.envelope, alphas, &points, spin)?)
+    }
 }
 
 /// Naive, paper and exact agent counts for one sensor, limits and envelope.
@@ -151,6 +162,9 @@ pub struct Plan {
     pub spin_d: f64,
     /// Case II: max|β| over the envelope (eq. 15 at the binding point), deg.
     pub max_separation_deg: Option<f64>,
+    /// What a world's ring can lose (plans from a world only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault: Option<FaultMargin>,
 }
 
 impl Plan {
@@ -204,6 +218,7 @@ impl Plan {
             target_speed: exact.worst.v_t,
             spin_d: exact.worst.spin_d,
             max_separation_deg,
+            fault: None,
         })
     }
 }
@@ -290,7 +305,35 @@ impl fmt::Display for Plan {
         if let Some(m) = self.max_separation_deg {
             write!(f, "; max|β| = {m:.2}°")?;
         }
-        writeln!(f)
+        writeln!(f)?;
+        if let Some(fault) = &self.fault {
+            match (fault.margin, fault.respaced_needs) {
+                (Some(m), Some(k)) => writeln!(
+                    f,
+                    "fault margin: {m} of the world's {} agents may fail; respaced, {k} still cover the target",
+                    fault.agents
+                )?,
+                _ => writeln!(
+                    f,
+                    "fault margin: none: the world's {} agents do not cover the target whole",
+                    fault.agents
+                )?,
+            }
+            match &fault.hold_gap {
+                None => writeln!(f, "held slots: no single failure leaves a gap")?,
+                Some(g) => writeln!(
+                    f,
+                    "held slots: losing agent {} leaves the target unseen {:.1} % of each revolution{}",
+                    g.agent,
+                    100.0 * g.share,
+                    match (g.seconds_per_revolution, g.revolution_s) {
+                        (Some(s), Some(r)) => format!(" ({s:.1} s of every {r:.1} s)"),
+                        _ => String::new(),
+                    }
+                )?,
+            }
+        }
+        Ok(())
     }
 }
 

@@ -325,7 +325,7 @@ fn resolve_events(
             &e.at,
             &key("at"),
             |v| v > 0.0 && v >= last && v <= duration,
-            &format!("a time in ({last}, {duration}] s: after the events before it and within the run"),
+            &format!("a time > 0, not before the event before it ({last} s), within the run (≤ {duration} s)"),
         )?;
         last = at;
         let agent = |kind: &str| -> Result<usize> {

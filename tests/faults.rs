@@ -268,3 +268,55 @@ fn a_failed_agent_stays_a_body_that_others_run_into() {
     assert!(summary.distance_error_max.unwrap() < 0.5);
     let _ = unit(0.0);
 }
+
+#[test]
+fn a_newcomer_enters_the_ring_and_a_blind_sensor_is_respaced_around() {
+    // Six agents (the exact count): agent 1 fails at 60 s (the ring of five
+    // leaves gaps), a newcomer joins at 200 s near the target (six again),
+    // agent 3's sensor goes dark at 380 s and comes back at 420 s.
+    let base = world_text("ring-fault-respace.toml");
+    let base: String = base.split("[[event]]").next().unwrap().to_owned();
+    let text = base.replace("agents = 7 ", "agents = 6 ").replace("duration = 260.0", "duration = 560.0")
+        + "\n[[event]]\nat = 60.0\nkind = \"agent_fail\"\nagent = 1\n\
+           \n[[event]]\nat = 200.0\nkind = \"agent_join\"\npose = { x = 276.0, y = 8.0, heading_deg = 0.0, speed = 1.4 }\n\
+           \n[[event]]\nat = 380.0\nkind = \"sensor_fail\"\nagent = 3\n\
+           \n[[event]]\nat = 420.0\nkind = \"sensor_restore\"\nagent = 3\n";
+    let s = scenario(&text);
+    for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+        let summary = run(&s, plant, &mut vigil::sim::run::NoObserver, &mut |_| true).unwrap();
+        let events = summary.events.unwrap();
+        assert_eq!(
+            events.iter().map(|e| e.kind).collect::<Vec<_>>(),
+            ["agent_fail", "agent_join", "sensor_fail", "sensor_restore"]
+        );
+        // Five leave gaps; the newcomer heals the ring; a blind sensor opens gaps again, its return heals them.
+        assert!(events[0].recovered_after_s.is_none_or(|r| r > 120.0), "{plant:?}: {:?}", events[0]);
+        assert!(
+            events[0].coverage_before == Some(1.0) && events[0].coverage_after < Some(1.0),
+            "{plant:?}: {:?}",
+            events[0]
+        );
+        let healed = events[1].recovered_after_s.expect("the join heals the ring");
+        assert!(healed < 60.0, "{plant:?}: healed after {healed} s");
+        assert!(events[2].coverage_after.unwrap() < 1.0, "{plant:?}: {:?}", events[2]);
+        assert!(events[3].recovered_after_s.is_some(), "{plant:?}: {:?}", events[3]);
+        assert_eq!(summary.agents, 7);
+    }
+    // The newcomer's slot, at the end: evenly among the six live ones.
+    let (mut plant, _) = vigil::sim::run::kinematic_plant(&s);
+    for _ in 0..vigil::sim::run::step_count(&s) {
+        plant.step(s.dt);
+    }
+    assert_eq!(plant.len(), 7);
+    let mut alphas: Vec<f64> =
+        (0..7).filter(|&i| plant.ring().alive(i)).map(|i| wrap_angle(plant.slot_now(i).alpha)).collect();
+    alphas.sort_by(f64::total_cmp);
+    for k in 0..6 {
+        let gap = (alphas[(k + 1) % 6] - alphas[k]).rem_euclid(std::f64::consts::TAU);
+        assert!((gap - std::f64::consts::TAU / 6.0).abs() < 1e-9, "gap {gap}");
+    }
+    let joined = plant.agent(6);
+    let leaders = plant.leader_state();
+    let e = formation_error(&plant.slot_now(6), &joined, &leaders).unwrap();
+    assert!(e.distance.abs() < 0.05 && e.angle.abs() < 0.01, "the newcomer is off its slot: {e:?}");
+}

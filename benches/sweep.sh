@@ -23,35 +23,38 @@ values = [20.0]
 key = "world.settle_time"
 values = [10.0]
 TOML
-t0=$(now); "$vigil" sweep "$work/short.toml" --out "$work/j1" --jobs 1 --quiet; t1=$(now)
-"$vigil" sweep "$work/short.toml" --out "$work/j2" --jobs 2 --quiet; t2=$(now)
-cmp -s "$work/j1/runs.csv" "$work/j2/runs.csv" || { echo "runs.csv differs between --jobs 1 and 2" >&2; exit 1; }
-python3 - "$t0" "$t1" "$t2" <<'PY'
-import sys
-t0, t1, t2 = map(float, sys.argv[1:])
-one, two = t1 - t0, t2 - t1
-print(f"200 runs of ring-paper for 20 s: --jobs 1 {one:.2f} s, --jobs 2 {two:.2f} s, speed-up {one / two:.2f}x")
+# Three rounds, the median ratio: the wall clock of a VM is noisy.
+for round in 1 2 3; do
+  rm -rf "$work/j1" "$work/j2"
+  t0=$(now); "$vigil" sweep "$work/short.toml" --out "$work/j1" --jobs 1 --quiet; t1=$(now)
+  "$vigil" sweep "$work/short.toml" --out "$work/j2" --jobs 2 --quiet; t2=$(now)
+  cmp -s "$work/j1/runs.csv" "$work/j2/runs.csv" || { echo "runs.csv differs between --jobs 1 and 2" >&2; exit 1; }
+  echo "$t0 $t1 $t2" >> "$work/rounds"
+done
+python3 - "$work/rounds" <<'PY'
+import sys, statistics
+rounds = [list(map(float, l.split())) for l in open(sys.argv[1])]
+one = [b - a for a, b, c in rounds]
+two = [c - b for a, b, c in rounds]
+ratios = [o / t for o, t in zip(one, two)]
+print(f"200 runs of ring-paper for 20 s, 3 rounds: --jobs 1 {statistics.median(one):.2f} s, "
+      f"--jobs 2 {statistics.median(two):.2f} s (median); speed-up {statistics.median(ratios):.2f}x "
+      f"(rounds: {', '.join(f'{r:.2f}' for r in ratios)})")
 PY
 
-# The per-run overhead: the cost of 20 more runs beyond their simulation
-# time (the sweep's fixed costs, start-up and the five output files, cancel).
-for n in 10 30; do
-  cat > "$work/long-$n.toml" <<TOML
+# The per-run overhead: each run's wall clock in its worker (world built
+# from the study, simulation, summary) beyond its simulation, from
+# timing.csv; the journal line is written and synced by another thread.
+cat > "$work/long.toml" <<TOML
 base = "$PWD/worlds/ring-paper.toml"
-seeds = $n
+seeds = 10
 TOML
-  t0=$(now); "$vigil" sweep "$work/long-$n.toml" --out "$work/long-$n" --jobs 1 --quiet; t1=$(now)
-  echo "$t0 $t1" > "$work/long-$n.time"
-done
-python3 - "$work" <<'PY'
+"$vigil" sweep "$work/long.toml" --out "$work/long" --jobs 1 --quiet
+python3 - "$work/long/timing.csv" <<'PY'
 import csv, sys
-work = sys.argv[1]
-def measure(n):
-    t0, t1 = map(float, open(f"{work}/long-{n}.time").read().split())
-    sim = sum(float(r["sim_s"]) for r in csv.DictReader(open(f"{work}/long-{n}/timing.csv")))
-    return t1 - t0, sim
-(t10, s10), (t30, s30) = measure(10), measure(30)
-extra, sim = t30 - t10, s30 - s10
-print(f"ring-paper runs (6 agents, 120 s), --jobs 1: {1000 * sim / 20:.1f} ms simulating a run, "
-      f"{1000 * (extra - sim) / 20:.2f} ms more per run in the sweep: overhead {100 * (extra - sim) / sim:.1f} %")
+rows = list(csv.DictReader(open(sys.argv[1])))
+wall = sum(float(r["wall_s"]) for r in rows) / len(rows)
+sim = sum(float(r["sim_s"]) for r in rows) / len(rows)
+print(f"ring-paper runs (6 agents, 120 s): {1000 * sim:.1f} ms simulating, {1000 * (wall - sim):.3f} ms more "
+      f"per run in the sweep: overhead {100 * (wall - sim) / sim:.2f} %")
 PY

@@ -5,12 +5,14 @@
 # (each task a shard, from SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT),
 # merges the shards and compares the files with a local sweep's.
 #   tests/slurm.sh            (needs root to install and to run the daemons)
-# Skips, with the reason, only where Slurm cannot be installed or started.
+# Skips, with the reason, only where Slurm cannot be installed; a cluster
+# that does not come up is a failure. Every wait is bounded.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
 
 skip() { echo "slurm test: SKIPPED: $*"; exit 0; }
+fail() { echo "slurm test: FAILED: $*" >&2; exit 1; }
 
 if ! command -v sbatch >/dev/null || ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   if [ "$(id -u)" != 0 ] || ! command -v apt-get >/dev/null; then
@@ -29,7 +31,16 @@ work="$(mktemp -d /tmp/vigil-slurm.XXXXXX)"
 chmod 755 "$work"
 pids=()
 cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  # The daemons run in the foreground as this script's children: TERM them,
+  # wait up to 5 s, then KILL what is left.
+  for p in "${pids[@]}"; do [ -n "$p" ] && [ "$p" -gt 1 ] && kill "$p" 2>/dev/null || true; done
+  for _ in $(seq 1 50); do
+    alive=0
+    for p in "${pids[@]}"; do [ -n "$p" ] && [ "$p" -gt 1 ] && kill -0 "$p" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do [ -n "$p" ] && [ "$p" -gt 1 ] && kill -9 "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   rm -rf "$work"
 }
@@ -40,13 +51,19 @@ mkdir -p "$work/munge"
 chmod 700 "$work/munge"
 dd if=/dev/urandom bs=1 count=1024 of="$work/munge/munge.key" status=none
 chmod 400 "$work/munge/munge.key"
-munged --force --key-file="$work/munge/munge.key" --socket="$work/munge/socket" \
-  --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" --seed-file="$work/munge/seed" \
-  || skip "munged would not start"
-pids+=("$(cat "$work/munge/munged.pid")")
+munged --foreground --force --key-file="$work/munge/munge.key" --socket="$work/munge/socket" \
+  --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" --seed-file="$work/munge/seed" >"$work/munge/foreground.log" 2>&1 &
+pids+=("$!")
+for _ in $(seq 1 50); do [ -S "$work/munge/socket" ] && break; sleep 0.1; done
+[ -S "$work/munge/socket" ] || fail "munged did not start: $(tail -3 "$work/munge/munged.log" 2>/dev/null)"
 
 host="$(hostname -s)"
 cpus="$(nproc)"
+# Two free ports of our own, so a cluster already on this machine is left alone.
+read -r ctld_port slurmd_port < <(python3 -c 'import socket
+s=[socket.socket() for _ in range(2)]
+[x.bind(("127.0.0.1",0)) for x in s]
+print(*[x.getsockname()[1] for x in s])')
 mkdir -p "$work/state" "$work/spool" "$work/log"
 cat > "$work/slurm.conf" <<CONF
 ClusterName=vigil-test
@@ -62,8 +79,8 @@ SlurmctldPidFile=$work/slurmctld.pid
 SlurmdPidFile=$work/slurmd.pid
 SlurmctldLogFile=$work/log/slurmctld.log
 SlurmdLogFile=$work/log/slurmd.log
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
@@ -80,18 +97,19 @@ PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$work/slurm.conf"
 
-slurmctld -f "$SLURM_CONF" || skip "slurmctld would not start: $(tail -3 "$work/log/slurmctld.log" 2>/dev/null)"
+slurmctld -D -f "$SLURM_CONF" >"$work/log/slurmctld.out" 2>&1 &
+pids+=("$!")
 sleep 1
-pids+=("$(cat "$work/slurmctld.pid" 2>/dev/null || echo 0)")
-slurmd -f "$SLURM_CONF" || skip "slurmd would not start: $(tail -3 "$work/log/slurmd.log" 2>/dev/null)"
-sleep 1
-pids+=("$(cat "$work/slurmd.pid" 2>/dev/null || echo 0)")
-for _ in $(seq 1 60); do
-  state="$(sinfo -h -o %t 2>/dev/null | head -1 || true)"
+slurmd -D -f "$SLURM_CONF" >"$work/log/slurmd.out" 2>&1 &
+pids+=("$!")
+state=""
+deadline=$((SECONDS + 60))
+while [ "$SECONDS" -lt "$deadline" ]; do
+  state="$(timeout 5 sinfo -h -o %t 2>/dev/null | head -1 || true)"
   [ "$state" = idle ] && break
   sleep 1
 done
-[ "$state" = idle ] || skip "the node never came up (state '$state'): $(tail -3 "$work/log/slurmd.log")"
+[ "$state" = idle ] || fail "the node never came up (state '$state'): $(tail -3 "$work/log/slurmd.log" "$work/log/slurmctld.log" 2>/dev/null)"
 echo "slurm test: single-node cluster up ($host, $cpus CPUs)"
 
 # A small study: 3 agent counts × 3 seeds of the naive ring, 15 s.
@@ -121,19 +139,15 @@ cat > "$work/sweep.sbatch" <<SBATCH
 #SBATCH --output=$work/log/task-%a.out
 "$vigil" sweep "$work/study.toml" --out "$work/cluster" --jobs 1 --quiet
 SBATCH
-sbatch --wait "$work/sweep.sbatch" >/dev/null || {
+timeout 300 sbatch --wait --time=5 "$work/sweep.sbatch" >/dev/null || {
   cat "$work"/log/task-*.out 2>/dev/null
-  echo "slurm test: FAILED: the array job failed" >&2
-  exit 1
+  fail "the array job failed (or took more than 5 minutes)"
 }
 ls -d "$work"/cluster/shard-* >/dev/null
 "$vigil" sweep merge "$work"/cluster/shard-* --out "$work/merged" --quiet
 "$vigil" sweep "$work/study.toml" --out "$work/local" --quiet
 for f in runs.csv aggregate.csv study.json plot.svg; do
-  if ! cmp -s "$work/merged/$f" "$work/local/$f"; then
-    echo "slurm test: FAILED: $f of the merged array job differs from the local sweep's" >&2
-    exit 1
-  fi
+  cmp -s "$work/merged/$f" "$work/local/$f" || fail "$f of the merged array job differs from the local sweep's"
 done
 tasks="$(ls -d "$work"/cluster/shard-* | wc -l)"
 echo "slurm test: passed: $tasks array tasks merged into the local sweep's files, byte for byte"

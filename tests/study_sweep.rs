@@ -272,7 +272,12 @@ fn study_files_are_checked_with_located_errors() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "case {k}: {stderr}");
         assert!(stderr.contains(message), "case {k}: {stderr}");
-        assert!(stderr.contains(&format!("bad-{k}.toml:")), "case {k} is not located: {stderr}");
+        let located = stderr.split(&format!("bad-{k}.toml:")).nth(1).is_some_and(|rest| {
+            let mut parts = rest.split(':');
+            parts.next().is_some_and(|l| l.parse::<usize>().is_ok_and(|l| l > 0))
+                && parts.next().is_some_and(|c| c.parse::<usize>().is_ok_and(|c| c > 0))
+        });
+        assert!(located, "case {k} is not located (file:line:col): {stderr}");
         assert!(!stderr.contains("panicked"));
     }
 }
@@ -348,4 +353,76 @@ fn kept_trajectories_are_those_of_vigil_run() {
         let kept = std::fs::read(out.join(format!("runs/run-{index:06}.csv"))).unwrap();
         assert!(kept == std::fs::read(run_dir.join("trajectory.csv")).unwrap(), "run {index}'s trajectory differs");
     }
+}
+
+#[test]
+fn ranges_are_tidy_and_the_seed_is_not_an_axis() {
+    let dir = scratch("ranges");
+    let base = root().join("worlds/ring-naive.toml");
+    let study = dir.join("r.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "base = \"{}\"\nplant = \"kinematic\"\n\
+             [[axis]]\nkey = \"world.duration\"\nvalues = [1.0]\n\
+             [[axis]]\nkey = \"world.settle_time\"\nvalues = [0.5]\n\
+             [[axis]]\nkey = \"formation.spin_deg_s\"\nrange = {{ from = -0.3, to = 0.3, step = 0.1 }}\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    assert_ok(&sweep(&study, &out, &[]), "sweep");
+    let (h, rows) = csv(&std::fs::read_to_string(out.join("runs.csv")).unwrap());
+    let col = h.iter().position(|x| x == "formation.spin_deg_s").unwrap();
+    let spins: Vec<&str> = rows.iter().map(|r| r[col].as_str()).collect();
+    assert_eq!(spins, ["-0.3", "-0.2", "-0.1", "0", "0.1", "0.2", "0.3"]);
+    // Run again without --resume: refused, the journal is kept.
+    let again = sweep(&study, &out, &[]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+    // The seed is the study's.
+    let seeded = dir.join("s.toml");
+    std::fs::write(
+        &seeded,
+        format!("base = \"{}\"\n[[axis]]\nkey = \"world.seed\"\nvalues = [1, 2]\n", base.display()),
+    )
+    .unwrap();
+    let out = vigil(&["sweep", seeded.to_str().unwrap(), "--out", dir.join("o").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the seed is the study's"));
+    // Slurm's variables: a stepped array, and one variable without the other.
+    let slurm = |vars: &[(&str, &str)], out: &Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_vigil"));
+        c.args(["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+        for (k, v) in vars {
+            c.env(k, v);
+        }
+        c.output().unwrap()
+    };
+    let stepped = dir.join("stepped");
+    let o = slurm(
+        &[
+            ("SLURM_ARRAY_TASK_ID", "4"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+        ],
+        &stepped,
+    );
+    assert_ok(&o, "a stepped Slurm task");
+    assert!(stepped.join("shard-2/journal.jsonl").exists());
+    let o = slurm(&[("SLURM_ARRAY_TASK_ID", "1")], &dir.join("lonely"));
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    // Merge refuses a shard given twice and a whole sweep's journal.
+    let shards = dir.join("shards");
+    for k in 0..2 {
+        assert_ok(&sweep(&study, &shards, &["--shard", &format!("{k}/2")]), "a shard");
+    }
+    let s0 = shards.join("shard-0").display().to_string();
+    let twice = vigil(&["sweep", "merge", &s0, &s0, "--out", dir.join("m").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("given twice"));
+    let whole = vigil(&["sweep", "merge", dir.join("out").to_str().unwrap(), "--out", dir.join("m").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&whole.stderr).contains("not of a shard"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

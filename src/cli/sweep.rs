@@ -50,31 +50,37 @@ fn shard(flag: Option<&str>) -> Result<Option<(usize, usize)>, CliError> {
     }
     let var = |name: &str| std::env::var(name).ok().filter(|v| !v.trim().is_empty());
     match (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
+        (None, None) => Ok(None),
+        (Some(_), None) | (None, Some(_)) => Err(CliError::Input(
+            "Slurm's SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT must be set together (or give --shard K/N)".into(),
+        )),
         (Some(id), Some(count)) => {
             let min = var("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|| "0".into());
+            let step = var("SLURM_ARRAY_TASK_STEP").unwrap_or_else(|| "1".into());
             let number = |v: &str, name: &str| {
                 v.trim()
                     .parse::<usize>()
                     .map_err(|_| CliError::Input(format!("`{name}`: expected a whole number, got \"{v}\"")))
             };
-            let (id, count, min) = (
+            let (id, count, min, step) = (
                 number(&id, "SLURM_ARRAY_TASK_ID")?,
                 number(&count, "SLURM_ARRAY_TASK_COUNT")?,
                 number(&min, "SLURM_ARRAY_TASK_MIN")?,
+                number(&step, "SLURM_ARRAY_TASK_STEP")?.max(1),
             );
-            let k = id
+            let from_min = id
                 .checked_sub(min)
                 .ok_or_else(|| CliError::Input("SLURM_ARRAY_TASK_ID below SLURM_ARRAY_TASK_MIN".into()))?;
-            parse_shard(&format!("{k}/{count}"), "Slurm's array variables").map(Some)
+            // `--array=0-8:2` runs tasks 0, 2, … 8: shards 0 … 4 of 5.
+            parse_shard(&format!("{}/{count}", from_min / step), "Slurm's array variables").map(Some)
         }
-        _ => Ok(None),
     }
 }
 
 fn journal_error(dir: &Path, e: JournalError) -> CliError {
     match e {
         JournalError::Io(e) => CliError::Failed(format!("cannot use the journal in {}: {e}", dir.display())),
-        other => CliError::Input(format!("cannot resume in {}: {other}", dir.display())),
+        other => CliError::Input(format!("cannot use the journal in {}: {other}", dir.display())),
     }
 }
 
@@ -201,6 +207,17 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
         }
         Err(Stop::Io(e)) => return Err(CliError::Failed(e)),
     };
+    if args.strict
+        && let Some(r) = resumed.iter().find(|r| r.status != Status::Ok)
+    {
+        return Err(CliError::Failed(format!(
+            "{}: run {} in the journal is {}: {} (--strict)",
+            args.study.display(),
+            r.index,
+            r.status.name(),
+            r.error.clone().unwrap_or_default()
+        )));
+    }
     let mut records = resumed;
     records.extend(fresh);
     records.sort_by_key(|r| r.index);
@@ -262,9 +279,9 @@ pub fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> Result<ExitCode, Cl
             }
             if f.shard.map(|s| s.1) != Some(n) {
                 return Err(CliError::Input(format!(
-                    "{}: a shard of {n}, the others are of {:?}",
+                    "{}: a shard of {n}, the others are of {}",
                     dir.display(),
-                    f.shard.map(|s| s.1)
+                    f.shard.map_or(0, |s| s.1)
                 )));
             }
         }

@@ -7,9 +7,9 @@
 //! Columns of `runs.csv`: `index`, each varied key, `seed`, every summary
 //! metric but the timing ones (`wall_s`, `agent_steps_per_s`), `status`
 //! (`ok`, `invalid`, `failed`), `error`. Of `aggregate.csv`: `point`, each
-//! varied key, `runs`, `ok`, then per metric its `_mean`, `_std`, `_min`,
-//! `_p05`, `_p50`, `_p95` and `_max` over the point's `ok` runs. An empty
-//! cell is a null.
+//! varied key, `runs`, `ok`, then per metric its `_count` (the `ok` runs
+//! where it is not null), `_mean`, `_std`, `_min`, `_p05`, `_p50`, `_p95`
+//! and `_max` over them. An empty cell is a null.
 
 use std::fmt::Write;
 
@@ -130,7 +130,10 @@ pub fn aggregate_csv(study: &Study, records: &[RunRecord]) -> String {
         for column in &columns {
             match stats(&column[p]) {
                 Some(s) => row.extend(s.values().iter().map(|v| v.map_or(String::new(), |x| x.to_string()))),
-                None => row.extend(std::iter::repeat_n(String::new(), STAT_NAMES.len())),
+                None => {
+                    row.push("0".into());
+                    row.extend(std::iter::repeat_n(String::new(), STAT_NAMES.len() - 1));
+                }
             }
         }
         out.push_str(&row.join(","));
@@ -150,8 +153,8 @@ pub fn study_document(study: &Study) -> Value {
     json!({
         "version": env!("CARGO_PKG_VERSION"),
         "study": {
-            "file": study.file,
-            "base": study.base_path.display().to_string(),
+            "file": study.file_name(),
+            "base": study.base_name,
             "plant": study.plant.name(),
             "seeds": study.seeds,
             "base_seed": study.base_seed,

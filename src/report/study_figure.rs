@@ -33,7 +33,7 @@ pub fn agent_marks(study: &Study) -> Marks {
     };
     let mut marks = vec![(format!("naive {}", plan.naive), plan.naive)];
     if let (Some(n), Some(rule)) = (plan.paper, plan.paper_rule) {
-        marks.push((format!("paper {n} ({rule})"), n));
+        marks.push((format!("paper {n}, {rule}"), n));
     }
     marks.push((format!("exact {}", plan.exact), plan.exact));
     marks
@@ -67,29 +67,55 @@ fn distinct(study: &Study, key: &str) -> Vec<toml::Value> {
     out
 }
 
-fn series(study: &Study, records: &[RunRecord], f: &Figure, xs: &[toml::Value], group: Option<&toml::Value>) -> Series {
-    let value_of = |point: usize, key: &str| study.points[point].iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+/// Each point's values of the figure's metric over its `ok` runs.
+fn point_metric(study: &Study, records: &[RunRecord], metric: &str) -> Vec<Vec<f64>> {
+    let mut values = vec![Vec::new(); study.points.len()];
+    for r in records.iter().filter(|r| r.status == Status::Ok) {
+        if let Some(v) =
+            r.metrics.as_ref().and_then(|m| m.get(metric)).and_then(Value::as_f64).filter(|v| v.is_finite())
+        {
+            values[study.run_at(r.index).0].push(v);
+        }
+    }
+    values
+}
+
+/// The index of each point's value of `key` among `values`.
+fn value_index(study: &Study, key: &str, values: &[toml::Value]) -> Vec<Option<usize>> {
+    study
+        .points
+        .iter()
+        .map(|p| p.iter().find(|(k, _)| k == key).and_then(|(_, v)| values.iter().position(|x| x == v)))
+        .collect()
+}
+
+/// (x, median, p05, p95) at each x with runs, for one group, in x order.
+fn series(
+    per_point: &[Vec<f64>],
+    x_of: &[Option<usize>],
+    group_of: Option<(&[Option<usize>], usize)>,
+    xs: &[toml::Value],
+) -> Series {
     let numeric = xs.iter().all(|v| number(v).is_some());
-    let mut out = Vec::new();
-    for (i, x) in xs.iter().enumerate() {
-        let mut values: Vec<f64> = records
-            .iter()
-            .filter(|r| r.status == Status::Ok)
-            .filter(|r| {
-                let p = study.run_at(r.index).0;
-                value_of(p, &f.x).as_ref() == Some(x)
-                    && group.is_none_or(|g| f.group.as_ref().is_some_and(|k| value_of(p, k).as_ref() == Some(g)))
-            })
-            .filter_map(|r| r.metrics.as_ref().and_then(|m| m.get(&f.y)).and_then(Value::as_f64))
-            .filter(|v| v.is_finite())
-            .collect();
-        if values.is_empty() {
+    let mut pooled: Vec<Vec<f64>> = vec![Vec::new(); xs.len()];
+    for (p, values) in per_point.iter().enumerate() {
+        let Some(x) = x_of[p] else { continue };
+        if group_of.is_some_and(|(groups, g)| groups[p] != Some(g)) {
             continue;
         }
-        values.sort_by(f64::total_cmp);
-        let at = if numeric { number(x).unwrap_or(i as f64) } else { i as f64 };
-        out.push((at, quantile(&values, 0.5), quantile(&values, 0.05), quantile(&values, 0.95)));
+        pooled[x].extend_from_slice(values);
     }
+    let mut out: Series = pooled
+        .into_iter()
+        .enumerate()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|(i, mut v)| {
+            v.sort_by(f64::total_cmp);
+            let at = if numeric { number(&xs[i]).unwrap_or(i as f64) } else { i as f64 };
+            (at, quantile(&v, 0.5), quantile(&v, 0.05), quantile(&v, 0.95))
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
     out
 }
 
@@ -118,7 +144,7 @@ pub fn render(study: &Study, records: &[RunRecord], marks: &Marks) -> String {
     let _ = writeln!(
         svg,
         r#"<text x="{LEFT}" y="24" font-size="15">{} — {} runs, {} points × {} seeds</text>"#,
-        escape(&study.file),
+        escape(&study.file_name()),
         study.runs(),
         study.points.len(),
         study.seeds
@@ -143,8 +169,16 @@ fn panel(svg: &mut String, study: &Study, records: &[RunRecord], f: &Figure, top
         Some(g) => distinct(study, g).into_iter().map(Some).collect(),
         None => vec![None],
     };
-    let all: Vec<(Option<toml::Value>, Series)> =
-        groups.iter().map(|g| (g.clone(), series(study, records, f, &xs, g.as_ref()))).collect();
+    let per_point = point_metric(study, records, &f.y);
+    let x_of = value_index(study, &f.x, &xs);
+    let group_values: Vec<toml::Value> = groups.iter().flatten().cloned().collect();
+    let group_of = f.group.as_ref().map(|g| value_index(study, g, &group_values));
+    let all: Vec<(Option<toml::Value>, Series)> = groups
+        .iter()
+        .enumerate()
+        .map(|(k, g)| (g.clone(), series(&per_point, &x_of, group_of.as_deref().map(|v| (v, k)), &xs)))
+        .collect();
+    let sampled = study.sample.as_ref().is_some_and(|s| s.uniform.iter().any(|u| u.0 == f.x));
     let (plot_top, plot_h) = (top + 30.0, PANEL_HEIGHT - 90.0);
     let plot_w = WIDTH - LEFT - RIGHT;
     let (mut x_lo, mut x_hi) = if numeric {
@@ -153,11 +187,10 @@ fn panel(svg: &mut String, study: &Study, records: &[RunRecord], f: &Figure, top
     } else {
         (0.0, xs.len().saturating_sub(1) as f64)
     };
-    if f.x == "formation.agents" {
-        for (_, n) in marks {
-            x_lo = x_lo.min(*n as f64);
-            x_hi = x_hi.max(*n as f64);
-        }
+    let marks: &[(String, usize)] = if f.x == "formation.agents" && numeric { marks } else { &[] };
+    for (_, n) in marks {
+        x_lo = x_lo.min(*n as f64);
+        x_hi = x_hi.max(*n as f64);
     }
     if x_hi.partial_cmp(&x_lo) != Some(std::cmp::Ordering::Greater) {
         (x_lo, x_hi) = (x_lo - 1.0, x_hi + 1.0);
@@ -220,7 +253,7 @@ fn panel(svg: &mut String, study: &Study, records: &[RunRecord], f: &Figure, top
         plot_top + plot_h + 34.0,
         escape(&f.x)
     );
-    if f.x == "formation.agents" {
+    {
         for (k, (label, n)) in marks.iter().enumerate() {
             let x = px(*n as f64);
             let _ = writeln!(
@@ -243,24 +276,39 @@ fn panel(svg: &mut String, study: &Study, records: &[RunRecord], f: &Figure, top
             .map(|&(x, _, lo, _)| format!("{:.1},{:.1}", px(x), py(lo)))
             .chain(s.iter().rev().map(|&(x, _, _, hi)| format!("{:.1},{:.1}", px(x), py(hi))))
             .collect();
-        let _ = writeln!(
-            svg,
-            r#"<polygon points="{}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#,
-            band.join(" ")
-        );
-        let line: Vec<String> = s.iter().map(|&(x, m, _, _)| format!("{:.1},{:.1}", px(x), py(m))).collect();
-        let _ = writeln!(
-            svg,
-            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.8"/>"#,
-            line.join(" ")
-        );
+        // A sampled x is a cloud, not a curve: points only.
+        if !sampled {
+            let _ = writeln!(
+                svg,
+                r#"<polygon points="{}" fill="{colour}" fill-opacity="0.18" stroke="none"/>"#,
+                band.join(" ")
+            );
+            let line: Vec<String> = s.iter().map(|&(x, m, _, _)| format!("{:.1},{:.1}", px(x), py(m))).collect();
+            let _ = writeln!(
+                svg,
+                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.8"/>"#,
+                line.join(" ")
+            );
+        }
         for &(x, m, _, _) in s {
             let _ = writeln!(svg, r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{colour}"/>"#, px(x), py(m));
         }
-        let label = match (group, &f.group) {
-            (Some(v), Some(k)) => format!("{k} = {}", value_text(v)),
-            _ => f.y.clone(),
+        // The group's key heads the legend; each line shows its value.
+        let label = match group {
+            Some(v) => value_text(v),
+            None => f.y.clone(),
         };
+        if g == 0
+            && let Some(k) = &f.group
+        {
+            let _ = writeln!(
+                svg,
+                r#"<text x="{:.1}" y="{:.1}" font-size="11">{}</text>"#,
+                LEFT + plot_w + 14.0,
+                plot_top - 4.0,
+                escape(k)
+            );
+        }
         let ly = plot_top + 10.0 + 16.0 * g as f64;
         let lx = LEFT + plot_w + 14.0;
         let _ = writeln!(

@@ -1,5 +1,5 @@
-//! Per-point statistics of every numeric metric over a point's `ok` runs:
-//! count, mean, sample standard deviation (n − 1; null below two runs),
+//! Per-point statistics of every numeric metric over a point's `ok` runs
+//! where it is not null: count, mean, sample standard deviation (n − 1; null below two runs),
 //! min, the 5th, 50th and 95th percentiles, and max.
 //!
 //! Percentiles interpolate linearly between order statistics: p at
@@ -19,7 +19,7 @@ pub struct Stats {
 }
 
 /// Names of the statistics, in column order.
-pub const STAT_NAMES: [&str; 7] = ["mean", "std", "min", "p05", "p50", "p95", "max"];
+pub const STAT_NAMES: [&str; 8] = ["count", "mean", "std", "min", "p05", "p50", "p95", "max"];
 
 /// The p-quantile (0 ≤ p ≤ 1) of sorted values, linear between order statistics.
 #[must_use]
@@ -55,8 +55,17 @@ pub fn stats(values: &[f64]) -> Option<Stats> {
 impl Stats {
     /// The statistics in [`STAT_NAMES`] order.
     #[must_use]
-    pub fn values(&self) -> [Option<f64>; 7] {
-        [Some(self.mean), self.std, Some(self.min), Some(self.p05), Some(self.p50), Some(self.p95), Some(self.max)]
+    pub fn values(&self) -> [Option<f64>; 8] {
+        [
+            Some(self.count as f64),
+            Some(self.mean),
+            self.std,
+            Some(self.min),
+            Some(self.p05),
+            Some(self.p50),
+            Some(self.p95),
+            Some(self.max),
+        ]
     }
 }
 

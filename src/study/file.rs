@@ -123,6 +123,9 @@ pub struct Study {
     pub text: String,
     /// The base world's path, resolved against the study file's folder.
     pub base_path: PathBuf,
+    /// The base world as the study file names it (what outputs and run
+    /// errors show, so they do not depend on the folder the sweep ran from).
+    pub base_name: String,
     /// The base world as written.
     pub base_text: String,
     pub plant: PlantKind,
@@ -154,6 +157,12 @@ impl Study {
             keys.extend(s.uniform.iter().map(|(k, _, _)| k.clone()));
         }
         keys
+    }
+
+    /// The study file's name without its folder.
+    #[must_use]
+    pub fn file_name(&self) -> String {
+        Path::new(&self.file).file_name().map_or_else(|| self.file.clone(), |n| n.to_string_lossy().into_owned())
     }
 
     /// Run `index`'s point and seed.
@@ -328,6 +337,7 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
     }
     let study = Study {
         file: file.to_owned(),
+        base_name: raw.base.get_ref().clone(),
         text: text.to_owned(),
         base_path,
         base_text,
@@ -344,12 +354,14 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
     // "unknown key" otherwise, and so would every other.
     if let Err(e) = super::points::world(&study, 0)
         && (e.message.contains("unknown key")
+            || e.message.contains("invalid type")
             || e.message.contains("unknown field")
             || e.message.contains("cannot set"))
     {
         let key = study.keys().into_iter().find(|k| e.key.starts_with(k.as_str()) || k.starts_with(e.key.as_str()));
         let span = key.as_ref().and_then(|k| text.find(&format!("\"{k}\""))).map_or(0..0, |at| at..at + 1);
-        return Err(fail(span, key.as_deref().unwrap_or("axis"), format!("not a world key: {}", e.message)));
+        let what = if e.message.contains("invalid type") { "a value of the wrong type" } else { "not a world key" };
+        return Err(fail(span, key.as_deref().unwrap_or("axis"), format!("{what}: {}", e.message)));
     }
     Ok(study)
 }
@@ -363,11 +375,22 @@ fn check_key(
     let k = key.get_ref();
     let ok = !k.is_empty()
         && k.split('.').all(|part| !part.is_empty() && part.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
-    if ok {
-        Ok(())
-    } else {
-        Err(fail(key.span(), name, format!("expected a dotted world key such as \"formation.agents\", got \"{k}\"")))
+    if !ok {
+        return Err(fail(
+            key.span(),
+            name,
+            format!("expected a dotted world key such as \"formation.agents\", got \"{k}\""),
+        ));
     }
+    if k == "world.seed" {
+        return Err(fail(
+            key.span(),
+            name,
+            "the seed is the study's: each point runs `seeds` seeds from the base world's seed; vary `seeds` instead"
+                .into(),
+        ));
+    }
+    Ok(())
 }
 
 fn number(v: &toml::Value) -> Option<f64> {
@@ -376,6 +399,16 @@ fn number(v: &toml::Value) -> Option<f64> {
         toml::Value::Float(f) if f.is_finite() => Some(*f),
         _ => None,
     }
+}
+
+/// `v` to 12 significant digits: a range's values without the binary noise
+/// of their arithmetic (0.1·3 is 0.3, and a value meant to be 0 is 0).
+fn tidy(v: f64, scale: f64) -> f64 {
+    // Below 1e-12 of the range's scale a value is the zero it was meant to be.
+    if v.abs() <= 1e-12 * scale || !v.is_finite() {
+        return if v.is_finite() { 0.0 } else { v };
+    }
+    format!("{v:.*e}", 11).parse().unwrap_or(v)
 }
 
 /// A range's values: `steps` evenly from `from` to `to` inclusive, or from
@@ -409,7 +442,9 @@ fn range_values(
             } else {
                 let span = (to - from) / (n - 1) as f64;
                 integers &= span.fract() == 0.0;
-                (0..n).map(|k| if k == n - 1 { to } else { from + span * k as f64 }).collect()
+                let last = (n - 1) as f64;
+                let scale = from.abs().max(to.abs());
+                (0..n).map(|k| tidy((from * (last - k as f64) + to * k as f64) / last, scale)).collect()
             }
         }
         (None, Some(s)) => {
@@ -431,7 +466,8 @@ fn range_values(
                     format!("expected at most {MAX_POINTS} values, got {count:e}"),
                 ));
             }
-            (0..count as usize).map(|k| from + step * k as f64).collect()
+            let scale = from.abs().max(to.abs()).max(step.abs());
+            (0..count as usize).map(|k| tidy(from + step * k as f64, scale)).collect()
         }
         _ => return Err(fail(r.span(), &key, "expected `steps = N` or `step = S`, one of them".into())),
     };

@@ -49,7 +49,8 @@ pub struct RunRecord {
     pub error: Option<String>,
     /// The summary's metrics (timing ones excluded), for `ok` runs.
     pub metrics: Option<Map<String, Value>>,
-    /// s of wall clock for the whole run (world, simulation, journal line).
+    /// s of wall clock for the whole run in its worker (world, simulation,
+    /// summary; the journal line is written by another thread).
     pub wall_s: f64,
     /// s of wall clock inside the simulation.
     pub sim_s: f64,
@@ -162,10 +163,18 @@ impl Journal {
                     show(header.shard)
                 )));
             }
-            if resume {
-                kept = records;
-                length = good;
+            if !resume {
+                return Err(JournalError::Other(format!(
+                    "{} holds this study's journal ({} of {} runs done): add --resume to go on from it, \
+                     or remove {} to start over",
+                    dir.display(),
+                    records.len(),
+                    found.runs,
+                    path.display()
+                )));
             }
+            kept = records;
+            length = good;
         }
         let mut file = OpenOptions::new().create(true).read(true).write(true).truncate(false).open(&path)?;
         if length == 0 {
@@ -189,10 +198,18 @@ impl Journal {
 
     /// Appends `record`, synced before it returns.
     pub fn append(&self, record: &RunRecord) -> std::io::Result<()> {
-        let mut line = serde_json::to_string(record).map_err(std::io::Error::other)?;
-        line.push('\n');
+        self.append_all(std::slice::from_ref(record))
+    }
+
+    /// Appends `records`, one line each, synced once before it returns.
+    pub fn append_all(&self, records: &[RunRecord]) -> std::io::Result<()> {
+        let mut text = String::new();
+        for record in records {
+            text.push_str(&serde_json::to_string(record).map_err(std::io::Error::other)?);
+            text.push('\n');
+        }
         let mut file = self.file.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        file.write_all(line.as_bytes())?;
+        file.write_all(text.as_bytes())?;
         file.sync_data()
     }
 

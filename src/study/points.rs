@@ -27,7 +27,7 @@ fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), Str
 /// The world text of `point` with `seed`.
 fn text(study: &Study, point: usize, seed: u64) -> Result<String, WorldError> {
     let fail = |key: &str, message: String| WorldError {
-        file: study.base_path.display().to_string(),
+        file: study.base_name.clone(),
         line: 0,
         column: 0,
         key: key.to_owned(),
@@ -51,7 +51,7 @@ pub fn world(study: &Study, point: usize) -> Result<Scenario, WorldError> {
 /// key and what was expected (no line: the text is the point's, not a file's).
 pub fn run_world(study: &Study, index: usize) -> Result<Scenario, WorldError> {
     let (point, seed) = study.run_at(index);
-    let name = study.base_path.display().to_string();
+    let name = study.base_name.clone();
     let text = text(study, point, seed)?;
     crate::world::parse(&text, &name, Overrides::default()).map_err(|e| WorldError { line: 0, column: 0, ..e })
 }

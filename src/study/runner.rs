@@ -136,14 +136,20 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
     // is durable, but no worker waits for the disk.
     let (sender, receiver) = std::sync::mpsc::channel::<RunRecord>();
     std::thread::scope(|scope| {
-        scope.spawn(|| {
-            for record in receiver {
-                if let Err(e) = journal.append(&record) {
+        let (records, halt) = (&records, &halt);
+        scope.spawn(move || {
+            // Whatever has arrived is written with one sync: many short runs
+            // are not held to the disk's pace, one line at a time.
+            while let Ok(first) = receiver.recv() {
+                let batch: Vec<RunRecord> = std::iter::once(first).chain(receiver.try_iter()).collect();
+                if let Err(e) = journal.append_all(&batch) {
                     halt(Stop::Io(format!("cannot write {}: {e}", journal.path().display())));
                     break;
                 }
-                done(&record);
-                records.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(record);
+                for record in &batch {
+                    done(record);
+                }
+                records.lock().unwrap_or_else(std::sync::PoisonError::into_inner).extend(batch);
             }
         });
         pool.install(|| {
@@ -151,7 +157,25 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
                 if stop.load(Ordering::Relaxed) {
                     return;
                 }
-                match run_one(study, index, keep, stop) {
+                // A run that panics is a failed run, not the end of the sweep.
+                let outcome =
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_one(study, index, keep, stop)))
+                        .unwrap_or_else(|panic| {
+                            let why = panic
+                                .downcast_ref::<&str>()
+                                .map(|s| (*s).to_owned())
+                                .or_else(|| panic.downcast_ref::<String>().cloned())
+                                .unwrap_or_else(|| "unknown".into());
+                            Ok(Some(RunRecord {
+                                index,
+                                status: Status::Failed,
+                                error: Some(format!("the run panicked: {why}")),
+                                metrics: None,
+                                wall_s: 0.0,
+                                sim_s: 0.0,
+                            }))
+                        });
+                match outcome {
                     Ok(Some(record)) => {
                         if strict && record.status != Status::Ok {
                             halt(Stop::Strict(Box::new(record.clone())));

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use vigil::formation::{AgentState, Gains, Law, Leaders, Limits, Path as LeaderPath, Slot, formation_error};
-use vigil::geometry::{Vec2, unit, wrap_angle};
+use vigil::geometry::{Vec2, wrap_angle};
 use vigil::sim::run::{Observer, physics_plant, run};
 use vigil::sim::{KinematicPlant, PlantKind, StepView};
 use vigil::world::{self, Event, EventKind, FailurePolicy, Overrides, Scenario};
@@ -243,6 +243,18 @@ fn a_failed_agent_stays_a_body_that_others_run_into() {
         let t = k as f64 * s.dt;
         let z = plant.agent(failed);
         let p = Vec2::new(z.x, z.y);
+        if t > 60.0 - 1e-9 {
+            // Blind from the failure on; coasting from the step after it.
+            assert!(!plant.sees_target(failed), "the failed agent sees at t = {t}");
+        }
+        if (t - 60.01).abs() < 1e-9 {
+            let brake = 0.03 * vigil::sim::physics::GRAVITY;
+            assert!(
+                (plant.accel(failed) + brake).abs() < 1e-9,
+                "at t = {t} the failed agent drives at {}",
+                plant.accel(failed)
+            );
+        }
         if t > 60.0 + 10.0 {
             // Stopped within 10 s of the failure (rolling resistance 0.03 g).
             let here = rest.get_or_insert(p);
@@ -266,7 +278,6 @@ fn a_failed_agent_stays_a_body_that_others_run_into() {
     assert_eq!(summary.contacts, contacts);
     // It sees nothing and counts in no error from the failure on.
     assert!(summary.distance_error_max.unwrap() < 0.5);
-    let _ = unit(0.0);
 }
 
 #[test]
@@ -319,4 +330,31 @@ fn a_newcomer_enters_the_ring_and_a_blind_sensor_is_respaced_around() {
     let leaders = plant.leader_state();
     let e = formation_error(&plant.slot_now(6), &joined, &leaders).unwrap();
     assert!(e.distance.abs() < 0.05 && e.angle.abs() < 0.01, "the newcomer is off its slot: {e:?}");
+}
+
+#[test]
+fn events_in_one_step_respace_once_and_a_blind_agent_keeps_its_slot() {
+    use vigil::formation::LeaderState;
+    use vigil::sim::ring::LiveRing;
+    let slots: Vec<Slot> = (0..7).map(|k| Slot::new(5.0, f64::from(k) * std::f64::consts::TAU / 7.0)).collect();
+    let events = vec![
+        Event { at: 10.0, kind: EventKind::SensorFail { agent: 2 } },
+        Event { at: 10.0, kind: EventKind::SensorFail { agent: 3 } },
+    ];
+    let mut ring = LiveRing::new(&slots, events, FailurePolicy::Respace, 3f64.to_radians());
+    let leaders: LeaderState = circling_leaders().at(10.0);
+    while let Some(e) = ring.due(10.0, 0.01) {
+        ring.apply(&e, 10.0, &leaders, None);
+    }
+    ring.settle(10.0);
+    let late = 1000.0;
+    for blind in [2, 3] {
+        assert_eq!(ring.slot(blind, late).alpha, slots[blind].alpha, "blind agent {blind} moved");
+    }
+    let mut seeing: Vec<f64> = [0, 1, 4, 5, 6].iter().map(|&i| wrap_angle(ring.slot(i, late).alpha)).collect();
+    seeing.sort_by(f64::total_cmp);
+    for k in 0..5 {
+        let gap = (seeing[(k + 1) % 5] - seeing[k]).rem_euclid(std::f64::consts::TAU);
+        assert!((gap - std::f64::consts::TAU / 5.0).abs() < 1e-9, "gap {gap}");
+    }
 }

@@ -69,7 +69,7 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
         let alphas: Vec<f64> = s.slots.iter().map(|slot| slot.alpha).collect();
         plan.fault = Some(
             request
-                .fault_margin(&alphas, s.leaders.spin)
+                .fault_margin(&alphas, s.leaders.spin - s.target.as_ref().map_or(0.0, |t| t.turn_rate))
                 .map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?,
         );
     }

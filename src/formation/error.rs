@@ -77,7 +77,7 @@ pub(crate) struct Relative {
 
 impl Relative {
     /// Fails when the agent is exactly on VL1, where ∠r̃ is undefined.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(slot: &Slot, agent: &HeadingVectorState, leaders: &LeaderState) -> Result<Self, UndefinedAngle> {
         let (sin, cos) = agent.sin_cos;
         let rel = agent.position - leaders.first.position;

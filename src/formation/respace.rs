@@ -39,25 +39,46 @@ impl AngleRamp {
         Self { start: 0.0, duration: 0.0, coefficients: [alpha, 0.0, 0.0, 0.0, 0.0, 0.0] }
     }
 
-    /// From (α, α̇, α̈) at `start` to rest at α + `delta` (rad), over a time
-    /// that keeps α̇ at `rate_max` (rad/s) from rest; with a start in
-    /// motion, long enough that the quintic's peak rate stays near it.
+    /// From (α, α̇, α̈) at `start` to rest at α + `delta` (rad), over the
+    /// shortest time (to 0.1 %) whose quintic keeps |α̇| ≤ `rate_max` (rad/s);
+    /// from rest that is 1.875·|Δ|/rate_max.
     #[must_use]
     pub fn to(start: f64, (alpha, rate, accel): (f64, f64, f64), delta: f64, rate_max: f64) -> Self {
-        let from_rest = QUINTIC_PEAK * delta.abs() / rate_max;
-        // A ramp already moving needs at least the time to stop at rate_max/2 per s.
-        let duration = from_rest.max(2.0 * rate.abs() / rate_max).max(1e-9);
         if delta == 0.0 && rate == 0.0 && accel == 0.0 {
             return Self::fixed(alpha);
         }
-        let t = duration;
+        let make = |t: f64| Self::quintic(start, (alpha, rate, accel), delta, t);
+        let peak = |ramp: &Self| {
+            (0..=256).map(|k| ramp.at(start + ramp.duration * f64::from(k) / 256.0).1.abs()).fold(0.0, f64::max)
+        };
+        // Grow the time until the peak rate is within the bound, then bisect.
+        // (A start faster than the bound can only slow down from it.)
+        let bound = rate_max.max(rate.abs()) * (1.0 + 1e-9);
+        let fits = |t: f64| peak(&make(t)) <= bound;
+        let mut hi = (QUINTIC_PEAK * delta.abs() / rate_max).max(1e-6);
+        while !fits(hi) {
+            hi *= 1.5;
+        }
+        let mut lo = hi / 1.5;
+        if fits(lo) {
+            lo = 0.0;
+        }
+        while hi - lo > 1e-3 * hi {
+            let mid = 0.5 * (lo + hi);
+            if fits(mid) { hi = mid } else { lo = mid }
+        }
+        make(hi)
+    }
+
+    /// The quintic from (α, α̇, α̈) at `start` to rest at α + `delta` in `t` s.
+    fn quintic(start: f64, (alpha, rate, accel): (f64, f64, f64), delta: f64, t: f64) -> Self {
         // p(0) = α, p'(0) = v, p''(0) = a, p(T) = α + Δ, p'(T) = p''(T) = 0.
         let (v, a) = (rate, accel);
         let (t2, t3, t4, t5) = (t * t, t * t * t, t.powi(4), t.powi(5));
         let c3 = (20.0 * delta - 12.0 * v * t - 3.0 * a * t2) / (2.0 * t3);
         let c4 = (-30.0 * delta + 16.0 * v * t + 3.0 * a * t2) / (2.0 * t4);
         let c5 = (12.0 * delta - 6.0 * v * t - a * t2) / (2.0 * t5);
-        Self { start, duration, coefficients: [alpha, v, 0.5 * a, c3, c4, c5] }
+        Self { start, duration: t, coefficients: [alpha, v, 0.5 * a, c3, c4, c5] }
     }
 
     /// (α, α̇, α̈) at time `t` (s).
@@ -96,16 +117,20 @@ pub fn even_layout(alphas: &[f64]) -> Vec<f64> {
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| wrap_angle(alphas[a]).total_cmp(&wrap_angle(alphas[b])).then(a.cmp(&b)));
     let spacing = TAU / m as f64;
-    let first = wrap_angle(alphas[order[0]]);
-    // Deviations from the even layout, unwrapped about the first.
-    let deviation: Vec<f64> = order
-        .iter()
-        .enumerate()
-        .map(|(k, &i)| first + wrap_angle(wrap_angle(alphas[i]) - spacing * k as f64 - first))
-        .collect();
-    let lo = deviation.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = deviation.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let offset = 0.5 * (lo + hi);
+    // Deviations from the even layout, on the circle; the offset is the
+    // middle of the smallest arc holding them all (the complement of the
+    // widest gap between them), which makes the largest move smallest.
+    let mut deviation: Vec<f64> =
+        order.iter().enumerate().map(|(k, &i)| (alphas[i] - spacing * k as f64).rem_euclid(TAU)).collect();
+    deviation.sort_by(f64::total_cmp);
+    let (mut widest, mut after) = (TAU - deviation[m - 1] + deviation[0], deviation[0]);
+    for k in 1..m {
+        let gap = deviation[k] - deviation[k - 1];
+        if gap > widest {
+            (widest, after) = (gap, deviation[k]);
+        }
+    }
+    let offset = after + 0.5 * (TAU - widest);
     let mut moves = vec![0.0; m];
     for (k, &i) in order.iter().enumerate() {
         moves[i] = wrap_angle(offset + spacing * k as f64 - alphas[i]);
@@ -168,6 +193,16 @@ mod tests {
             assert!(ramp.moving_at(10.5) && !ramp.moving_at(10.0 + ramp.duration + 1e-9));
         }
         assert_eq!(AngleRamp::fixed(0.7).at(5.0), (0.7, 0.0, 0.0));
+        // Restarted mid-ramp, again and again: never above the bound.
+        let mut ramp = AngleRamp::to(0.0, (0.0, 0.0, 0.0), 0.6, rate_max);
+        let mut t = 0.0;
+        for (k, delta) in [-0.4, 0.5, 0.05, -0.7, 0.3].iter().enumerate() {
+            t += 0.7 + 1.3 * k as f64;
+            ramp = AngleRamp::to(t, ramp.at(t), *delta, rate_max);
+            let peak =
+                (0..=1000).map(|j| ramp.at(t + ramp.duration * f64::from(j) / 1000.0).1.abs()).fold(0.0, f64::max);
+            assert!(peak <= rate_max * 1.001, "restart {k}: peak {peak} against {rate_max}");
+        }
     }
 
     #[test]
@@ -196,6 +231,10 @@ mod tests {
             }
         }
         assert!(even_layout(&[]).is_empty());
+        // Bunched: the smallest largest move is 2π/3 − 0.1 (114.3°).
+        let moves = even_layout(&[0.0, 0.1, 0.2]);
+        let largest = moves.iter().map(|d| d.abs()).fold(0.0, f64::max);
+        assert!((largest - (TAU / 3.0 - 0.1)).abs() < 1e-9, "{moves:?}");
         assert!((widest_gap_middle(&[0.0, 1.0, 2.0]) - wrap_angle(2.0 + 0.5 * (TAU - 2.0))).abs() < 1e-12);
     }
 }

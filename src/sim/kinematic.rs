@@ -150,6 +150,8 @@ impl KinematicPlant {
     pub fn events(&mut self, events: Vec<Event>, on_failure: FailurePolicy, respace_rate: f64, dt: f64) {
         self.ring = LiveRing::new(&self.slots, events, on_failure, respace_rate);
         self.event_dt = dt;
+        // An event due at the first step acts in it, as on the physics plant.
+        self.sense();
     }
 
     /// The `[[event]]`s due now.
@@ -169,6 +171,7 @@ impl KinematicPlant {
                 self.slots[i] = self.ring.slot(i, self.time);
             }
         }
+        self.ring.settle(self.time);
     }
 
     /// Agent `i`'s slot now (moving while the ring respaces).

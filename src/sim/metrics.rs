@@ -177,7 +177,8 @@ pub struct EventMetric {
     pub coverage_before: Option<f64>,
     pub coverage_after: Option<f64>,
     /// s from the event until coverage is unbroken for a whole ring
-    /// revolution (null if never, within the run).
+    /// revolution (null if never, or if the run ends less than a
+    /// revolution after coverage became whole again: it cannot be judged).
     pub recovered_after_s: Option<f64>,
 }
 
@@ -442,7 +443,7 @@ impl MetricsRecorder {
             track_error_rms: (self.tracked && self.track_samples > 0)
                 .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
             track_lost_s: (self.tracked && self.track_samples > 0).then_some(self.track_lost as f64 * self.dt),
-            events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits)),
+            events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits, self.has_target)),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,
@@ -451,7 +452,7 @@ impl MetricsRecorder {
         }
     }
 
-    fn event_metrics(&self, bits: &[u64]) -> Vec<EventMetric> {
+    fn event_metrics(&self, bits: &[u64], has_target: bool) -> Vec<EventMetric> {
         let steps = self.steps as usize;
         let covered = |k: usize| bits[k / 64] >> (k % 64) & 1 == 1;
         let share = |from: usize, to: usize| {
@@ -462,8 +463,9 @@ impl MetricsRecorder {
         self.events
             .iter()
             .map(|&(time, kind, agent)| {
-                // Step k (0-based) ends at (k + 1)·dt; the event acts from the step at its time.
-                let at = ((time / self.dt).round() as usize).min(steps);
+                // Sample k (0-based) is the state at (k + 1)·dt; the event acts
+                // from the sample at its time, k = t/dt − 1.
+                let at = ((time / self.dt).round() as usize).saturating_sub(1).min(steps);
                 let mut run = 0;
                 let mut recovered = None;
                 for k in at..steps {
@@ -477,9 +479,9 @@ impl MetricsRecorder {
                     time,
                     kind,
                     agent,
-                    coverage_before: share(at.saturating_sub(window), at),
-                    coverage_after: share(at, (at + window).min(steps)),
-                    recovered_after_s: recovered,
+                    coverage_before: share(at.saturating_sub(window), at).filter(|_| has_target),
+                    coverage_after: share(at, (at + window).min(steps)).filter(|_| has_target),
+                    recovered_after_s: recovered.filter(|_| has_target),
                 }
             })
             .collect()

@@ -50,6 +50,8 @@ pub struct LiveRing {
     next: usize,
     /// Nothing ever happened: every slot is fixed as built.
     still: bool,
+    /// The agents that can see changed in this step's events.
+    dirty: bool,
 }
 
 impl LiveRing {
@@ -66,6 +68,7 @@ impl LiveRing {
             events,
             next: 0,
             still: true,
+            dirty: false,
         }
     }
 
@@ -115,28 +118,43 @@ impl LiveRing {
     /// Marks the next event applied; the plant has done its part (a failed
     /// agent's actuators, a joiner's body) and this updates the ring at
     /// `t`, the joiner at `joiner` (its position, with the leaders now).
+    /// Call [`settle`](Self::settle) once the step's events are all applied.
     pub fn apply(&mut self, event: &Event, t: f64, leaders: &LeaderState, joiner: Option<Vec2>) {
         self.next += 1;
         self.still = false;
         let changed = match event.kind {
-            EventKind::AgentFail { agent } => std::mem::replace(&mut self.alive[agent], false) && self.sensor[agent],
-            EventKind::SensorFail { agent } => std::mem::replace(&mut self.sensor[agent], false) && self.alive[agent],
+            EventKind::AgentFail { agent } => {
+                let was = self.can_see(agent);
+                self.alive[agent] = false;
+                was
+            }
+            EventKind::SensorFail { agent } => {
+                let was = self.can_see(agent);
+                self.sensor[agent] = false;
+                // A blind agent keeps its slot: a slot moving now comes to rest.
+                self.freeze(agent, t);
+                was
+            }
             EventKind::SensorRestore { agent } => {
                 !std::mem::replace(&mut self.sensor[agent], true) && self.alive[agent]
             }
             EventKind::AgentJoin { .. } => {
-                let distance = self.distance.first().copied().unwrap_or(1.0);
+                let live: Vec<usize> = (0..self.alive.len()).filter(|&i| self.alive[i]).collect();
+                // The live agents' mean distance (a ring's d; an explicit layout's average).
+                let distance = if live.is_empty() {
+                    self.distance.first().copied().unwrap_or(1.0)
+                } else {
+                    live.iter().map(|&i| self.distance[i]).sum::<f64>() / live.len() as f64
+                };
                 let alpha = match (self.policy, joiner) {
                     // Its own bearing in frame B: the respacing then moves it least.
                     (FailurePolicy::Respace, Some(p)) => {
                         let r = p - leaders.first.position;
                         wrap_angle(r.y.atan2(r.x) - leaders.frame_angle())
                     }
-                    _ => {
-                        let seeing: Vec<f64> =
-                            (0..self.alive.len()).filter(|&i| self.can_see(i)).map(|i| self.ramps[i].at(t).0).collect();
-                        widest_gap_middle(&seeing)
-                    }
+                    // Held: the middle of the widest gap between the live
+                    // agents' slots (blind ones keep theirs too).
+                    _ => widest_gap_middle(&live.iter().map(|&i| self.ramps[i].at(t).0).collect::<Vec<_>>()),
                 };
                 self.distance.push(distance);
                 self.ramps.push(AngleRamp::fixed(alpha));
@@ -145,8 +163,23 @@ impl LiveRing {
                 true
             }
         };
-        if changed && self.policy == FailurePolicy::Respace {
+        self.dirty |= changed && self.policy == FailurePolicy::Respace;
+    }
+
+    /// After a step's events: respaces once if the agents that can see changed.
+    pub fn settle(&mut self, t: f64) {
+        if std::mem::take(&mut self.dirty) {
             self.respace(t);
+        }
+    }
+
+    /// Brings agent `i`'s slot to rest near where it is, if it is moving.
+    fn freeze(&mut self, i: usize, t: f64) {
+        let (alpha, rate, accel) = self.ramps[i].at(t);
+        if rate != 0.0 || accel != 0.0 {
+            // To rest about as far on as it would go slowing down evenly.
+            let stop = (2.0 * rate.abs() / self.rate).max(1.0);
+            self.ramps[i] = AngleRamp::to(t, (alpha, rate, accel), 0.5 * rate * stop, self.rate);
         }
     }
 

@@ -6,19 +6,45 @@
 use super::file::Study;
 use crate::world::{Overrides, Scenario, WorldError};
 
-/// Sets `value` at the dotted `key` of `table`, making tables on the way.
+/// Sets `value` at the dotted `key` of `table`, making tables on the way;
+/// a whole-number part indexes an array of tables (`event.0.at` is the
+/// first `[[event]]`'s time).
 fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
-    let mut parts = key.split('.').peekable();
-    let mut here = table;
-    while let Some(part) = parts.next() {
-        if parts.peek().is_none() {
-            here.insert(part.to_owned(), value);
-            return Ok(());
-        }
-        let next = here.entry(part.to_owned()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        here = match next {
-            toml::Value::Table(t) => t,
-            other => return Err(format!("cannot set `{key}`: `{part}` is a {}, not a table", other.type_str())),
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut here: &mut toml::Value = table
+        .entry(parts[0].to_owned())
+        .or_insert_with(|| if parts.len() == 1 { value.clone() } else { toml::Value::Table(toml::Table::new()) });
+    if parts.len() == 1 {
+        *here = value;
+        return Ok(());
+    }
+    for (k, part) in parts.iter().enumerate().skip(1) {
+        let last = k + 1 == parts.len();
+        here = match here {
+            toml::Value::Table(t) => {
+                if last {
+                    t.insert((*part).to_owned(), value);
+                    return Ok(());
+                }
+                t.entry((*part).to_owned()).or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            }
+            toml::Value::Array(items) => {
+                let index: usize = part.parse().map_err(|_| {
+                    format!("cannot set `{key}`: `{}` is an array: index it with a number", parts[k - 1])
+                })?;
+                let len = items.len();
+                let item = items
+                    .get_mut(index)
+                    .ok_or_else(|| format!("cannot set `{key}`: `{}` has {len} entries", parts[k - 1]))?;
+                if last {
+                    *item = value;
+                    return Ok(());
+                }
+                item
+            }
+            other => {
+                return Err(format!("cannot set `{key}`: `{}` is a {}, not a table", parts[k - 1], other.type_str()));
+            }
         };
     }
     Ok(())
@@ -68,5 +94,10 @@ mod tests {
         assert_eq!(t["agent"]["sensor"]["fov_deg"].as_float(), Some(60.0));
         assert_eq!(t["tracking"]["drop"].as_float(), Some(0.1));
         assert!(set(&mut t, "agent.radius.x", toml::Value::Float(1.0)).unwrap_err().contains("not a table"));
+        // An array of tables, by index.
+        let mut t: toml::Table = toml::from_str("[[event]]\nat = 1.0\n[[event]]\nat = 2.0\n").unwrap();
+        set(&mut t, "event.1.at", toml::Value::Float(5.0)).unwrap();
+        assert_eq!(t["event"][1]["at"].as_float(), Some(5.0));
+        assert!(set(&mut t, "event.2.at", toml::Value::Float(5.0)).unwrap_err().contains("has 2 entries"));
     }
 }

@@ -10,8 +10,9 @@
 //!
 //! Held, a failure leaves the survivors' layout with a hole. The target is
 //! unseen for the rotations t no surviving footprint holds: that share of
-//! each revolution of t = φ + α₁ − θ_t, which for a target on a straight
-//! line turns at φ̇, so the gap lasts share · 2π/|φ̇| per revolution.
+//! each revolution of t = φ + α₁ − θ_t, which turns at φ̇ − θ̇_t, so the gap
+//! lasts share · 2π/|φ̇ − θ̇_t| per revolution (at the target's initial turn
+//! rate; a manoeuvring target changes it).
 
 use std::f64::consts::TAU;
 
@@ -90,15 +91,19 @@ pub fn unseen_share(aperture: &Aperture, offsets: &[f64], motion: RingMotion) ->
 }
 
 /// The fault margin of the ring whose slot angles are `alphas` (rad, by
-/// ring order), spinning at `spin` (rad/s), at the envelope's operating
-/// points `points` (for the held gap; the margin uses the whole envelope).
+/// ring order), whose footprints sweep round the target at `sweep_rate`
+/// (rad/s: φ̇ − θ̇_t, the ring's spin less the target's turn rate), at the
+/// envelope's operating points `points` (for the held gap; the margin uses
+/// the whole envelope). A ring whose own layout covers (a half circle, say)
+/// but whose survivors, spread over the full circle, would not has a
+/// margin of 0: respacing spreads over the full circle.
 pub fn fault_margin(
     aperture: &Aperture,
     limits: &SpeedLimits,
     envelope: &Envelope,
     alphas: &[f64],
     points: &[RingMotion],
-    spin: f64,
+    sweep_rate: f64,
 ) -> Result<FaultMargin, SizingError> {
     let n = alphas.len();
     let covers = |m: usize| -> Result<bool, SizingError> {
@@ -120,11 +125,19 @@ pub fn fault_margin(
             worst = Some((j, share));
         }
     }
-    let revolution = (spin != 0.0).then(|| TAU / spin.abs());
+    let revolution = (sweep_rate != 0.0).then(|| TAU / sweep_rate.abs());
+    let own = || -> Result<bool, SizingError> {
+        Ok(n > 0 && envelope_gap(aperture, limits, envelope, &offsets(n))?.is_none())
+    };
+    let margin = match needs {
+        Some(k) => Some(n - k),
+        None if own()? => Some(0),
+        None => None,
+    };
     Ok(FaultMargin {
         agents: n,
         respaced_needs: needs,
-        margin: needs.map(|k| n - k),
+        margin,
         hold_gap: worst.map(|(agent, share)| HoldGap {
             agent,
             share,

@@ -116,13 +116,14 @@ impl PlanRequest {
     }
 
     /// The fault margin of a ring with slot angles `alphas` (rad, ring
-    /// order) spinning at `spin` (rad/s), in this envelope.
-    pub fn fault_margin(&self, alphas: &[f64], spin: f64) -> Result<FaultMargin, PlanError> {
+    /// order) whose footprints sweep round the target at `sweep_rate`
+    /// (rad/s, φ̇ − θ̇_t), in this envelope.
+    pub fn fault_margin(&self, alphas: &[f64], sweep_rate: f64) -> Result<FaultMargin, PlanError> {
         let ap = Aperture::new(self.fov_rad, self.axis_rad)?;
         let limits = SpeedLimits::new(self.v_min, self.v_max)?;
         let r = self.envelope.resolve(&limits).map_err(SizingError::from)?;
         let points: Vec<_> = (0..=16).map(|k| r.along(f64::from(k) / 16.0)).collect();
-        Ok(fault_margin(&ap, &limits, &self.envelope, alphas, &points, spin)?)
+        Ok(fault_margin(&ap, &limits, &self.envelope, alphas, &points, sweep_rate)?)
     }
 }
 

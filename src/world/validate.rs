@@ -276,11 +276,15 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     })
 }
 
-/// Default bound on a respacing slot's α̇: 3°/s. On the Fig. 5 ring (d = 5 m)
-/// a slot then moves at most 0.26 m/s along the ring on top of the ring's
-/// own motion (|V_t ± φ̇d| ∈ [1.01, 1.79] m/s against a window of [1, 2]):
-/// the agents stay inside their speed window through a respace, and one
-/// failure out of seven (a move of at most 25.7°) is absorbed in 16 s.
+/// Default bound on a respacing slot's α̇: 3°/s. A slot moving at α̇ has
+/// ring speed |V_t ± d·(φ̇ + α̇)|, so any α̇ spends part of the speed window.
+/// At the Fig. 5 point (d = 5 m, ring speeds 1.01–1.79 m/s in a window of
+/// [1, 2]) nothing is left: every useful rate holds an agent at its speed
+/// limit for part of the ramp. At 3°/s (0.26 m/s along the ring) one agent
+/// of `ring-fault-respace.toml` rides at speed_min for 13 s of the 16 s
+/// respacing, its slot error reaching 0.33 m and 10.5° before it converges
+/// again (75 s), while coverage never breaks. Halving the rate doubles the
+/// time the ring is uneven; a world with room in its window can go faster.
 pub const RESPACE_RATE_DEG_S: f64 = 3.0;
 
 fn resolve_failure_policy(c: &Checker<'_>, f: &schema::FormationSection) -> Result<(FailurePolicy, f64)> {

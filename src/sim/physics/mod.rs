@@ -676,6 +676,7 @@ impl PhysicsPlant {
                 self.agents.slot_distance[i] = slot.distance;
             }
         }
+        self.ring.settle(self.time);
     }
 
     /// Each body's state after a step (see [`observe`](Self::observe)),

@@ -643,12 +643,13 @@ impl KinematicProbe {
         let leaders = plant.leader_state();
         let target = self.target.as_ref().map(|p| p.at(plant.time()));
         let ring = plant.ring();
+        let still = ring.is_still();
         for i in 0..n {
             let z: AgentState = plant.agent(i);
             let slot = plant.slot_now(i);
             let command = plant.commands()[i];
             let (d, e) = match formation_error(&slot, &z, &leaders) {
-                _ if !ring.alive(i) => (0.0, 0.0),
+                _ if !still && !ring.alive(i) => (0.0, 0.0),
                 Ok(e) => (e.distance, e.angle),
                 Err(_) => (-slot.distance, std::f64::consts::PI),
             };
@@ -666,7 +667,7 @@ impl KinematicProbe {
             self.saturated[i] = command.saturation.any() || plant.actuator_saturation(i).any();
             self.sees_target[i] = match (&self.sensor, &target) {
                 (Some(s), Some(t)) => {
-                    plant.can_see(i) && s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos())
+                    (still || plant.can_see(i)) && s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos())
                 }
                 _ => false,
             };
@@ -690,7 +691,7 @@ impl KinematicProbe {
             speed: &self.speed,
             turn_rate: &self.turn_rate,
             accel: &self.accel,
-            active: (!ring.is_still()).then_some(ring.alive_mask()),
+            active: (!still).then_some(ring.alive_mask()),
             target,
             estimate: plant.estimate(),
             min_separation: self.proximity.min_separation(),

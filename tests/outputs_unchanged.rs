@@ -1,0 +1,50 @@
+//! Worlds that use none of the second release's optional tables
+//! (`[tracking]`, `[[event]]`, …) give the outputs they gave before those
+//! tables existed: trajectory.csv's bytes for 20 s of each older shipped
+//! world on both plants, against their FNV-1a hashes as of commit e4e13bd
+//! (checked then against a build of that commit). A change that alters
+//! these outputs on purpose updates the hashes and says why in the
+//! CHANGELOG.
+
+use std::process::Command;
+
+const GOLDEN: [(&str, &str, u64); 14] = [
+    ("hexagon", "physics", 0xd1f1_71cf_d34b_210d),
+    ("hexagon", "kinematic", 0x20ce_09c1_046d_e772),
+    ("obstacles", "physics", 0xb2a6_d581_d476_4d06),
+    ("obstacles", "kinematic", 0x3ac5_9ad8_27a9_efa9),
+    ("ring-naive", "physics", 0xfe17_6d92_574b_750a),
+    ("ring-naive", "kinematic", 0xc207_8449_2ae2_70cf),
+    ("ring-paper", "physics", 0xafef_adf8_7d91_8f30),
+    ("ring-paper", "kinematic", 0x286d_f896_f187_9cca),
+    ("ring-paper-real", "physics", 0xe786_a871_aa75_5e5d),
+    ("ring-paper-real", "kinematic", 0xf9c2_d9b2_fb8d_7412),
+    ("ring-slow-target", "physics", 0x7cac_83be_782a_e143),
+    ("ring-slow-target", "kinematic", 0x65f4_e2e8_f43f_1f78),
+    ("skid", "physics", 0xb1fc_1a23_da80_6129),
+    // The kinematic plant has no grip: skid's run is ring-paper's.
+    ("skid", "kinematic", 0x286d_f896_f187_9cca),
+];
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+#[test]
+fn worlds_without_the_new_tables_give_the_outputs_they_gave_before() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = std::env::temp_dir().join(format!("vigil-golden-{}", std::process::id()));
+    for (world, plant, hash) in GOLDEN {
+        let path = root.join("worlds").join(format!("{world}.toml"));
+        let status = Command::new(env!("CARGO_BIN_EXE_vigil"))
+            .args(["run", path.to_str().unwrap(), "--plant", plant, "--duration", "20", "--quiet", "--out"])
+            .arg(&out)
+            .status()
+            .unwrap();
+        // Over 20 s some worlds' [expect] cannot hold (exit 1); the outputs are written either way.
+        assert!(status.code() == Some(0) || status.code() == Some(1), "{world} on {plant}: {status}");
+        let got = fnv1a(&std::fs::read(out.join("trajectory.csv")).unwrap());
+        assert_eq!(got, hash, "{world} on {plant}: trajectory.csv changed (hash {got:#018x})");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

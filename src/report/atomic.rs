@@ -81,9 +81,11 @@ impl Sealed {
     }
 
     /// Renames the file into place (a symlink at the destination is
-    /// replaced, never followed). On failure the temporary file is removed.
+    /// replaced, never followed) and syncs the folder, so the rename itself
+    /// survives a crash. On failure the temporary file is removed.
     pub fn commit(self) -> io::Result<()> {
-        self.temp.persist(&self.path).map_err(|e| e.error)
+        self.temp.persist(&self.path).map_err(|e| e.error)?;
+        sync_folder(&self.path)
     }
 }
 
@@ -94,6 +96,22 @@ impl Write for AtomicFile {
 
     fn flush(&mut self) -> io::Result<()> {
         self.writer.flush()
+    }
+}
+
+/// Syncs the folder holding `path` (its entries: a rename, a new file).
+/// Where a folder cannot be opened for syncing, as on some file systems,
+/// that is not an error: the data is synced already.
+pub fn sync_folder(path: &Path) -> io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match File::open(dir) {
+        Ok(folder) => {
+            folder.sync_all().or_else(|e| if e.kind() == io::ErrorKind::InvalidInput { Ok(()) } else { Err(e) })
+        }
+        Err(_) => Ok(()),
     }
 }
 

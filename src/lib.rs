@@ -10,6 +10,7 @@
 //! | [`small_angle`] | sin, cos, tan and atan of a step's small turn angles, by series |
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
+//! | [`safety`] | the safety filter's per-agent problem and its exact solver (the filter itself is not wired yet) |
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
@@ -24,6 +25,7 @@ pub mod formation;
 pub mod geometry;
 pub mod report;
 pub mod rng;
+pub mod safety;
 pub mod sim;
 pub mod small_angle;
 pub mod study;

@@ -148,7 +148,7 @@ fn the_closed_loop_filter_is_consistent() {
             if next < times.len() && plant.time() >= times[next] - 1e-9 {
                 let truth = track.at(plant.time());
                 let speed = truth.velocity.norm();
-                let turn = vigil::geometry::cross(truth.velocity, truth.acceleration) / (speed * speed);
+                let turn = truth.turn_rate();
                 let filter = plant.sensing().unwrap().tracker().estimate();
                 let (nees, n) = filter.nees(truth.position, truth.heading, speed, turn).unwrap();
                 assert_eq!(n, 5);

@@ -159,6 +159,18 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
     }
     let (journal, resumed) =
         Journal::open(&dir, &header(&study, shard), args.resume).map_err(|e| journal_error(&dir, e))?;
+    // --strict holds for the runs already in the journal too, before any more run.
+    if args.strict
+        && let Some(r) = resumed.iter().find(|r| r.status != Status::Ok)
+    {
+        return Err(CliError::Failed(format!(
+            "{}: run {} in the journal is {}: {} (--strict)",
+            args.study.display(),
+            r.index,
+            r.status.name(),
+            r.error.clone().unwrap_or_default()
+        )));
+    }
     let mine = shard_indices(study.runs(), shard);
     let have: std::collections::BTreeSet<usize> = resumed.iter().map(|r| r.index).collect();
     let todo: Vec<usize> = mine.iter().copied().filter(|i| !have.contains(i)).collect();
@@ -207,17 +219,6 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
         }
         Err(Stop::Io(e)) => return Err(CliError::Failed(e)),
     };
-    if args.strict
-        && let Some(r) = resumed.iter().find(|r| r.status != Status::Ok)
-    {
-        return Err(CliError::Failed(format!(
-            "{}: run {} in the journal is {}: {} (--strict)",
-            args.study.display(),
-            r.index,
-            r.status.name(),
-            r.error.clone().unwrap_or_default()
-        )));
-    }
     let mut records = resumed;
     records.extend(fresh);
     records.sort_by_key(|r| r.index);

@@ -25,6 +25,15 @@ pub struct PointState {
     pub heading: f64,
 }
 
+impl PointState {
+    /// The turn rate of the motion, (v × a)/‖v‖² (rad/s; 0 at rest).
+    #[must_use]
+    pub fn turn_rate(&self) -> f64 {
+        let speed = self.velocity.norm();
+        if speed > 0.0 { crate::geometry::cross(self.velocity, self.acceleration) / (speed * speed) } else { 0.0 }
+    }
+}
+
 /// A change of the target's speed and turn rate at a given time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Maneuver {

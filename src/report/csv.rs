@@ -15,7 +15,6 @@ use std::io::Write;
 use std::path::Path;
 
 use super::atomic::{AtomicFile, Sealed};
-use crate::geometry::cross;
 use crate::sim::{Observer, StepView};
 
 pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_dist,e_angle_deg,sees_target\n";
@@ -89,8 +88,7 @@ impl Observer for TrajectoryCsv {
         if let Some(target) = &v.target {
             self.line.clear();
             let speed = target.velocity.norm();
-            let turn_rate =
-                if speed > 0.0 { cross(target.velocity, target.acceleration) / (speed * speed) } else { 0.0 };
+            let turn_rate = target.turn_rate();
             let _ = writeln!(
                 self.line,
                 "{t},target,{},{},{},{speed},{},0,,,{}",

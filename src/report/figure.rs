@@ -636,7 +636,7 @@ fn nice_length(x: f64) -> f64 {
 /// Text for an SVG element: XML's special characters as entities, and
 /// characters XML 1.0 does not allow (controls other than tab, newline and
 /// carriage return) as U+FFFD.
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -88,12 +88,14 @@ pub fn timing_csv(records: &[RunRecord]) -> String {
     out
 }
 
-/// Per point and metric, the values of its `ok` runs.
+/// Per point, the finite values of `metric` over its `ok` runs.
 #[must_use]
 pub fn point_values(study: &Study, records: &[RunRecord], metric: &str) -> Vec<Vec<f64>> {
     let mut values = vec![Vec::new(); study.points.len()];
     for r in records.iter().filter(|r| r.status == Status::Ok) {
-        if let Some(v) = r.metrics.as_ref().and_then(|m| m.get(metric)).and_then(Value::as_f64) {
+        if let Some(v) =
+            r.metrics.as_ref().and_then(|m| m.get(metric)).and_then(Value::as_f64).filter(|v| v.is_finite())
+        {
             values[study.run_at(r.index).0].push(v);
         }
     }

@@ -6,11 +6,11 @@
 
 use std::fmt::Write;
 
-use serde_json::Value;
-
-use super::study::value_text;
+use super::figure::escape;
+use super::study::{point_values, value_text};
 use crate::study::aggregate::quantile;
-use crate::study::{Figure, RunRecord, Status, Study};
+use crate::study::file::number;
+use crate::study::{Figure, RunRecord, Study};
 
 const WIDTH: f64 = 900.0;
 const PANEL_HEIGHT: f64 = 380.0;
@@ -39,20 +39,8 @@ pub fn agent_marks(study: &Study) -> Marks {
     marks
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
 /// (median, p05, p95) of the `y` metric at each x, for one group.
 type Series = Vec<(f64, f64, f64, f64)>;
-
-fn number(v: &toml::Value) -> Option<f64> {
-    match v {
-        toml::Value::Integer(i) => Some(*i as f64),
-        toml::Value::Float(f) => Some(*f),
-        _ => None,
-    }
-}
 
 /// The distinct values of `key` over the points, in first-seen order.
 fn distinct(study: &Study, key: &str) -> Vec<toml::Value> {
@@ -65,19 +53,6 @@ fn distinct(study: &Study, key: &str) -> Vec<toml::Value> {
         }
     }
     out
-}
-
-/// Each point's values of the figure's metric over its `ok` runs.
-fn point_metric(study: &Study, records: &[RunRecord], metric: &str) -> Vec<Vec<f64>> {
-    let mut values = vec![Vec::new(); study.points.len()];
-    for r in records.iter().filter(|r| r.status == Status::Ok) {
-        if let Some(v) =
-            r.metrics.as_ref().and_then(|m| m.get(metric)).and_then(Value::as_f64).filter(|v| v.is_finite())
-        {
-            values[study.run_at(r.index).0].push(v);
-        }
-    }
-    values
 }
 
 /// The index of each point's value of `key` among `values`.
@@ -169,7 +144,7 @@ fn panel(svg: &mut String, study: &Study, records: &[RunRecord], f: &Figure, top
         Some(g) => distinct(study, g).into_iter().map(Some).collect(),
         None => vec![None],
     };
-    let per_point = point_metric(study, records, &f.y);
+    let per_point = point_values(study, records, &f.y);
     let x_of = value_index(study, &f.x, &xs);
     let group_values: Vec<toml::Value> = groups.iter().flatten().cloned().collect();
     let group_of = f.group.as_ref().map(|g| value_index(study, g, &group_values));

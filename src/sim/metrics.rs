@@ -443,7 +443,7 @@ impl MetricsRecorder {
             track_error_rms: (self.tracked && self.track_samples > 0)
                 .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
             track_lost_s: (self.tracked && self.track_samples > 0).then_some(self.track_lost as f64 * self.dt),
-            events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits, self.has_target)),
+            events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits)),
             reversed: self.reversed,
             steps: self.steps,
             agents: self.agents as u64,
@@ -452,7 +452,8 @@ impl MetricsRecorder {
         }
     }
 
-    fn event_metrics(&self, bits: &[u64], has_target: bool) -> Vec<EventMetric> {
+    fn event_metrics(&self, bits: &[u64]) -> Vec<EventMetric> {
+        let has_target = self.has_target;
         let steps = self.steps as usize;
         let covered = |k: usize| bits[k / 64] >> (k % 64) & 1 == 1;
         let share = |from: usize, to: usize| {

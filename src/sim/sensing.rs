@@ -60,12 +60,7 @@ impl TargetSensing {
     pub fn new(spec: &TrackingSpec, target: Path, footprint: Option<FootprintTest>, dt: f64, seed: u64) -> Self {
         let mut rng = stream(seed);
         let start = target.at(0.0);
-        let speed = start.velocity.norm();
-        let turn_rate = if speed > 0.0 {
-            crate::geometry::cross(start.velocity, start.acceleration) / (speed * speed)
-        } else {
-            0.0
-        };
+        let (speed, turn_rate) = (start.velocity.norm(), start.turn_rate());
         let s = spec.initial_sigma;
         let prior = Prior {
             position: start.position + s.position * Vec2::new(rng.normal(), rng.normal()),

@@ -393,7 +393,8 @@ fn check_key(
     Ok(())
 }
 
-fn number(v: &toml::Value) -> Option<f64> {
+/// A TOML number as f64 (None for anything else, and for ±inf and NaN).
+pub(crate) fn number(v: &toml::Value) -> Option<f64> {
     match v {
         toml::Value::Integer(i) => Some(*i as f64),
         toml::Value::Float(f) if f.is_finite() => Some(*f),

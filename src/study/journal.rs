@@ -197,11 +197,6 @@ impl Journal {
         Ok((Self { file: Mutex::new(file), path }, kept))
     }
 
-    /// Appends `record`, synced before it returns.
-    pub fn append(&self, record: &RunRecord) -> std::io::Result<()> {
-        self.append_all(std::slice::from_ref(record))
-    }
-
     /// Appends `records`, one line each, synced once before it returns.
     pub fn append_all(&self, records: &[RunRecord]) -> std::io::Result<()> {
         let mut text = String::new();

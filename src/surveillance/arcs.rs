@@ -51,40 +51,49 @@ impl Gap {
     }
 }
 
-/// The widest gap left by the union of `spans`, or `None` when they cover
-/// the whole circle (gaps of at most [`GAP_TOL`] ignored).
+/// Every gap the union of `spans` leaves, in order round the circle from
+/// the first span's start (gaps of at most [`GAP_TOL`] ignored); the whole
+/// circle when there are no spans, none when one span covers it.
 ///
 /// How it works: sort the spans by start in [0, 2π) and sweep once from the
 /// first start s₀ to s₀ + 2π, seeding the reach with the parts of spans
 /// that wrap past 2π.
 #[must_use]
-pub fn widest_gap(spans: &[Span]) -> Option<Gap> {
+pub fn gaps(spans: &[Span]) -> Vec<Gap> {
     if spans.iter().any(|s| s.len >= TAU - GAP_TOL) {
-        return None;
+        return Vec::new();
     }
     let mut v: Vec<(f64, f64)> =
         spans.iter().filter(|s| s.len >= 0.0).map(|s| (s.start.rem_euclid(TAU), s.len)).collect();
     if v.is_empty() {
-        return Some(Gap { start: 0.0, len: TAU });
+        return vec![Gap { start: 0.0, len: TAU }];
     }
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
     let s0 = v[0].0;
     let mut reach = v.iter().map(|&(s, l)| s + l - TAU).fold(s0 + v[0].1, f64::max);
-    let mut best: Option<Gap> = None;
-    let note = |from: f64, to: f64, best: &mut Option<Gap>| {
-        let len = to - from;
-        if len > GAP_TOL && best.is_none_or(|g| len > g.len) {
-            *best = Some(Gap { start: from, len });
+    let mut out = Vec::new();
+    let mut note = |from: f64, to: f64| {
+        if to - from > GAP_TOL {
+            out.push(Gap { start: from, len: to - from });
         }
     };
     for &(s, l) in &v[1..] {
         if s > reach {
-            note(reach, s, &mut best);
+            note(reach, s);
         }
         reach = reach.max(s + l);
     }
-    note(reach, s0 + TAU, &mut best);
-    best
+    note(reach, s0 + TAU);
+    out
+}
+
+/// The widest gap left by the union of `spans` (the first of equal ones),
+/// or `None` when they cover the whole circle (see [`gaps`]).
+#[must_use]
+pub fn widest_gap(spans: &[Span]) -> Option<Gap> {
+    gaps(spans)
+        .into_iter()
+        .fold(None, |best: Option<Gap>, g| if best.is_none_or(|b| g.len > b.len) { Some(g) } else { best })
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@ use std::f64::consts::TAU;
 
 use serde::Serialize;
 
-use super::arcs::{GAP_TOL, Span};
+use super::arcs::{Span, gaps};
 use super::envelope::Envelope;
 use super::feasible::SpeedLimits;
 use super::sensor::Aperture;
@@ -57,29 +57,7 @@ pub struct FaultMargin {
 /// The measure of the circle the spans leave uncovered, rad.
 #[must_use]
 pub fn uncovered(spans: &[Span]) -> f64 {
-    if spans.iter().any(|s| s.len >= TAU - GAP_TOL) {
-        return 0.0;
-    }
-    let mut v: Vec<(f64, f64)> =
-        spans.iter().filter(|s| s.len > 0.0).map(|s| (s.start.rem_euclid(TAU), s.len)).collect();
-    if v.is_empty() {
-        return TAU;
-    }
-    v.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // Sweep [s₀, s₀ + 2π), seeded with whatever wraps past 2π.
-    let start = v[0].0;
-    let mut reach = v.iter().map(|&(s, l)| s + l - TAU).fold(start, f64::max);
-    let mut gap = 0.0;
-    for &(s, l) in &v {
-        if s > reach {
-            gap += s - reach;
-        }
-        reach = reach.max(s + l);
-    }
-    if start + TAU > reach {
-        gap += start + TAU - reach;
-    }
-    if gap <= GAP_TOL { 0.0 } else { gap }
+    gaps(spans).iter().map(|g| g.len).sum()
 }
 
 /// The share of rotations no agent of `offsets` sees the target at `motion`.

@@ -54,10 +54,8 @@ pub struct Tracker {
     fused_step: u64,
     in_flight: VecDeque<(u64, Detection)>,
     estimate: TargetFilter,
-    step: u64,
     fused_count: u64,
     refused_count: u64,
-    arrived_now: u32,
 }
 
 impl Tracker {
@@ -70,10 +68,8 @@ impl Tracker {
             fused_step: 0,
             in_flight: VecDeque::new(),
             estimate: prior,
-            step: 0,
             fused_count: 0,
             refused_count: 0,
-            arrived_now: 0,
         }
     }
 
@@ -95,7 +91,6 @@ impl Tracker {
     /// step's detections are taken.
     pub fn advance(&mut self, step: u64) -> &TargetFilter {
         let dt = self.config.dt;
-        self.arrived_now = 0;
         if let Some(taken) = step.checked_sub(self.config.latency_steps) {
             while self.fused_step < taken {
                 self.fused.predict(dt);
@@ -104,7 +99,6 @@ impl Tracker {
             while let Some(&(at, detection)) = self.in_flight.front().filter(|(at, _)| *at <= taken) {
                 debug_assert_eq!(at, taken);
                 self.in_flight.pop_front();
-                self.arrived_now += 1;
                 if self.fused.update(&detection, &self.config.detection) {
                     self.fused_count += 1;
                 } else {
@@ -118,7 +112,6 @@ impl Tracker {
         for _ in self.fused_step..step {
             self.estimate.predict(dt);
         }
-        self.step = step;
         &self.estimate
     }
 
@@ -145,12 +138,6 @@ impl Tracker {
     #[must_use]
     pub fn refused_count(&self) -> u64 {
         self.refused_count
-    }
-
-    /// Detections that arrived at the last step.
-    #[must_use]
-    pub fn arrived_now(&self) -> u32 {
-        self.arrived_now
     }
 
     /// Detections taken and not yet arrived.

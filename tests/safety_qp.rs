@@ -1,12 +1,19 @@
 //! The closed-form two-variable solver against a general QP solver
-//! (clarabel, an interior-point method) on thousands of random problems:
-//! the same minimiser to 1e-9 (relative to the command's size), the same
-//! active constraints, the same verdict on feasibility.
+//! (clarabel, an interior-point method) on 12,000 random problems, a third
+//! of them the filter's own (barriers from random neighbours, the limits'
+//! box, the norm's weights): the same minimiser to 1e-9 (relative to the
+//! command's size) as clarabel's answer polished on its active set, within
+//! 1e-7 of its raw answer, the same active constraints, the same verdict on
+//! feasibility.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+use vigil::formation::Limits;
+use vigil::geometry::Vec2;
 use vigil::rng::Rng;
-use vigil::safety::{Constraint, Solution, box_constraints, solve};
+use vigil::safety::{
+    Agent, Bounds, Constraint, Other, Solution, box_constraints, capability, constraint, filter, shared, solve,
+};
 
 /// clarabel's answer: Some(Some(x)) when solved, Some(None) when primal
 /// infeasible, None when it did not settle at this tolerance.
@@ -40,7 +47,45 @@ fn reference(x0: [f64; 2], w: [f64; 2], constraints: &[Constraint]) -> Option<Op
     }
 }
 
+/// Every third problem is the filter's own: an agent's barriers against
+/// random neighbours (shared) and an obstacle, its limits' box, the norm's
+/// weights at its speed; the rest are arbitrary half-planes in a box.
+/// clarabel's answer polished, as OSQP polishes its own: the constraints it
+/// leaves within 1e-7 of equality are taken as the active set, and the
+/// minimiser with exactly those at equality is solved from the KKT
+/// conditions (x₀ itself, a weighted projection on one line, or the
+/// vertex of two). An interior-point answer stops a few 1e-9 inside its
+/// bounds; the polished one is exact when the active set is right.
+fn polished(x0: [f64; 2], w: [f64; 2], constraints: &[Constraint], raw: [f64; 2]) -> [f64; 2] {
+    let active: Vec<&Constraint> = constraints
+        .iter()
+        .filter(|q| {
+            let scale = 1.0 + q.b.abs() + (q.a[0] * raw[0]).abs() + (q.a[1] * raw[1]).abs();
+            (q.a[0] * raw[0] + q.a[1] * raw[1] - q.b).abs() <= 1e-7 * scale
+        })
+        .collect();
+    match active.as_slice() {
+        [] => x0,
+        [q] => {
+            // x = x₀ + λ W⁻¹ a with a·x = b.
+            let wa = [q.a[0] / w[0], q.a[1] / w[1]];
+            let lambda = (q.b - q.a[0] * x0[0] - q.a[1] * x0[1]) / (q.a[0] * wa[0] + q.a[1] * wa[1]);
+            [x0[0] + lambda * wa[0], x0[1] + lambda * wa[1]]
+        }
+        [p, q, ..] => {
+            let det = p.a[0] * q.a[1] - p.a[1] * q.a[0];
+            if det.abs() < 1e-12 {
+                return raw;
+            }
+            [(p.b * q.a[1] - q.b * p.a[1]) / det, (p.a[0] * q.b - q.a[0] * p.b) / det]
+        }
+    }
+}
+
 fn random_problem(rng: &mut Rng) -> ([f64; 2], [f64; 2], Vec<Constraint>) {
+    if rng.next_u64().is_multiple_of(3) {
+        return filter_problem(rng);
+    }
     let x0 = [rng.uniform(-4.0, 4.0), rng.uniform(-6.0, 6.0)];
     let w = [rng.uniform(0.1, 10.0), rng.uniform(0.1, 10.0)];
     let mut c = box_constraints([-3.0, -5.0], [3.0, 5.0]);
@@ -52,19 +97,58 @@ fn random_problem(rng: &mut Rng) -> ([f64; 2], [f64; 2], Vec<Constraint>) {
     (x0, w, c)
 }
 
+fn filter_problem(rng: &mut Rng) -> ([f64; 2], [f64; 2], Vec<Constraint>) {
+    let limits = Limits { turn_rate_max: 3.0, accel_max: 3.0, speed_min: 0.0, speed_max: 3.0 };
+    let speed = rng.uniform(0.0, 3.0);
+    let heading = rng.uniform(-3.2, 3.2);
+    let agent = Agent { position: Vec2::zeros(), speed, heading: heading.sin_cos() };
+    let bounds = Bounds::new(&limits, speed, 0.01);
+    let mut c = box_constraints([-bounds.turn_rate_max, bounds.accel[0]], [bounds.turn_rate_max, bounds.accel[1]]);
+    for _ in 0..1 + rng.next_u64() % 4 {
+        let bearing = rng.uniform(-3.2, 3.2);
+        let point = rng.uniform(0.6, 2.5) * Vec2::new(bearing.cos(), bearing.sin());
+        let other_heading = rng.uniform(-3.2, 3.2);
+        let other_speed = rng.uniform(0.0, 3.0);
+        let partner = rng.next_u64().is_multiple_of(2);
+        let other = Other {
+            point,
+            velocity: other_speed * Vec2::new(other_heading.cos(), other_heading.sin()),
+            acceleration: Vec2::zeros(),
+            curved: true,
+            clearance: 0.7,
+            partner: partner.then(|| {
+                let away = point.normalize();
+                capability(other_speed, other_heading.sin_cos(), away, &Bounds::new(&limits, other_speed, 0.01))
+            }),
+        };
+        if let Some((_, _, k)) = constraint(&agent, &other, 2.0) {
+            c.push(match other.partner {
+                Some(p) => shared(k, bounds.max_of(k.a), p),
+                None => k,
+            });
+        }
+    }
+    let x0 = [rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0)];
+    (x0, filter::weights(speed), c)
+}
+
 #[test]
 fn the_closed_form_solver_agrees_with_clarabel() {
     let mut rng = Rng::new(15);
     let (mut feasible, mut infeasible, mut constrained, mut unsettled) = (0, 0, 0, 0);
     let mut worst: f64 = 0.0;
-    for k in 0..4000 {
+    for k in 0..12_000 {
         let (x0, w, c) = random_problem(&mut rng);
         let Some(theirs) = reference(x0, w, &c) else {
             unsettled += 1;
             continue;
         };
         match (solve(x0, w, &c), theirs) {
-            (Solution::Feasible { x, active }, Some(r)) => {
+            (Solution::Feasible { x, active }, Some(raw)) => {
+                let r = polished(x0, w, &c, raw);
+                let raw_err =
+                    ((x[0] - raw[0]).abs() / (1.0 + raw[0].abs())).max((x[1] - raw[1]).abs() / (1.0 + raw[1].abs()));
+                assert!(raw_err < 1e-7, "problem {k}: ours {x:?}, clarabel unpolished {raw:?}");
                 // To 1e-9 of the command's size: an interior-point answer
                 // sits a few 1e-9 inside a constraint it almost touches.
                 let err = ((x[0] - r[0]).abs() / (1.0 + r[0].abs())).max((x[1] - r[1]).abs() / (1.0 + r[1].abs()));
@@ -92,5 +176,5 @@ fn the_closed_form_solver_agrees_with_clarabel() {
         "{feasible} feasible ({constrained} with active constraints), {infeasible} infeasible, {unsettled} where \
          clarabel did not settle at 1e-13; worst gap {worst:.1e}"
     );
-    assert!(constrained > 1000 && infeasible > 100 && feasible - constrained > 100 && unsettled < 40);
+    assert!(constrained > 3000 && infeasible > 300 && feasible - constrained > 300 && unsettled < 120);
 }

@@ -111,6 +111,16 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
             );
         }
     }
+    match &s.safety {
+        None => say!(out, "  safety filter: none (the law's commands act as they are)"),
+        Some(f) => say!(
+            out,
+            "  safety filter: control barrier functions, margin {} m between surfaces, gain {} /s, neighbours within {} m",
+            f.margin,
+            f.gain,
+            f.horizon
+        ),
+    }
     if let Some(r) = &s.ring {
         say!(
             out,

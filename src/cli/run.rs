@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
 use crate::report::atomic::{OutputDir, OutputDirError, prepare};
-use crate::report::csv::TrajectoryCsv;
+use crate::report::csv::{Columns, TrajectoryCsv};
 use crate::report::figure::render;
 use crate::report::figure_recorder::FigureRecorder;
 use crate::report::summary::{check_expectations, metrics_json, summary_json};
@@ -144,7 +144,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut outputs = match &out_dir {
         Some(dir) => {
             let path = dir.path().join("trajectory.csv");
-            let csv = TrajectoryCsv::create(&path, scenario.tracking.is_some())
+            let csv = TrajectoryCsv::create(&path, Columns::of(&scenario))
                 .map_err(|e| io_error("the trajectory", &path, e))?;
             Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
         }

@@ -8,7 +8,11 @@
 //! joins, and `agent = estimate` rows give the team's estimate of the
 //! target: its position, heading, speed and turn rate, and in
 //! `position_sigma` the semi-major axis of its 1σ position ellipse (m);
-//! the column is empty in the other rows. Numbers are written in Rust's
+//! the column is empty in the other rows. With `[safety] filter = "cbf"`
+//! a last column `filtered` joins: 0 where the safety filter left the
+//! agent's command alone that step, 1 where it changed it, 2 where no
+//! command met every barrier (the braking fallback); empty in the target's
+//! and the estimate's rows. Numbers are written in Rust's
 //! shortest round-trip form, so equal runs give equal bytes.
 
 use std::io::Write;
@@ -20,6 +24,25 @@ use crate::sim::{Observer, StepView};
 pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_dist,e_angle_deg,sees_target\n";
 /// The column that joins with `[tracking]`.
 pub const TRACKING_COLUMN: &str = "position_sigma";
+/// The column that joins with `[safety]`.
+pub const SAFETY_COLUMN: &str = "filtered";
+
+/// Which optional columns a trajectory has.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Columns {
+    /// `position_sigma` and the estimate's rows (`[tracking]`).
+    pub tracking: bool,
+    /// `filtered` (`[safety]`).
+    pub filtered: bool,
+}
+
+impl Columns {
+    /// The columns `scenario`'s trajectory has.
+    #[must_use]
+    pub fn of(scenario: &crate::world::Scenario) -> Self {
+        Self { tracking: scenario.tracking.is_some(), filtered: scenario.safety.is_some() }
+    }
+}
 
 /// Streams trajectory rows; commit with [`TrajectoryCsv::finish`].
 pub struct TrajectoryCsv {
@@ -28,19 +51,30 @@ pub struct TrajectoryCsv {
     line: String,
     /// "," when the tracking column is there: the other rows' empty cell.
     tracking_cell: &'static str,
+    /// "," when the filter's column is there: the target's and estimate's empty cell.
+    filtered_cell: &'static str,
 }
 
 impl TrajectoryCsv {
-    /// Starts `path`; `tracking` adds the estimate's rows and column.
-    pub fn create(path: &Path, tracking: bool) -> std::io::Result<Self> {
+    /// Starts `path` with the optional `columns`.
+    pub fn create(path: &Path, columns: Columns) -> std::io::Result<Self> {
         let mut file = AtomicFile::create(path)?;
-        if tracking {
-            file.write_all(format!("{},{TRACKING_COLUMN}\n", HEADER.trim_end()).as_bytes())?;
-        } else {
-            file.write_all(HEADER.as_bytes())?;
+        let mut header = HEADER.trim_end().to_owned();
+        if columns.tracking {
+            header = format!("{header},{TRACKING_COLUMN}");
         }
-        let tracking_cell = if tracking { "," } else { "" };
-        Ok(Self { file, path: path.to_owned(), line: String::with_capacity(256), tracking_cell })
+        if columns.filtered {
+            header = format!("{header},{SAFETY_COLUMN}");
+        }
+        file.write_all(format!("{header}\n").as_bytes())?;
+        let cell = |on: bool| if on { "," } else { "" };
+        Ok(Self {
+            file,
+            path: path.to_owned(),
+            line: String::with_capacity(256),
+            tracking_cell: cell(columns.tracking),
+            filtered_cell: cell(columns.filtered),
+        })
     }
 
     /// The complete file, synced, ready to be renamed into place.
@@ -68,7 +102,7 @@ impl Observer for TrajectoryCsv {
         for i in 0..v.x.len() {
             self.line.clear();
             let sees = v.sees_target.map_or("", |s| if s[i] { "1" } else { "0" });
-            let _ = writeln!(
+            let _ = write!(
                 self.line,
                 "{t},{i},{},{},{},{},{},{},{},{},{sees}{}",
                 v.x[i],
@@ -81,6 +115,11 @@ impl Observer for TrajectoryCsv {
                 v.angle_error[i].to_degrees(),
                 self.tracking_cell,
             );
+            if !self.filtered_cell.is_empty() {
+                let code = v.filtered.and_then(|f| f.get(i)).copied().unwrap_or(0);
+                let _ = write!(self.line, ",{code}");
+            }
+            self.line.push('\n');
             self.file
                 .write_all(self.line.as_bytes())
                 .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
@@ -91,12 +130,13 @@ impl Observer for TrajectoryCsv {
             let turn_rate = target.turn_rate();
             let _ = writeln!(
                 self.line,
-                "{t},target,{},{},{},{speed},{},0,,,{}",
+                "{t},target,{},{},{},{speed},{},0,,,{}{}",
                 target.position.x,
                 target.position.y,
                 crate::geometry::wrap_angle(target.heading).to_degrees(),
                 turn_rate.to_degrees(),
                 self.tracking_cell,
+                self.filtered_cell,
             );
             self.file
                 .write_all(self.line.as_bytes())
@@ -107,13 +147,14 @@ impl Observer for TrajectoryCsv {
             let p = estimate.point;
             let _ = writeln!(
                 self.line,
-                "{t},estimate,{},{},{},{},{},0,,,,{}",
+                "{t},estimate,{},{},{},{},{},0,,,,{}{}",
                 p.position.x,
                 p.position.y,
                 crate::geometry::wrap_angle(p.heading).to_degrees(),
                 estimate.speed,
                 estimate.turn_rate.to_degrees(),
                 estimate.position_sigma(),
+                self.filtered_cell,
             );
             self.file
                 .write_all(self.line.as_bytes())

@@ -67,12 +67,20 @@ pub struct FigureData {
     pub settle_time: f64,
     /// `[[event]]`s: time (s) and a label, marked on the timeline.
     pub events: Vec<(f64, String)>,
+    /// With `[safety]`: where an agent's command was changed by the safety
+    /// filter (at recorded steps, at most [`MAX_FILTER_MARKS`]).
+    pub filter_marks: Option<Vec<Vec2>>,
 }
+
+/// Safety-filter marks drawn at most.
+pub const MAX_FILTER_MARKS: usize = 4000;
 
 const PALETTE: [&str; 10] =
     ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
 /// Event marks on the timeline.
 const EVENT_COLOUR: &str = "#8a2be2";
+/// Where the safety filter acted.
+const FILTER_COLOUR: &str = "#e6550d";
 /// The estimate's path and ellipses.
 const ESTIMATE_COLOUR: &str = "#d6307a";
 /// Pixels: a 2σ ellipse with a larger semi-major axis is labelled, not drawn.
@@ -252,6 +260,13 @@ fn plan_view(svg: &mut String, data: &FigureData) {
             view.polyline(&data.estimate_path)
         );
     }
+    if let Some(marks) = data.filter_marks.as_ref().filter(|m| !m.is_empty()) {
+        let _ = write!(svg, r##"<g fill="none" stroke="{FILTER_COLOUR}" stroke-width="0.8">"##);
+        for p in marks {
+            let _ = write!(svg, r#"<circle cx="{:.1}" cy="{:.1}" r="2.2"/>"#, view.x(*p), view.y(*p));
+        }
+        let _ = writeln!(svg, "</g>");
+    }
     for snap in &data.snapshots {
         snapshot(svg, &view, data, snap);
     }
@@ -316,6 +331,17 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         |x, y| format!(r##"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="#1f77b4"/>"##, x + 20.0),
         "agent trajectories",
     ));
+    if data.filter_marks.is_some() {
+        items.push((
+            |x, y| {
+                format!(
+                    r##"<circle cx="{}" cy="{y}" r="2.2" fill="none" stroke="{FILTER_COLOUR}" stroke-width="0.8"/>"##,
+                    x + 10.0
+                )
+            },
+            "safety filter acted",
+        ));
+    }
     let lx = WIDTH - MARGIN - LEGEND_WIDTH + 20.0;
     for (k, (swatch, label)) in items.iter().enumerate() {
         let y = 50.0 + 16.0 * k as f64;

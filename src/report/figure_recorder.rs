@@ -1,7 +1,7 @@
 //! Collects what `plot.svg` draws while a run goes: thinned trajectories,
 //! formation snapshots at four instants, and per-step coverage and errors.
 
-use super::figure::{AgentPose, FigureData, MAX_RASTER_ROWS, Snapshot};
+use super::figure::{AgentPose, FigureData, MAX_FILTER_MARKS, MAX_RASTER_ROWS, Snapshot};
 use crate::formation::Leaders;
 use crate::geometry::Vec2;
 use crate::sim::{Observer, StepView};
@@ -81,6 +81,7 @@ impl FigureRecorder {
                     (e.at, format!("{}{who}", e.kind.name()))
                 })
                 .collect(),
+            filter_marks: s.safety.map(|_| Vec::new()),
             ..FigureData::default()
         };
         Self {
@@ -122,6 +123,13 @@ impl Observer for FigureRecorder {
             }
             if let Some(e) = &v.estimate {
                 d.estimate_path.push(e.point.position);
+            }
+        }
+        if let (Some(marks), Some(codes)) = (d.filter_marks.as_mut(), v.filtered) {
+            for (i, _) in codes.iter().enumerate().take(MAX_DRAWN_PATHS).filter(|&(_, &c)| c != 0) {
+                if marks.len() < MAX_FILTER_MARKS {
+                    marks.push(Vec2::new(v.x[i], v.y[i]));
+                }
             }
         }
         let sees = v.sees_target.unwrap_or(&[]);

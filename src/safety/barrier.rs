@@ -18,11 +18,28 @@
 //! ∇h = e (the unit vector from the nearest point),  H = (I − e eᵀ)/ρ near a point, 0 along a flat face
 //! ```
 //!
-//! so the constraint is  e·r̈ ≥ σ·(−ṙᵀHṙ − 2γḣ − γ²h) + e·r̈_other,  with σ
-//! the agent's share of the responsibility: ½ against another agent (each
-//! of the pair takes half, whose acceleration it does not know: taken as
-//! 0), 1 against an obstacle (fixed) or the target (whose acceleration is
-//! known).
+//! so the constraint is  e·r̈ ≥ R + e·r̈_other  with R = −ṙᵀHṙ − 2γḣ − γ²h,
+//! against an obstacle (fixed) or the target (whose acceleration is known).
+//!
+//! # Two agents
+//!
+//! Neither knows the other's acceleration, so the pair splits R: agent i
+//! asks itself for Rᵢ and assumes the other's r̈ is 0, the other does the
+//! same, and Rᵢ + Rⱼ = R keeps the pair's condition when both meet
+//! theirs. Robotarium's decentralised certificates split it in half. Here
+//! each takes its *capability* (cᵢ: the most e·r̈ᵢ its limits allow this
+//! step) less half the pair's joint slack:
+//!
+//! ```text
+//! Rᵢ = cᵢ − (cᵢ + cⱼ − R)/2 = (R + cᵢ − cⱼ)/2
+//! ```
+//!
+//! Equal agents split R in half; both constraints are feasible exactly when
+//! the pair's is (R ≤ cᵢ + cⱼ); and when one cannot give way (stopped with
+//! no reverse, or at its lowest speed and pointed at the other) the other
+//! takes the rest, where a fixed half would leave the pair short. Both
+//! compute the same cᵢ, cⱼ from the same states, so the split is consistent
+//! without a message.
 
 use super::qp::Constraint;
 use crate::geometry::Vec2;
@@ -40,8 +57,9 @@ pub struct Other {
     pub curved: bool,
     /// Radii (and margin) to keep between the point and the agent's centre, m.
     pub clearance: f64,
-    /// The agent's share of the responsibility, in (0, 1].
-    pub share: f64,
+    /// Another agent sharing the barrier: its capability cⱼ (m/s², see the
+    /// module docs). None: the agent keeps the barrier alone.
+    pub partner: Option<f64>,
 }
 
 /// The agent's state as the barrier sees it.
@@ -54,8 +72,9 @@ pub struct Agent {
     pub heading: (f64, f64),
 }
 
-/// h, ḣ and the constraint a·(ω, u) ≥ b for the pair; None when the agent
-/// sits on the other's nearest point (no direction to keep).
+/// h, ḣ and the constraint a·(ω, u) ≥ b with the whole of R (see
+/// [`shared`] for a partner's split); None when the agent sits on the
+/// other's nearest point (no direction to keep).
 #[must_use]
 pub fn constraint(agent: &Agent, other: &Other, gain: f64) -> Option<(f64, f64, Constraint)> {
     let d = agent.position - other.point;
@@ -72,8 +91,15 @@ pub fn constraint(agent: &Agent, other: &Other, gain: f64) -> Option<(f64, f64, 
     // ṙᵀ H ṙ: the part of ḧ from the direction e turning.
     let curvature = if other.curved { (rel_velocity.norm_squared() - h_rate * h_rate) / rho } else { 0.0 };
     let a = [agent.speed * e.dot(&normal), e.dot(&heading)];
-    let b = other.share * (-curvature - 2.0 * gain * h_rate - gain * gain * h) + e.dot(&other.acceleration);
+    let b = (-curvature - 2.0 * gain * h_rate - gain * gain * h) + e.dot(&other.acceleration);
     Some((h, h_rate, Constraint { a, b }))
+}
+
+/// The agent's part of a barrier shared with a partner: b = R becomes
+/// Rᵢ = (R + cᵢ − cⱼ)/2, with `own` = cᵢ and `partner` = cⱼ (module docs).
+#[must_use]
+pub fn shared(c: Constraint, own: f64, partner: f64) -> Constraint {
+    Constraint { a: c.a, b: 0.5 * (c.b + own - partner) }
 }
 
 #[cfg(test)]
@@ -96,7 +122,7 @@ mod tests {
         (p, th)
     }
 
-    /// With a full share, a·x − b is exactly ḧ + 2γḣ + γ²h along the
+    /// Kept alone, a·x − b is exactly ḧ + 2γḣ + γ²h along the
     /// motion: checked against central differences of the distance, near
     /// a moving point (curved) and along a flat face.
     #[test]
@@ -128,7 +154,7 @@ mod tests {
                 acceleration: a0,
                 curved,
                 clearance: 0.5,
-                share: 1.0,
+                partner: None,
             };
             let (h, h_rate, c) = constraint(&agent, &other(0.0), gain).unwrap();
             let step = 1e-3;

@@ -1,16 +1,22 @@
-//! The safety filter's mathematics (issue 15, in progress): the per-agent
-//! problem and its exact solver. Pure: no engine types, no I/O.
+//! The safety filter's mathematics: each agent's barrier constraints, the
+//! problem of the command nearest the law's that meets them, and its exact
+//! solver. Pure: no engine types, no I/O. The plants gather each agent's
+//! neighbours, obstacles and the target ([`crate::sim::safety`]).
 //!
 //! | module | holds |
 //! | --- | --- |
 //! | [`barrier`] | exponential control barrier constraints on surface distances, affine in (ω, u) |
+//! | [`obstacle`] | a circle's or a box's nearest point as a barrier's other side |
+//! | [`deadlock`] | agents held still face to face: detected, counted, broken by a detour to the right |
+//! | [`filter`] | one agent's filter: the norm, the limits' box, pruning, the braking fallback |
 //! | [`qp`] | the command nearest the law's that meets linear constraints: exact, in closed form for two variables |
-//!
-//! The filter in the plants (neighbours, obstacles' nearest points, the
-//! fallback when nothing is feasible) is not built yet; `[safety]` is not read.
 
 pub mod barrier;
+pub mod deadlock;
+pub mod filter;
+pub mod obstacle;
 pub mod qp;
 
-pub use barrier::{Agent, Other, constraint};
+pub use barrier::{Agent, Other, constraint, shared};
+pub use filter::{Bounds, Decision, Settings, Verdict, Workspace, capability, decide};
 pub use qp::{Constraint, Solution, box_constraints, solve};

@@ -24,15 +24,18 @@
 
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
+use super::physics::proximity::Proximity;
 use super::ring::{LiveRing, coast};
+use super::safety::{SafetyLayer, Surroundings};
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
 use crate::formation::Path;
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
 use crate::geometry::{Vec2, wrap_angle};
+use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
-use crate::world::{Event, EventKind, FailurePolicy};
+use crate::world::{Event, EventKind, FailurePolicy, Obstacle};
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug, Clone)]
@@ -66,6 +69,24 @@ pub struct KinematicPlant {
     seen: Vec<(Vec2, (f64, f64))>,
     /// Who is alive and can see, and each slot over time, under `[[event]]`s.
     ring: LiveRing,
+    /// The safety filter, with `[safety]`.
+    safety: Option<Box<Safety>>,
+}
+
+/// The safety filter and what it reads: everyone's state at the step's
+/// start (the step updates the agents in place), their neighbours, the target.
+#[derive(Debug, Clone)]
+struct Safety {
+    layer: SafetyLayer,
+    proximity: Proximity,
+    radius: f64,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    velocity: Vec<Vec2>,
+    speed: Vec<f64>,
+    /// (sin θ, cos θ)
+    trig: Vec<(f64, f64)>,
+    target: Option<Path>,
 }
 
 impl KinematicPlant {
@@ -96,7 +117,35 @@ impl KinematicPlant {
             event_dt: 0.01,
             seen: Vec::new(),
             ring: LiveRing::fixed(&[]),
+            safety: None,
         }
+    }
+
+    /// Filters every command through the safety filter (`[safety]`), for
+    /// agents of `radius` (m) among `obstacles` and the `target` (its path
+    /// and radius, m).
+    pub fn safety(&mut self, settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target: Option<(Path, f64)>) {
+        let mut proximity = Proximity::new();
+        proximity.set_horizon(settings.horizon);
+        let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
+        self.safety = Some(Box::new(Safety {
+            layer: SafetyLayer::new(settings, radius, obstacles, target_radius),
+            proximity,
+            radius,
+            x: Vec::new(),
+            y: Vec::new(),
+            velocity: Vec::new(),
+            speed: Vec::new(),
+            trig: Vec::new(),
+            target,
+        }));
+    }
+
+    /// What the safety filter did to each agent's command in the last step
+    /// (0 left alone, 1 changed, 2 no feasible command), with `[safety]`.
+    #[must_use]
+    pub fn safety_verdicts(&self) -> Option<&[u8]> {
+        self.safety.as_ref().map(|s| s.layer.verdicts())
     }
 
     /// Bounds dω/dt at `accel_max` (rad/s², the same bound as the physics
@@ -338,6 +387,22 @@ impl KinematicPlant {
         delay.release(step);
         let (ring, time) = (&self.ring, self.time);
         let still = ring.is_still();
+        if let Some(safety) = self.safety.as_deref_mut() {
+            safety.x.clear();
+            safety.x.extend_from_slice(x);
+            safety.y.clear();
+            safety.y.extend_from_slice(y);
+            safety.speed.clear();
+            safety.speed.extend_from_slice(speed);
+            safety.trig.clear();
+            safety.trig.extend(heading.iter().map(|th| th.sin_cos()));
+            safety.velocity.clear();
+            safety
+                .velocity
+                .extend(safety.trig.iter().zip(speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
+            safety.proximity.update(&safety.x, &safety.y, safety.radius, 0.0);
+        }
+        let target_now = self.safety.as_ref().and_then(|s| s.target.as_ref()).map(|p| p.at(time));
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
             let alive = still || ring.alive(i);
@@ -354,13 +419,33 @@ impl KinematicPlant {
             }
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed.
-            let command = if !alive {
+            let mut command = if !alive {
                 coast(state.speed, dt)
             } else if late_or_noisy {
                 self.limits.saturate(*delay.acting(i), state.speed, dt)
             } else {
                 *delay.acting(i)
             };
+            if let Some(safety) = self.safety.as_deref_mut() {
+                if alive {
+                    let world = Surroundings {
+                        x: &safety.x,
+                        y: &safety.y,
+                        velocity: &safety.velocity,
+                        speed: &safety.speed,
+                        heading: &safety.trig,
+                        alive: (!still).then_some(ring.alive_mask()),
+                        target: target_now,
+                    };
+                    let neighbours = safety.proximity.neighbours(i);
+                    let trig = safety.trig[i];
+                    let filtered =
+                        safety.layer.filter(time, i, command, state.speed, trig, neighbours, &world, &self.limits, dt);
+                    command = self.limits.saturate(filtered, state.speed, dt);
+                } else {
+                    safety.layer.skip(i);
+                }
+            }
             let drive = train.step(&command, state.speed, rates[i], dt);
             commands[i] = Command { accel: drive.accel, ..command };
             actuator[i] = drive.saturation;

@@ -19,6 +19,9 @@
 //! | `traction_limited` | agent-steps on the friction circle / agent-steps (null without a grip model) |
 //! | `track_error_max`, `track_error_rms` | max and root-mean-square of ‖estimate − target‖ over settled steps (null without `[tracking]`) |
 //! | `track_lost_s` | settled steps with that distance above the ring's radius, × dt |
+//! | `filter_active`, `filter_active_settled` | agent-steps whose command the safety filter changed / agent-steps, over the run and over settled steps (null without `[safety]`) |
+//! | `filter_infeasible` | agent-steps with no command meeting every barrier: the braking fallback (null without `[safety]`) |
+//! | `filter_deadlocks` | deadlocks detected and broken by a detour (null without `[safety]`) |
 //!
 //! [`KinematicProbe`] feeds the recorder from the [`KinematicPlant`].
 
@@ -81,6 +84,9 @@ pub struct StepView<'a> {
     pub near_pairs: &'a [(u32, u32)],
     /// Contact pairs that started this step.
     pub contacts_started: u64,
+    /// What the safety filter did to each agent's command this step (0 left
+    /// alone, 1 changed, 2 no feasible command); None without `[safety]`.
+    pub filtered: Option<&'a [u8]>,
 }
 
 /// The agents' headings θ in the form the plant keeps them.
@@ -156,6 +162,10 @@ pub struct Summary {
     pub track_error_max: Option<f64>,
     pub track_error_rms: Option<f64>,
     pub track_lost_s: Option<f64>,
+    pub filter_active: Option<f64>,
+    pub filter_active_settled: Option<f64>,
+    pub filter_infeasible: Option<u64>,
+    pub filter_deadlocks: Option<u64>,
     /// One entry per `[[event]]` (null without events).
     pub events: Option<Vec<EventMetric>>,
     pub reversed: u64,
@@ -184,6 +194,14 @@ pub struct EventMetric {
 
 /// Seconds either side of an event over which its coverage is measured.
 pub const EVENT_WINDOW_S: f64 = 30.0;
+
+#[derive(Debug, Clone, Copy, Default)]
+struct FilterCounts {
+    changed: u64,
+    changed_settled: u64,
+    infeasible: u64,
+    deadlocks: u64,
+}
 
 /// Running metrics over a run (see the module docs).
 #[derive(Debug, Clone)]
@@ -226,6 +244,8 @@ pub struct MetricsRecorder {
     track_max: f64,
     track_sq_sum: f64,
     track_lost: u64,
+    /// Agent-steps the filter changed, all and settled, and with no feasible command.
+    filter: Option<FilterCounts>,
     reversed: u64,
     trajectory: Option<(usize, Vec<TrajectoryRow>)>,
 }
@@ -270,6 +290,7 @@ impl MetricsRecorder {
             track_max: 0.0,
             track_sq_sum: 0.0,
             track_lost: 0,
+            filter: None,
             reversed: 0,
             trajectory: None,
         }
@@ -332,6 +353,7 @@ impl MetricsRecorder {
         let mut all_within = true;
         let mut reversed = 0;
         let mut active_agents = 0u64;
+        let mut filter = view.filtered.map(|_| self.filter.unwrap_or_default());
         for i in 0..n {
             if view.active.is_some_and(|a| !a[i]) {
                 // A failed agent: out of the formation, still a body.
@@ -352,6 +374,16 @@ impl MetricsRecorder {
             self.max_slip = self.max_slip.max(view.slip[i].abs());
             self.max_ground_speed = self.max_ground_speed.max(view.ground_speed[i]);
             reversed += u64::from(view.speed[i] < 0.0);
+            if let (Some(f), Some(codes)) = (filter.as_mut(), view.filtered) {
+                let code = codes.get(i).copied().unwrap_or(0);
+                f.changed += u64::from(code != 0);
+                f.changed_settled += u64::from(code != 0 && settled);
+                f.infeasible += u64::from(code == 2);
+                f.deadlocks += u64::from(code == 3);
+            }
+        }
+        if filter.is_some() {
+            self.filter = filter;
         }
         if settled {
             self.settled_samples += active_agents;
@@ -443,6 +475,10 @@ impl MetricsRecorder {
             track_error_rms: (self.tracked && self.track_samples > 0)
                 .then(|| (self.track_sq_sum / self.track_samples as f64).sqrt()),
             track_lost_s: (self.tracked && self.track_samples > 0).then_some(self.track_lost as f64 * self.dt),
+            filter_active: self.filter.and_then(|f| ratio(f.changed, self.agent_steps)),
+            filter_active_settled: self.filter.and_then(|f| ratio(f.changed_settled, self.settled_samples)),
+            filter_infeasible: self.filter.map(|f| f.infeasible),
+            filter_deadlocks: self.filter.map(|f| f.deadlocks),
             events: self.covered_bits.as_ref().map(|bits| self.event_metrics(bits)),
             reversed: self.reversed,
             steps: self.steps,
@@ -698,6 +734,7 @@ impl KinematicProbe {
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
             contacts_started,
+            filtered: plant.safety_verdicts(),
         });
     }
 }

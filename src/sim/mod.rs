@@ -10,6 +10,7 @@
 //! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
+//! | [`safety`] | the safety filter between the controller and the actuators, with `[safety]` |
 //! | [`ring`] | the live ring under events: failures, blind sensors, joins, respacing |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
@@ -21,6 +22,7 @@ pub mod physics;
 pub mod rate_loop;
 pub mod ring;
 pub mod run;
+pub mod safety;
 pub mod sensing;
 pub mod timing;
 

@@ -160,6 +160,9 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     if !s.events.is_empty() {
         builder = builder.events(s.events.clone(), s.on_failure, s.respace_rate);
     }
+    if let Some(settings) = s.safety {
+        builder = builder.safety(settings);
+    }
     builder.build()
 }
 
@@ -186,6 +189,10 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     }
     if !s.events.is_empty() {
         plant.events(s.events.clone(), s.on_failure, s.respace_rate, s.dt);
+    }
+    if let Some(settings) = s.safety {
+        let target = s.target.as_ref().map(|t| (Path::Unicycle(t.track.clone()), t.radius));
+        plant.safety(settings, a.radius, s.obstacles.clone(), target);
     }
     if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
         plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);

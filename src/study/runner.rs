@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use super::file::Study;
 use super::journal::{Journal, RunRecord, Status};
 use super::points;
-use crate::report::csv::TrajectoryCsv;
+use crate::report::csv::{Columns, TrajectoryCsv};
 use crate::report::summary::metrics_json;
 use crate::sim::run::{NoObserver, RunError, run};
 
@@ -71,7 +71,7 @@ fn run_one(study: &Study, index: usize, keep: Option<&Path>, stop: &AtomicBool) 
     let (result, csv) = match keep {
         Some(dir) => {
             let path = trajectory_path(dir, index);
-            let mut csv = TrajectoryCsv::create(&path, scenario.tracking.is_some())
+            let mut csv = TrajectoryCsv::create(&path, Columns::of(&scenario))
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             (run(&scenario, study.plant, &mut csv, &mut keep_going), Some((csv, path)))
         }

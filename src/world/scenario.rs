@@ -29,6 +29,8 @@ pub struct Scenario {
     pub target: Option<TargetSpec>,
     /// `[tracking]`: the team knows the target only by detecting it.
     pub tracking: Option<TrackingSpec>,
+    /// `[safety] filter = "cbf"`: the safety filter's settings (None: no filter).
+    pub safety: Option<crate::safety::Settings>,
     pub leaders: Leaders,
     /// One slot per agent, by agent index.
     pub slots: Vec<Slot>,
@@ -255,6 +257,10 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "track_error_max",
     "track_error_rms",
     "track_lost_s",
+    "filter_active",
+    "filter_active_settled",
+    "filter_infeasible",
+    "filter_deadlocks",
     "reversed",
     "steps",
     "agents",

@@ -22,6 +22,7 @@ pub struct WorldFile {
     pub formation: Spanned<FormationSection>,
     pub initial: Option<InitialSection>,
     pub tracking: Option<Spanned<TrackingSection>>,
+    pub safety: Option<Spanned<SafetySection>>,
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
     #[serde(default)]
@@ -121,6 +122,19 @@ pub struct TrackingSection {
     /// deg/s², the constant-turn model's turn-rate noise.
     pub turn_noise_deg_s2: Option<Number>,
     pub initial_sigma: Option<Spanned<InitialSigmaSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SafetySection {
+    /// `"cbf"` or `"none"`.
+    pub filter: Option<Spanned<String>>,
+    /// m between surfaces.
+    pub margin: Option<Number>,
+    /// 1/s
+    pub gain: Option<Number>,
+    /// m
+    pub horizon: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

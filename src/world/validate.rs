@@ -18,6 +18,7 @@ use super::schema::{self, Number, WorldFile};
 use crate::formation::{AgentState, Gains, Law, Leaders, Limits, Maneuver, Path, Slot, UnicycleTrack};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::rng::Rng;
+use crate::safety::Settings;
 use crate::surveillance::{Sensor, SpeedLimits};
 use crate::tracking::{DetectionModel, ModelKind, PriorSigma, TrackingSpec};
 
@@ -213,6 +214,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
             format!("expected at most {MAX_OBSTACLES} obstacles, got {}", file.obstacle.len()),
         ));
     }
+    let safety = file.safety.as_ref().map(|s| resolve_safety(&c, s)).transpose()?.flatten();
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     let (on_failure, respace_rate) = resolve_failure_policy(&c, formation)?;
@@ -264,6 +266,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         control_latency_steps,
         target,
         tracking,
+        safety,
         leaders,
         slots,
         ring,
@@ -613,6 +616,36 @@ pub const TRACKING_DEFAULTS: TrackingSpec = TrackingSpec {
     turn_noise: 5.0 * PI / 180.0,
     initial_sigma: PriorSigma { position: 0.5, heading: 5.0 * PI / 180.0, speed: 0.2, turn_rate: 1.0 * PI / 180.0 },
 };
+
+/// `[safety]`'s defaults: margin 0.2 m, gain 2 /s, horizon 5 m.
+pub const SAFETY_DEFAULTS: Settings = Settings { margin: 0.2, gain: 2.0, horizon: 5.0 };
+
+/// `[safety]`: None for `filter = "none"` (the default).
+fn resolve_safety(c: &Checker<'_>, spanned: &Spanned<schema::SafetySection>) -> Result<Option<Settings>> {
+    let s = spanned.get_ref();
+    let on = match s.filter.as_ref().map(|f| (f.get_ref().as_str(), f.span())) {
+        None | Some(("none", _)) => false,
+        Some(("cbf", _)) => true,
+        Some((other, span)) => {
+            return Err(c.fail(span, "safety.filter", format!("expected \"cbf\" or \"none\", got \"{other}\"")));
+        }
+    };
+    let d = SAFETY_DEFAULTS;
+    let margin = c.or(s.margin.as_ref(), d.margin, |v| c.non_negative(v, "safety.margin"))?;
+    let gain = c.or(s.gain.as_ref(), d.gain, |v| {
+        c.check(v, "safety.gain", |x| x > 0.0 && x <= 1000.0, "0 < gain ≤ 1000 (1/s)")
+    })?;
+    let horizon = c.or(s.horizon.as_ref(), d.horizon, |v| c.positive(v, "safety.horizon"))?;
+    if horizon <= margin {
+        let span = s.horizon.as_ref().or(s.margin.as_ref()).map_or(spanned.span(), Spanned::span);
+        return Err(c.fail(
+            span,
+            "safety.horizon",
+            format!("expected a horizon beyond the margin ({margin} m), got {horizon} m"),
+        ));
+    }
+    Ok(on.then_some(Settings { margin, gain, horizon }))
+}
 
 fn resolve_tracking(
     c: &Checker<'_>,

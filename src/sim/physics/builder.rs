@@ -40,6 +40,7 @@ impl Default for AgentBody {
     }
 }
 
+use crate::safety::Settings;
 use crate::sim::noise::SelfNoise;
 use crate::sim::timing::ControlTiming;
 use crate::tracking::TrackingSpec;
@@ -113,6 +114,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) events: Vec<Event>,
     pub(super) on_failure: FailurePolicy,
     pub(super) respace_rate: f64,
+    pub(super) safety: Option<Settings>,
 }
 
 impl PhysicsPlantBuilder {
@@ -137,6 +139,7 @@ impl PhysicsPlantBuilder {
             events: Vec::new(),
             on_failure: FailurePolicy::Hold,
             respace_rate: crate::world::validate::RESPACE_RATE_DEG_S.to_radians(),
+            safety: None,
         }
     }
 
@@ -236,6 +239,12 @@ impl PhysicsPlantBuilder {
         self
     }
 
+    /// Filters every command through the safety filter (`[safety]`).
+    pub fn safety(mut self, settings: Settings) -> Self {
+        self.safety = Some(settings);
+        self
+    }
+
     /// Checks the parameters and creates the Rapier world.
     pub fn build(self) -> Result<PhysicsPlant, BuildError> {
         let positive = |name, value: f64| {
@@ -280,6 +289,17 @@ impl PhysicsPlantBuilder {
             };
             if !ok {
                 return Err(BuildError::Obstacle { index });
+            }
+        }
+        if let Some(s) = &self.safety {
+            for (name, value, ok) in [
+                ("safety margin", s.margin, s.margin >= 0.0 && s.margin.is_finite()),
+                ("safety gain", s.gain, s.gain > 0.0 && s.gain.is_finite()),
+                ("safety horizon", s.horizon, s.horizon > 0.0 && s.horizon.is_finite()),
+            ] {
+                if !ok {
+                    return Err(BuildError::Parameter { name, value });
+                }
             }
         }
         let mut this = self;

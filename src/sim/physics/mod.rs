@@ -102,6 +102,7 @@ use crate::formation::{
 use crate::geometry::Vec2;
 use crate::sim::noise::NoiseStreams;
 use crate::sim::ring::{LiveRing, coast};
+use crate::sim::safety::{SafetyLayer, Surroundings};
 use crate::sim::sensing::{EstimateView, TargetSensing};
 use crate::sim::timing::{CommandDelay, IDLE as IDLE_COMMAND};
 use crate::small_angle;
@@ -141,6 +142,8 @@ pub struct PhysicsPlant {
     /// Who is alive and can see, and each slot over time, under `[[event]]`s.
     ring: LiveRing,
     spawn: Spawn,
+    /// The safety filter, with `[safety]`.
+    safety: Option<SafetyLayer>,
 }
 
 struct Target {
@@ -513,6 +516,13 @@ impl PhysicsPlant {
             };
             Target { path, handle, radius }
         });
+        let safety = b
+            .safety
+            .map(|s| SafetyLayer::new(s, b.body.radius, b.obstacles.clone(), target.as_ref().map(|t| t.radius)));
+        let mut proximity = Proximity::new();
+        if let Some(s) = &safety {
+            proximity.set_horizon(s.settings().horizon);
+        }
         let mut agents = Agents::default();
         let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
         let spawn = Spawn { body: b.body, ccd: b.ccd, soft_ccd: if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 } };
@@ -561,7 +571,7 @@ impl PhysicsPlant {
             mass,
             inertia,
             agents,
-            proximity: Proximity::new(),
+            proximity,
             contacts_started: 0,
             contacts_total: 0,
             delay: CommandDelay::new(b.timing, b.agents.len()),
@@ -575,6 +585,7 @@ impl PhysicsPlant {
                 b.respace_rate,
             ),
             spawn,
+            safety,
         };
         plant.observe(false);
         plant
@@ -609,7 +620,31 @@ impl PhysicsPlant {
                         case: LawCase::Regular,
                         saturation: Saturation::NONE,
                     };
-                    let command = self.limits.saturate(wanted, a.speed[i], dt);
+                    let mut command = self.limits.saturate(wanted, a.speed[i], dt);
+                    if let Some(safety) = &mut self.safety {
+                        let world = Surroundings {
+                            x: &a.x,
+                            y: &a.y,
+                            velocity: &a.velocity,
+                            speed: &a.speed,
+                            heading: &a.trig,
+                            alive: (!self.ring.is_still()).then_some(self.ring.alive_mask()),
+                            target: self.target.as_ref().map(|t| t.path.at(self.time)),
+                        };
+                        let neighbours = self.proximity.neighbours(i);
+                        let filtered = safety.filter(
+                            self.time,
+                            i,
+                            wanted,
+                            a.speed[i],
+                            a.trig[i],
+                            neighbours,
+                            &world,
+                            &self.limits,
+                            dt,
+                        );
+                        command = self.limits.saturate(filtered, a.speed[i], dt);
+                    }
                     let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
                     let body = &mut self.world.bodies[a.handle[i]];
                     self.actuation.apply(body, &command, &motion, &mut a.applied, i);
@@ -649,9 +684,10 @@ impl PhysicsPlant {
             }
             _ => self.leaders.at(self.time),
         };
-        self.plan();
+        // Proximity before planning: the safety filter reads its neighbours.
         let a = &self.agents;
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
+        self.plan();
     }
 
     /// The `[[event]]`s due now: a failed agent's actuators stop (it coasts
@@ -760,9 +796,13 @@ impl PhysicsPlant {
         let late_or_noisy = timing.latency_steps > 0 || !self.noise.is_none();
         self.delay.release(step);
         let still = self.ring.is_still();
+        let target_now = self.safety.as_ref().and(self.target.as_ref()).map(|t| t.path.at(self.time));
         for i in 0..a.handle.len() {
             let (p, speed, (sin, cos)) = (Vec2::new(a.x[i], a.y[i]), a.speed[i], a.trig[i]);
             if !still && !self.ring.alive(i) {
+                if let Some(safety) = &mut self.safety {
+                    safety.skip(i);
+                }
                 // Failed: no law, no actuators; it rolls to a stop.
                 (a.distance_error[i], a.angle_error[i]) = (0.0, 0.0);
                 let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: (sin, cos) };
@@ -808,11 +848,26 @@ impl PhysicsPlant {
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed. (Without either, the command
             // saturated over its hold already keeps it: left as is.)
-            let acting = if late_or_noisy {
+            let mut acting = if late_or_noisy {
                 self.limits.saturate(*self.delay.acting(i), speed, self.dt)
             } else {
                 *self.delay.acting(i)
             };
+            if let Some(safety) = &mut self.safety {
+                let world = Surroundings {
+                    x: &a.x,
+                    y: &a.y,
+                    velocity: &a.velocity,
+                    speed: &a.speed,
+                    heading: &a.trig,
+                    alive: (!still).then_some(self.ring.alive_mask()),
+                    target: target_now,
+                };
+                let neighbours = self.proximity.neighbours(i);
+                let filtered =
+                    safety.filter(self.time, i, acting, speed, (sin, cos), neighbours, &world, &self.limits, self.dt);
+                acting = self.limits.saturate(filtered, speed, self.dt);
+            }
             self.actuation.apply(&mut bodies[a.handle[i]], &acting, &motion, &mut a.planned, i);
         }
         if tick {
@@ -851,6 +906,7 @@ impl PhysicsPlant {
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
             contacts_started: self.contacts_started,
+            filtered: self.safety.as_ref().map(SafetyLayer::verdicts),
         });
     }
 

@@ -25,6 +25,10 @@
 //! linear in N. Results (the distance, the pair, ties broken by index, and
 //! the sorted near pairs) depend only on the positions, not on c or on the
 //! order.
+//!
+//! With a horizon ([`Proximity::set_horizon`], the safety filter's), the
+//! same pass also lists every agent's neighbours whose surfaces are within
+//! it (c ≥ 2r + horizon then), as one flat array indexed by agent.
 
 /// Per-step proximity results over a set of equal discs.
 #[derive(Debug, Clone, Default)]
@@ -38,6 +42,14 @@ pub struct Proximity {
     closest: Option<(u32, u32)>,
     /// Closest centre distance found at the last update, m.
     spacing: f64,
+    /// Surface distance within which neighbours are listed, m (None: not listed).
+    horizon: Option<f64>,
+    horizon_pairs: Vec<(u32, u32)>,
+    /// Agent i's neighbours are `neighbours[start[i]..start[i + 1]]`, ascending.
+    neighbour_start: Vec<u32>,
+    neighbours: Vec<u32>,
+    /// Where each agent's list is being filled.
+    cursor: Vec<u32>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -75,10 +87,63 @@ impl Proximity {
         &self.near_pairs
     }
 
+    /// Lists, from the next update on, each agent's neighbours whose
+    /// surfaces are within `horizon` (m) of its own.
+    pub fn set_horizon(&mut self, horizon: f64) {
+        self.horizon = Some(horizon.max(0.0));
+    }
+
+    /// Agent `i`'s neighbours within the horizon at the last update,
+    /// ascending (empty without a horizon).
+    #[must_use]
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        match (self.neighbour_start.get(i), self.neighbour_start.get(i + 1)) {
+            (Some(&a), Some(&b)) => &self.neighbours[a as usize..b as usize],
+            _ => &[],
+        }
+    }
+
     /// Recomputes everything for discs of `radius` centred at `(x[i], y[i])`.
     pub fn update(&mut self, x: &[f64], y: &[f64], radius: f64, safety_distance: f64) {
         let n = x.len().min(y.len());
+        self.compute(x, y, n, radius, safety_distance);
+        if self.horizon.is_some() {
+            self.index_neighbours(n);
+        }
+    }
+
+    /// Agent by agent, from the horizon's pairs.
+    fn index_neighbours(&mut self, n: usize) {
+        self.horizon_pairs.sort_unstable();
+        self.neighbour_start.clear();
+        self.neighbour_start.resize(n + 1, 0);
+        for &(i, j) in &self.horizon_pairs {
+            self.neighbour_start[i as usize + 1] += 1;
+            self.neighbour_start[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.neighbour_start[k + 1] += self.neighbour_start[k];
+        }
+        self.neighbours.clear();
+        self.neighbours.resize(self.horizon_pairs.len() * 2, 0);
+        // Fill with a cursor per agent; pairs in order give ascending lists
+        // (for i: first every j < i as (j, i), then every j > i as (i, j)).
+        let cursor = &mut self.cursor;
+        cursor.clear();
+        cursor.extend_from_slice(&self.neighbour_start[..n]);
+        for &(i, j) in &self.horizon_pairs {
+            self.neighbours[cursor[j as usize] as usize] = i;
+            cursor[j as usize] += 1;
+        }
+        for &(i, j) in &self.horizon_pairs {
+            self.neighbours[cursor[i as usize] as usize] = j;
+            cursor[i as usize] += 1;
+        }
+    }
+
+    fn compute(&mut self, x: &[f64], y: &[f64], n: usize, radius: f64, safety_distance: f64) {
         self.near_pairs.clear();
+        self.horizon_pairs.clear();
         self.closest = None;
         self.min_separation = f64::INFINITY;
         if n < 2 {
@@ -90,11 +155,13 @@ impl Proximity {
             return;
         }
         let near = 2.0 * radius + safety_distance.max(0.0);
+        let listed = self.horizon.map(|h| 2.0 * radius + h);
+        let reach = listed.map_or(near, |l| l.max(near));
         let d = if self.spacing > 0.0 && self.spacing.is_finite() { self.spacing } else { initial_cell(x, y) / 1.5 };
-        let in_band = self.cell >= (1.25 * d).max(near) && self.cell <= (2.0 * d).max(near);
-        let mut cell = if in_band { self.cell } else { (1.5 * d).max(near) };
+        let in_band = self.cell >= (1.25 * d).max(reach) && self.cell <= (2.0 * d).max(reach);
+        let mut cell = if in_band { self.cell } else { (1.5 * d).max(reach) };
         loop {
-            if let Some((d, pair)) = self.scan(&x[..n], &y[..n], cell, near) {
+            if let Some((d, pair)) = self.scan(&x[..n], &y[..n], cell, near, listed) {
                 self.min_separation = d - 2.0 * radius;
                 self.closest = Some(pair);
                 self.spacing = d;
@@ -102,6 +169,7 @@ impl Proximity {
             }
             // No pair closer than c: the closest pair is farther apart.
             self.near_pairs.clear();
+            self.horizon_pairs.clear();
             cell *= 2.0;
             if !(cell * cell).is_finite() {
                 // Centres more than ~1e154 m apart: squared distances overflow.
@@ -112,8 +180,9 @@ impl Proximity {
     }
 
     /// One grid pass with cells of side `cell`: near pairs (centres closer
-    /// than `near`) and the closest pair if it is closer than `cell`.
-    fn scan(&mut self, x: &[f64], y: &[f64], cell: f64, near: f64) -> Option<(f64, (u32, u32))> {
+    /// than `near`), pairs with centres closer than `listed`, and the closest
+    /// pair if it is closer than `cell`.
+    fn scan(&mut self, x: &[f64], y: &[f64], cell: f64, near: f64, listed: Option<f64>) -> Option<(f64, (u32, u32))> {
         let n = x.len();
         if self.sorted.len() != n {
             self.sorted.clear();
@@ -134,14 +203,19 @@ impl Proximity {
         }
 
         let (near_sq, cell_sq) = (near * near, cell * cell);
+        let listed_sq = listed.map_or(f64::NEG_INFINITY, |l| l * l);
         let mut best: Option<(f64, (u32, u32))> = None;
         let near_pairs = &mut self.near_pairs;
+        let horizon_pairs = &mut self.horizon_pairs;
         let mut visit = |a: &Entry, b: &Entry| {
             let d_sq = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
             if d_sq < cell_sq {
                 let pair = (a.index.min(b.index), a.index.max(b.index));
                 if d_sq < near_sq {
                     near_pairs.push(pair);
+                }
+                if d_sq < listed_sq {
+                    horizon_pairs.push(pair);
                 }
                 if best.is_none_or(|(bd, bp)| d_sq < bd || (d_sq == bd && pair < bp)) {
                     best = Some((d_sq, pair));
@@ -248,6 +322,30 @@ mod tests {
         }
         prox.update(&[1.0], &[2.0], 0.25, 0.3);
         assert_eq!(prox.min_separation(), f64::INFINITY);
+    }
+
+    #[test]
+    fn neighbours_within_the_horizon_match_all_pairs() {
+        let mut rng = Rng::new(3);
+        let mut prox = Proximity::new();
+        prox.set_horizon(2.0);
+        for trial in 0..100 {
+            let n = 2 + (rng.next_u64() % 200) as usize;
+            let spread = [3.0, 10.0, 40.0][trial % 3];
+            let x: Vec<f64> = (0..n).map(|_| rng.uniform(-spread, spread)).collect();
+            let y: Vec<f64> = (0..n).map(|_| rng.uniform(-spread, spread)).collect();
+            let (min, pairs) = brute(&x, &y, 0.25, 0.3);
+            prox.update(&x, &y, 0.25, 0.3);
+            assert!((prox.min_separation() - min).abs() < 1e-9);
+            assert_eq!(prox.near_pairs(), &pairs[..]);
+            let (_, within) = brute(&x, &y, 0.25, 2.0);
+            for i in 0..n as u32 {
+                let mut expected: Vec<u32> =
+                    within.iter().filter_map(|&(a, b)| (a == i).then_some(b).or((b == i).then_some(a))).collect();
+                expected.sort_unstable();
+                assert_eq!(prox.neighbours(i as usize), &expected[..], "trial {trial}, agent {i}");
+            }
+        }
     }
 
     /// Agents drifting a little every update, so that the kept order is

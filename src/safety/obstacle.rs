@@ -1,0 +1,91 @@
+//! The nearest point of a fixed obstacle to an agent, as the other side of
+//! a barrier ([`Other`]).
+//!
+//! - A circle: its centre, curved, kept at R + r + margin. (The distance to
+//!   a circle's surface is the distance to its centre less R, with the
+//!   centre's curvature 1/ρ.)
+//! - A box: in the box's frame, the agent's centre clamped to the box. Off a
+//!   face (one coordinate inside the box's span) that foot is on a flat
+//!   face: zero curvature. Off a corner it is the corner: curved. Kept at
+//!   r + margin.
+//!
+//! An agent whose centre is inside the box has no nearest point outside it
+//! to keep away from: none (the engine's contact pushes it out).
+
+use super::barrier::Other;
+use crate::geometry::Vec2;
+use crate::world::Obstacle;
+
+/// The barrier's other side for `obstacle` seen from an agent's centre
+/// `p`, keeping `clearance` (m: the agent's radius and the margin) from
+/// its surface.
+#[must_use]
+pub fn nearest(obstacle: &Obstacle, p: Vec2, clearance: f64) -> Option<Other> {
+    let fixed = |point: Vec2, curved: bool, clearance: f64| Other {
+        point,
+        velocity: Vec2::zeros(),
+        acceleration: Vec2::zeros(),
+        curved,
+        clearance,
+        partner: None,
+    };
+    match *obstacle {
+        Obstacle::Circle { center, radius } => Some(fixed(center, true, radius + clearance)),
+        Obstacle::Box { center, half_extents, angle } => {
+            let (sin, cos) = angle.sin_cos();
+            let d = p - center;
+            let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
+            let outside_x = local.x.abs() > half_extents.x;
+            let outside_y = local.y.abs() > half_extents.y;
+            if !outside_x && !outside_y {
+                return None;
+            }
+            let foot = Vec2::new(
+                local.x.clamp(-half_extents.x, half_extents.x),
+                local.y.clamp(-half_extents.y, half_extents.y),
+            );
+            let world = center + Vec2::new(foot.x * cos - foot.y * sin, foot.x * sin + foot.y * cos);
+            Some(fixed(world, outside_x && outside_y, clearance))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The barrier's h is the obstacle's surface distance less the clearance,
+    /// everywhere outside it, for circles and turned boxes.
+    #[test]
+    fn h_is_the_surface_distance_less_the_clearance() {
+        let mut rng = crate::rng::Rng::new(5);
+        let obstacles = [
+            Obstacle::Circle { center: Vec2::new(1.0, -2.0), radius: 1.5 },
+            Obstacle::Box { center: Vec2::new(-1.0, 0.5), half_extents: Vec2::new(0.3, 0.8), angle: 1.0 },
+        ];
+        for _ in 0..2000 {
+            let p = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-6.0, 6.0));
+            for o in &obstacles {
+                let gap = o.gap(p);
+                match nearest(o, p, 0.45) {
+                    Some(_) if gap == 0.0 => {}
+                    Some(other) => {
+                        let h = (p - other.point).norm() - other.clearance;
+                        assert!((h - (gap - 0.45)).abs() < 1e-12, "{o:?} at {p:?}: {h} against {gap}");
+                    }
+                    None => assert_eq!(gap, 0.0),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_box_face_is_flat_and_its_corner_curved() {
+        let o = Obstacle::Box { center: Vec2::zeros(), half_extents: Vec2::new(1.0, 1.0), angle: 0.0 };
+        let face = nearest(&o, Vec2::new(3.0, 0.5), 0.2).unwrap();
+        assert!(!face.curved && (face.point - Vec2::new(1.0, 0.5)).norm() < 1e-15);
+        let corner = nearest(&o, Vec2::new(3.0, 2.5), 0.2).unwrap();
+        assert!(corner.curved && (corner.point - Vec2::new(1.0, 1.0)).norm() < 1e-15);
+        assert!(nearest(&o, Vec2::new(0.5, 0.5), 0.2).is_none());
+    }
+}

@@ -11,7 +11,9 @@
 //! runs the law every fifth step (a 20 Hz controller at dt = 0.01);
 //! `vigil_step_tracked` knows the target only by detections
 //! (`ring-paper-tracked.toml`'s sensing): its ratio to `vigil_step` is the
-//! cost of tracking.
+//! cost of tracking; `vigil_step_safe` filters every command through the
+//! safety filter (DESIGN.md's margin 0.2 m, gain 2 /s, horizon 5 m): its
+//! ratio to `vigil_step` is the filter's cost.
 
 mod common;
 
@@ -23,12 +25,14 @@ use std::time::Duration;
 use vigil::formation::{AgentState, Law, Limits, Slot};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
+use vigil::safety::Settings;
 use vigil::sim::MetricsRecorder;
 use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+use vigil::sim::safety::{SafetyLayer, Surroundings};
 use vigil::sim::timing::ControlTiming;
 use vigil::surveillance::Sensor;
 use vigil::tracking::{DetectionModel, TrackingSpec};
-use vigil::world::validate::TRACKING_DEFAULTS;
+use vigil::world::validate::{SAFETY_DEFAULTS, TRACKING_DEFAULTS};
 
 const DT: f64 = 0.01;
 
@@ -63,7 +67,12 @@ fn plant_with(n: usize, no_slip: NoSlip, ccd: bool) -> PhysicsPlant {
 }
 
 fn plant_timed(n: usize, no_slip: NoSlip, ccd: bool, timing: ControlTiming) -> PhysicsPlant {
-    plant_full(n, no_slip, ccd, timing, None)
+    plant_full(n, no_slip, ccd, timing, None, None)
+}
+
+/// The default plant with the safety filter at DESIGN.md's settings.
+fn plant_safe(n: usize) -> PhysicsPlant {
+    plant_full(n, NoSlip::Ideal, true, ControlTiming::default(), None, Some(SAFETY_DEFAULTS))
 }
 
 /// The sensing of `ring-paper-tracked.toml`: σ 0.1 m and 1°, 50 ms late,
@@ -82,6 +91,7 @@ fn plant_full(
     ccd: bool,
     timing: ControlTiming,
     tracking: Option<TrackingSpec>,
+    safety: Option<Settings>,
 ) -> PhysicsPlant {
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
@@ -97,6 +107,9 @@ fn plant_full(
     }
     if let Some(spec) = tracking {
         builder = builder.tracking(spec, 1);
+    }
+    if let Some(settings) = safety {
+        builder = builder.safety(settings);
     }
     let mut plant = builder.build().unwrap();
     // Past the initial transient.
@@ -188,8 +201,14 @@ fn physics(c: &mut Criterion) {
         });
         let mut p = None;
         group.bench_with_input(BenchmarkId::new("vigil_step_tracked", n), &n, |b, &n| {
-            let p =
-                p.get_or_insert_with(|| plant_full(n, NoSlip::Ideal, true, ControlTiming::default(), Some(tracking())));
+            let p = p.get_or_insert_with(|| {
+                plant_full(n, NoSlip::Ideal, true, ControlTiming::default(), Some(tracking()), None)
+            });
+            b.iter(|| p.step())
+        });
+        let mut p = None;
+        group.bench_with_input(BenchmarkId::new("vigil_step_safe", n), &n, |b, &n| {
+            let p = p.get_or_insert_with(|| plant_safe(n));
             b.iter(|| p.step())
         });
         let mut p = None;
@@ -204,5 +223,51 @@ fn physics(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, physics);
+/// The safety filter alone, on the state of `vigil_step_safe`'s formation:
+/// every agent's neighbours read and its command filtered (`prepare` once,
+/// then `filter` for each agent). Throughput in agents: the time per
+/// element is the filter's cost per agent.
+fn safety_filter(c: &mut Criterion) {
+    let mut group = c.benchmark_group("safety");
+    group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(20);
+    for n in [100, 1_000, 10_000] {
+        group.throughput(Throughput::Elements(n as u64));
+        let mut state = None;
+        group.bench_with_input(BenchmarkId::new("filter_per_agent", n), &n, |b, &n| {
+            let (layer, x, y, velocity, speed, heading, commands, limits, time) = state.get_or_insert_with(|| {
+                let plant = plant_safe(n);
+                let agents: Vec<_> = (0..n).map(|i| plant.agent(i)).collect();
+                let x: Vec<f64> = agents.iter().map(|z| z.x).collect();
+                let y: Vec<f64> = agents.iter().map(|z| z.y).collect();
+                let velocity: Vec<Vec2> = (0..n).map(|i| plant.velocity(i)).collect();
+                let speed: Vec<f64> = agents.iter().map(|z| z.speed).collect();
+                let heading: Vec<(f64, f64)> = agents.iter().map(|z| z.heading.sin_cos()).collect();
+                let commands: Vec<_> = (0..n).map(|i| plant.command(i)).collect();
+                let layer = SafetyLayer::new(SAFETY_DEFAULTS, 0.25, Vec::new(), Some(0.0));
+                let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
+                (layer, x, y, velocity, speed, heading, commands, limits, plant.time())
+            });
+            b.iter(|| {
+                let world = Surroundings {
+                    x,
+                    y,
+                    velocity,
+                    speed,
+                    heading,
+                    alive: None,
+                    target: Some(leaders().path.at(*time)),
+                };
+                layer.prepare(&world, limits, DT);
+                let mut sum = 0.0;
+                for (i, c) in commands.iter().enumerate() {
+                    sum += layer.filter(*time, i, *c, &world).accel;
+                }
+                sum
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, physics, safety_filter);
 criterion_main!(benches);

@@ -26,20 +26,23 @@
 //! Neither knows the other's acceleration, so the pair splits R: agent i
 //! asks itself for Rᵢ and assumes the other's r̈ is 0, the other does the
 //! same, and Rᵢ + Rⱼ = R keeps the pair's condition when both meet
-//! theirs. Robotarium's decentralised certificates split it in half. Here
-//! each takes its *capability* (cᵢ: the most e·r̈ᵢ its limits allow this
-//! step) less half the pair's joint slack:
+//! theirs. Robotarium's decentralised certificates split it in half, and
+//! so does Vigil while each can do its half. cᵢ, the agent's *capability*,
+//! is the most e·r̈ᵢ its limits allow this step; when one cannot do its
+//! half (stopped with no reverse, or at its lowest speed and pointed at the
+//! other), the other takes what it cannot:
 //!
 //! ```text
-//! Rᵢ = cᵢ − (cᵢ + cⱼ − R)/2 = (R + cᵢ − cⱼ)/2
+//! Rᵢ = R/2 + δᵢ,   δᵢ = max(R/2 − cⱼ, min(0, cᵢ − R/2))
 //! ```
 //!
-//! Equal agents split R in half; both constraints are feasible exactly when
-//! the pair's is (R ≤ cᵢ + cⱼ); and when one cannot give way (stopped with
-//! no reverse, or at its lowest speed and pointed at the other) the other
-//! takes the rest, where a fixed half would leave the pair short. Both
-//! compute the same cᵢ, cⱼ from the same states, so the split is consistent
-//! without a message.
+//! δᵢ = 0 while R/2 ≤ cᵢ and R/2 ≤ cⱼ; δⱼ = −δᵢ, so Rᵢ + Rⱼ = R; and both
+//! constraints are feasible exactly when the pair's is (R ≤ cᵢ + cⱼ), where
+//! a fixed half would leave the pair short. Both compute the same cᵢ, cⱼ
+//! from the same states, so the split is consistent without a message.
+//! Rᵢ ≤ max(R/2, R − cⱼ) bounds it from the pair's distance and speeds
+//! alone, which is what lets far neighbours be passed over cheaply
+//! ([`filter`](super::filter)).
 
 use super::qp::Constraint;
 use crate::geometry::Vec2;
@@ -96,10 +99,12 @@ pub fn constraint(agent: &Agent, other: &Other, gain: f64) -> Option<(f64, f64, 
 }
 
 /// The agent's part of a barrier shared with a partner: b = R becomes
-/// Rᵢ = (R + cᵢ − cⱼ)/2, with `own` = cᵢ and `partner` = cⱼ (module docs).
+/// Rᵢ = R/2 + δᵢ, with `own` = cᵢ and `partner` = cⱼ (module docs).
 #[must_use]
 pub fn shared(c: Constraint, own: f64, partner: f64) -> Constraint {
-    Constraint { a: c.a, b: 0.5 * (c.b + own - partner) }
+    let half = 0.5 * c.b;
+    let shift = (half - partner).max((own - half).min(0.0));
+    Constraint { a: c.a, b: half + shift }
 }
 
 #[cfg(test)]

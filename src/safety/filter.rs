@@ -22,17 +22,25 @@
 //!
 //! 1. The law's command clamped to the limits (|ω| ≤ ω_max, u in the
 //!    speed window over the step, |u| ≤ u_max: [`Bounds`]).
-//! 2. Each other's constraint; one that every command within the limits
-//!    meets is dropped (it cannot change the answer).
-//! 3. If the clamped command meets the rest, it stands: [`Verdict::Unchanged`].
-//! 4. Otherwise the exact QP ([`qp::solve`](super::qp::solve)) over the
-//!    constraints and the limits' box: [`Verdict::Filtered`].
+//! 2. Each obstacle's and the target's constraint, and each neighbour's
+//!    that could be violated: a neighbour is passed over when its share of
+//!    R cannot exceed −|r̈| at the command (e·r̈ ≥ −|r̈| whatever e), from a
+//!    bound on R that needs only the squared distance and the relative
+//!    velocity ([`Neighbours::reach`]): R ≤ 2γ|ṙ_rel| − γ²h, as
+//!    ḣ ≥ −|ṙ_rel| and the curvature term is never positive.
+//! 3. If the clamped command meets them all, it stands: [`Verdict::Unchanged`].
+//! 4. Otherwise the exact QP ([`qp::minimiser`](super::qp::minimiser)) over
+//!    those constraints and the limits' box, then the neighbours passed
+//!    over are tested again at its answer (whose |r̈| may be larger): any
+//!    it violates joins and the QP is solved again. The answer meets every
+//!    constraint and is optimal for a subset of them, so it is the QP's
+//!    over all: [`Verdict::Filtered`].
 //! 5. Nothing feasible: brake as hard as the limits allow (u at its lower
 //!    bound) and turn at ω_max away from the nearest other (to the right
 //!    when it is dead ahead or behind): [`Verdict::Infeasible`].
 
 use super::barrier::{Agent, Other, constraint, shared};
-use super::qp::{Constraint, Solution, solve};
+use super::qp::{Constraint, minimiser};
 use crate::formation::Limits;
 use crate::geometry::Vec2;
 
@@ -57,6 +65,14 @@ impl Bounds {
         let lo = ((limits.speed_min - speed) / dt).clamp(-u, u);
         let hi = ((limits.speed_max - speed) / dt).clamp(-u, u);
         Self { turn_rate_max: limits.turn_rate_max, accel: [lo, hi.max(lo)] }
+    }
+
+    /// The most |r̈| = |(v·ω, u)| the box allows at `speed`, m/s².
+    #[must_use]
+    pub fn most_accel(&self, speed: f64) -> f64 {
+        let turn = if self.turn_rate_max.is_finite() { speed * self.turn_rate_max } else { f64::INFINITY };
+        let accel = self.accel[0].abs().max(self.accel[1].abs());
+        (turn * turn + accel * accel).sqrt()
     }
 
     fn clamp(&self, x: [f64; 2]) -> [f64; 2] {
@@ -150,6 +166,8 @@ pub struct Settings {
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
     constraints: Vec<Constraint>,
+    /// Which neighbours' constraints are in `constraints`, or were tested.
+    taken: Vec<bool>,
 }
 
 /// The weights (ℓ², 1) of the norm at `speed` (see the module docs).
@@ -168,52 +186,146 @@ pub fn capability(speed: f64, heading: (f64, f64), away: Vec2, bounds: &Bounds) 
     bounds.max_of([speed * (-away.x * sin + away.y * cos), away.x * cos + away.y * sin])
 }
 
-/// Filters the law's command `law` = (ω, u) for `agent` against `others`
-/// (see the module docs for the steps).
+/// The other agents near one agent, as [`decide`] reads them: in order of
+/// a lower bound on their distance, so that the scan can stop at the first
+/// one too far to matter.
+pub trait Neighbours {
+    fn len(&self) -> usize;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// A lower bound on neighbour `k`'s centre distance now (m,
+    /// non-decreasing in `k`; +∞ from the first beyond the horizon on),
+    /// and its centre (x, y, m), its velocity over the ground (m/s) and a
+    /// lower bound on its capability along any direction (m/s²: 0 when it
+    /// can hold its speed), for the cheap test.
+    fn entry(&self, k: usize) -> (f64, [f64; 5]);
+    /// Bounds for the scan: every neighbour at centre distance ρ has
+    /// |ṙ_rel| ≤ `.0` + `.1`·ρ (m/s, and 1/s), and no neighbour's
+    /// capability is below `.2` (m/s², as in [`state`](Self::state)).
+    fn bounds(&self) -> (f64, f64, f64);
+    /// Centres farther than this (m) are beyond the horizon.
+    fn horizon(&self) -> f64;
+    /// Neighbour `k` as a barrier's other side seen from `position`, its
+    /// capability along the direction away from `position` as `partner`
+    /// (None for one that does not filter its own command).
+    fn other(&self, k: usize, position: Vec2) -> Other;
+    /// Radii and margin kept between two agents' centres, m.
+    fn clearance(&self) -> f64;
+}
+
+/// Filters the law's command `law` = (ω, u) for `agent` against its
+/// `neighbours` and the `fixed` others (obstacles, the target), with the
+/// barrier gain γ = `gain` (see the module docs for the steps).
 pub fn decide(
     law: [f64; 2],
     agent: &Agent,
-    others: impl IntoIterator<Item = Other>,
+    neighbours: &impl Neighbours,
+    fixed: impl IntoIterator<Item = Other>,
     gain: f64,
     bounds: &Bounds,
     work: &mut Workspace,
 ) -> Decision {
     let clamped = bounds.clamp(law);
-    let constraints = &mut work.constraints;
+    let Workspace { constraints, taken } = work;
     constraints.clear();
-    let mut violated = false;
+    taken.clear();
     // The nearest other, for the fallback: (h, the unit vector from it).
-    let mut nearest: Option<(f64, [f64; 2])> = None;
-    for other in others {
-        let Some((h, _, c)) = constraint(agent, &other, gain) else { continue };
-        let c = match other.partner {
-            Some(partner) => shared(c, bounds.max_of(c.a), partner),
-            None => c,
-        };
+    let mut nearest: Option<(f64, Vec2)> = None;
+    let mut add = |other: &Other, constraints: &mut Vec<Constraint>| -> Option<Constraint> {
+        let (h, _, c) = constraint(agent, other, gain)?;
         if nearest.is_none_or(|(best, _)| h < best) {
-            let d = agent.position - other.point;
-            let rho = d.norm();
-            nearest = Some((h, [d.x / rho, d.y / rho]));
+            nearest = Some((h, (agent.position - other.point).normalize()));
         }
-        if bounds.min_of(c.a) >= c.b {
+        let c = other.partner.map_or(c, |partner| shared(c, bounds.max_of(c.a), partner));
+        constraints.push(c);
+        Some(c)
+    };
+    let own = agent.speed * Vec2::new(agent.heading.1, agent.heading.0);
+    let most = bounds.most_accel(agent.speed);
+    for other in fixed {
+        // Kept alone, b ≤ 2γ|ṙ_rel| − γ²h + |r̈_other|, and a·x ≥ −|r̈| for
+        // every command: one that cannot bind anywhere in the limits' box
+        // is left out (it cannot change the answer).
+        let h = (2.0 * gain * (own - other.velocity).norm() + most + other.acceleration.norm()) / (gain * gain);
+        if other.partner.is_none() && (agent.position - other.point).norm_squared() >= (other.clearance + h).powi(2) {
             continue;
         }
-        violated |= c.a[0] * clamped[0] + c.a[1] * clamped[1] < c.b;
-        constraints.push(c);
+        add(&other, constraints);
     }
-    if !violated {
+    // |r̈| at a command: e·r̈ ≥ −|r̈| whatever e.
+    let reach = |x: [f64; 2]| ((agent.speed * x[0]).powi(2) + x[1] * x[1]).sqrt();
+    let clearance = neighbours.clearance();
+    let horizon_sq = neighbours.horizon().powi(2);
+    let (sin, cos) = agent.heading;
+    let (vx, vy) = (agent.speed * cos, agent.speed * sin);
+    let (px, py) = (agent.position.x, agent.position.y);
+    let (two_gain, inv_gain_sq) = (2.0 * gain, 1.0 / (gain * gain));
+    let (speed_bound, speed_per_metre, capability_floor) = neighbours.bounds();
+    // |ṙ_rel| ≤ s₀ + s₁ρ: the threshold grows with ρ, and ρ clears it when
+    // ρ(1 − 2s₁/γ) ≥ clearance + (2γ s₀ + need)/γ².
+    let shrink = 1.0 - 2.0 * speed_per_metre / gain;
+    // One pass, nearest first, over the neighbours not yet taken at the
+    // command whose |r̈| is `accel`: those the cheap test cannot clear join;
+    // the pass stops at the first whose distance floor is beyond any
+    // threshold the test could give. Returns whether a joiner violates `x`.
+    let mut scan = |accel: f64, x: Option<[f64; 2]>, taken: &mut Vec<bool>, constraints: &mut Vec<Constraint>| {
+        let need_most = (2.0 * accel).max(accel - capability_floor);
+        // Centres beyond this clear any threshold the test could give.
+        let farthest = if shrink > 0.0 {
+            (clearance + (two_gain * speed_bound + need_most) * inv_gain_sq) / shrink
+        } else {
+            f64::INFINITY
+        };
+        let beyond_sq = (farthest * farthest).min(horizon_sq);
+        let mut violated = false;
+        for k in 0..neighbours.len() {
+            let (floor, [qx, qy, qvx, qvy, capability_low]) = neighbours.entry(k);
+            if floor >= farthest {
+                break;
+            }
+            let (dx, dy) = (px - qx, py - qy);
+            let d_sq = dx * dx + dy * dy;
+            if d_sq >= beyond_sq || taken.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            // Rᵢ ≤ max(R/2, R − cⱼ) ≤ −|r̈| when R̄ ≤ min(−2|r̈|, cⱼ − |r̈|).
+            let need = (2.0 * accel).max(accel - capability_low);
+            let (rx, ry) = (vx - qvx, vy - qvy);
+            let h = (two_gain * (rx * rx + ry * ry).sqrt() + need) * inv_gain_sq;
+            if d_sq >= (clearance + h) * (clearance + h) {
+                continue;
+            }
+            if taken.len() <= k {
+                taken.resize(k + 1, false);
+            }
+            taken[k] = true;
+            let c = add(&neighbours.other(k, agent.position), constraints);
+            violated |= x.is_some_and(|x| c.is_some_and(|c| c.a[0] * x[0] + c.a[1] * x[1] < c.b));
+        }
+        violated
+    };
+    scan(reach(clamped), None, taken, constraints);
+    let meets = |x: [f64; 2], c: &Constraint| c.a[0] * x[0] + c.a[1] * x[1] >= c.b;
+    if constraints.iter().all(|c| meets(clamped, c)) {
         return Decision { command: law, verdict: Verdict::Unchanged };
     }
     bounds.constraints(constraints);
-    match solve(law, weights(agent.speed), constraints) {
-        Solution::Feasible { x, .. } => Decision { command: bounds.clamp(x), verdict: Verdict::Filtered },
-        Solution::Infeasible => {
+    let weights = weights(agent.speed);
+    loop {
+        let Some(x) = minimiser(law, weights, constraints) else {
             let (sin, cos) = agent.heading;
             // e · n_θ: which side of the heading points away from the nearest.
-            let side = nearest.map_or(0.0, |(_, e)| -e[0] * sin + e[1] * cos);
+            let side = nearest.map_or(0.0, |(_, e)| -e.x * sin + e.y * cos);
             let w = if bounds.turn_rate_max.is_finite() { bounds.turn_rate_max } else { 0.0 };
             let turn = if side > 0.0 { w } else { -w };
-            Decision { command: [turn, bounds.accel[0]], verdict: Verdict::Infeasible }
+            return Decision { command: [turn, bounds.accel[0]], verdict: Verdict::Infeasible };
+        };
+        let x = bounds.clamp(x);
+        // The neighbours passed over, tested again at the answer: one it
+        // violates joins, and the QP is solved again.
+        if !scan(reach(x), Some(x), taken, constraints) {
+            return Decision { command: x, verdict: Verdict::Filtered };
         }
     }
 }
@@ -227,6 +339,97 @@ mod tests {
 
     fn agent(x: f64, y: f64, heading: f64, speed: f64) -> Agent {
         Agent { position: Vec2::new(x, y), speed, heading: heading.sin_cos() }
+    }
+
+    /// No neighbours: every other is passed as fixed.
+    struct Alone;
+
+    impl Neighbours for Alone {
+        fn len(&self) -> usize {
+            0
+        }
+        fn entry(&self, _: usize) -> (f64, [f64; 5]) {
+            unreachable!()
+        }
+        fn bounds(&self) -> (f64, f64, f64) {
+            (0.0, 0.0, 0.0)
+        }
+        fn horizon(&self) -> f64 {
+            f64::INFINITY
+        }
+        fn other(&self, _: usize, _: Vec2) -> Other {
+            unreachable!()
+        }
+        fn clearance(&self) -> f64 {
+            0.7
+        }
+    }
+
+    /// Neighbours as a list, nearest first; each shares its barrier with
+    /// the capability given. `.1` is the agent's velocity.
+    struct Listed(Vec<Other>, Vec2);
+
+    impl Neighbours for Listed {
+        fn len(&self) -> usize {
+            self.0.len()
+        }
+        fn entry(&self, k: usize) -> (f64, [f64; 5]) {
+            let o = &self.0[k];
+            // The partners' capabilities are drawn ≥ 0 below.
+            (o.point.norm(), [o.point.x, o.point.y, o.velocity.x, o.velocity.y, 0.0])
+        }
+        fn bounds(&self) -> (f64, f64, f64) {
+            (self.0.iter().map(|o| (o.velocity - self.1).norm()).fold(0.0, f64::max), 0.0, 0.0)
+        }
+        fn horizon(&self) -> f64 {
+            f64::INFINITY
+        }
+        fn other(&self, k: usize, _: Vec2) -> Other {
+            self.0[k]
+        }
+        fn clearance(&self) -> f64 {
+            0.7
+        }
+    }
+
+    /// Passing far neighbours over and testing them again at the answer
+    /// gives the decision of taking every neighbour's constraint.
+    #[test]
+    fn passing_neighbours_over_changes_no_decision() {
+        let mut rng = crate::rng::Rng::new(8);
+        let (mut changed, mut passed) = (0, 0);
+        for _ in 0..3000 {
+            let speed = rng.uniform(0.0, 3.0);
+            let a = agent(0.0, 0.0, rng.uniform(-3.2, 3.2), speed);
+            let bounds = Bounds::new(&LIMITS, speed, 0.01);
+            let mut others: Vec<Other> = (0..1 + rng.next_u64() % 8)
+                .map(|_| {
+                    let (r, bearing, heading) = (rng.uniform(0.5, 6.0), rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2));
+                    Other {
+                        point: r * Vec2::new(bearing.cos(), bearing.sin()),
+                        velocity: rng.uniform(0.0, 3.0) * Vec2::new(heading.cos(), heading.sin()),
+                        acceleration: Vec2::zeros(),
+                        curved: true,
+                        clearance: 0.7,
+                        partner: Some(rng.uniform(0.0, 5.0)),
+                    }
+                })
+                .collect();
+            others.sort_by(|p, q| p.point.norm().total_cmp(&q.point.norm()));
+            let law = [rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0)];
+            let mut work = Workspace::default();
+            let all = decide(law, &a, &Alone, others.iter().copied(), 2.0, &bounds, &mut work);
+            let own = a.speed * Vec2::new(a.heading.1, a.heading.0);
+            let lazy = decide(law, &a, &Listed(others.clone(), own), [], 2.0, &bounds, &mut work);
+            passed += others.len() - work.taken.iter().filter(|&&t| t).count();
+            assert_eq!(all.verdict, lazy.verdict);
+            if all.verdict == Verdict::Filtered {
+                changed += 1;
+                let gap = (all.command[0] - lazy.command[0]).abs().max((all.command[1] - lazy.command[1]).abs());
+                assert!(gap < 1e-9, "{all:?} against {lazy:?}");
+            }
+        }
+        assert!(changed > 300 && passed > 1000, "{changed} filtered, {passed} neighbours passed over");
     }
 
     fn disc(x: f64, y: f64) -> Other {
@@ -244,7 +447,7 @@ mod tests {
     fn a_far_other_leaves_the_law_alone() {
         let a = agent(0.0, 0.0, 0.0, 1.0);
         let bounds = Bounds::new(&LIMITS, 1.0, 0.01);
-        let d = decide([0.4, 1.0], &a, [disc(10.0, 0.0)], 2.0, &bounds, &mut Workspace::default());
+        let d = decide([0.4, 1.0], &a, &Alone, [disc(10.0, 0.0)], 2.0, &bounds, &mut Workspace::default());
         assert_eq!(d, Decision { command: [0.4, 1.0], verdict: Verdict::Unchanged });
     }
 
@@ -258,7 +461,7 @@ mod tests {
         let other = disc(2.5, 0.5);
         let bounds = Bounds::new(&LIMITS, 2.0, 0.01);
         let law = [0.0, 1.0];
-        let d = decide(law, &a, [other], 2.0, &bounds, &mut Workspace::default());
+        let d = decide(law, &a, &Alone, [other], 2.0, &bounds, &mut Workspace::default());
         assert_eq!(d.verdict, Verdict::Filtered);
         let (_, _, c) = constraint(&a, &other, 2.0).unwrap();
         let [w, u] = d.command;
@@ -285,12 +488,12 @@ mod tests {
         // meet the condition; turn right, brake fully.
         let a = agent(0.0, 0.0, 0.0, 3.0);
         let bounds = Bounds::new(&LIMITS, 3.0, 0.01);
-        let d = decide([0.0, 0.0], &a, [disc(0.6, 0.1)], 5.0, &bounds, &mut Workspace::default());
+        let d = decide([0.0, 0.0], &a, &Alone, [disc(0.6, 0.1)], 5.0, &bounds, &mut Workspace::default());
         assert_eq!(d, Decision { command: [-3.0, -3.0], verdict: Verdict::Infeasible });
         // Dead ahead: to the right.
-        let d = decide([0.0, 0.0], &a, [disc(0.6, 0.0)], 5.0, &bounds, &mut Workspace::default());
+        let d = decide([0.0, 0.0], &a, &Alone, [disc(0.6, 0.0)], 5.0, &bounds, &mut Workspace::default());
         assert_eq!(d.command[0], -3.0);
-        let d = decide([0.0, 0.0], &a, [disc(0.6, -0.1)], 5.0, &bounds, &mut Workspace::default());
+        let d = decide([0.0, 0.0], &a, &Alone, [disc(0.6, -0.1)], 5.0, &bounds, &mut Workspace::default());
         assert_eq!(d.command[0], 3.0);
     }
 

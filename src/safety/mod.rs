@@ -18,5 +18,5 @@ pub mod obstacle;
 pub mod qp;
 
 pub use barrier::{Agent, Other, constraint, shared};
-pub use filter::{Bounds, Decision, Settings, Verdict, Workspace, capability, decide};
+pub use filter::{Bounds, Decision, Neighbours, Settings, Verdict, Workspace, capability, decide};
 pub use qp::{Constraint, Solution, box_constraints, solve};

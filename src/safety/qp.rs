@@ -13,8 +13,9 @@
 //! that point is feasible), or a vertex where two lines meet. The nearest
 //! feasible candidate among those m + m(m−1)/2 points is the exact minimiser
 //! (the polygon's boundary is made of those edges and vertices); none means
-//! the constraints cannot all be met. O(m³) with m the constraints, which
-//! for an agent and its few neighbours is a handful.
+//! the constraints cannot all be met. Only lines that x₀ violates (v of
+//! them) can be active alone, and every vertex optimum has one among its
+//! two ([`minimiser`]): O(v·m²) with m the constraints, v usually 1.
 
 /// One constraint a · x ≥ b on x = (ω, u).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,47 +42,9 @@ pub const ACTIVE_TOL: f64 = 1e-9;
 /// Solves the problem above (see the module docs).
 #[must_use]
 pub fn solve(x0: [f64; 2], weights: [f64; 2], constraints: &[Constraint]) -> Solution {
-    let root = [weights[0].sqrt(), weights[1].sqrt()];
-    // In y = W^½ x: a·x ≥ b becomes (a / W^½)·y ≥ b.
-    let lines: Vec<([f64; 2], f64)> = constraints.iter().map(|c| ([c.a[0] / root[0], c.a[1] / root[1]], c.b)).collect();
-    let y0 = [x0[0] * root[0], x0[1] * root[1]];
-    let feasible = |y: [f64; 2]| {
-        lines.iter().all(|(a, b)| {
-            let scale = 1.0 + b.abs() + (a[0] * y[0]).abs() + (a[1] * y[1]).abs();
-            a[0] * y[0] + a[1] * y[1] - b >= -FEASIBILITY_TOL * scale
-        })
-    };
-    let distance = |y: [f64; 2]| (y[0] - y0[0]).powi(2) + (y[1] - y0[1]).powi(2);
-    let mut best: Option<[f64; 2]> = feasible(y0).then_some(y0);
-    if best.is_none() {
-        let mut consider = |y: [f64; 2]| {
-            if y[0].is_finite() && y[1].is_finite() && feasible(y) && best.is_none_or(|b| distance(y) < distance(b)) {
-                best = Some(y);
-            }
-        };
-        for (a, b) in &lines {
-            let norm = a[0] * a[0] + a[1] * a[1];
-            if norm > 0.0 {
-                // The foot of y₀ on the line a·y = b.
-                let t = (b - (a[0] * y0[0] + a[1] * y0[1])) / norm;
-                consider([y0[0] + t * a[0], y0[1] + t * a[1]]);
-            }
-        }
-        for i in 0..lines.len() {
-            for j in i + 1..lines.len() {
-                let ((a, b), (c, d)) = (lines[i], lines[j]);
-                let det = a[0] * c[1] - a[1] * c[0];
-                let scale = (a[0].hypot(a[1])) * (c[0].hypot(c[1]));
-                if det.abs() > 1e-14 * scale {
-                    consider([(b * c[1] - d * a[1]) / det, (a[0] * d - c[0] * b) / det]);
-                }
-            }
-        }
-    }
-    match best {
+    match minimiser(x0, weights, constraints) {
         None => Solution::Infeasible,
-        Some(y) => {
-            let x = [y[0] / root[0], y[1] / root[1]];
+        Some(x) => {
             let active = constraints
                 .iter()
                 .enumerate()
@@ -94,6 +57,78 @@ pub fn solve(x0: [f64; 2], weights: [f64; 2], constraints: &[Constraint]) -> Sol
             Solution::Feasible { x, active }
         }
     }
+}
+
+/// The minimiser alone (None: infeasible), without allocating.
+///
+/// Only constraints that x₀ violates can be active alone at the optimum,
+/// and every vertex optimum has at least one of them among its two (the
+/// KKT conditions: if x₀ met both, moving from x₀ to the vertex could not
+/// shorten the distance), so the candidates are the feet on the violated
+/// lines and the vertices they make with every other line. A violated
+/// line's foot is the nearest point of its half-plane, a lower bound on the
+/// optimum: the first foot that is feasible is the answer.
+#[must_use]
+pub fn minimiser(x0: [f64; 2], weights: [f64; 2], constraints: &[Constraint]) -> Option<[f64; 2]> {
+    let root = [weights[0].sqrt(), weights[1].sqrt()];
+    // In y = W^½ x: a·x ≥ b becomes (a / W^½)·y ≥ b.
+    let line = |c: &Constraint| ([c.a[0] / root[0], c.a[1] / root[1]], c.b);
+    let y0 = [x0[0] * root[0], x0[1] * root[1]];
+    let slack = |(a, b): ([f64; 2], f64), y: [f64; 2]| {
+        let scale = 1.0 + b.abs() + (a[0] * y[0]).abs() + (a[1] * y[1]).abs();
+        (a[0] * y[0] + a[1] * y[1] - b, FEASIBILITY_TOL * scale)
+    };
+    let feasible = |y: [f64; 2]| {
+        constraints.iter().all(|c| {
+            let (s, tol) = slack(line(c), y);
+            s >= -tol
+        })
+    };
+    let violated = |c: &Constraint| {
+        let (s, tol) = slack(line(c), y0);
+        s < -tol
+    };
+    if !constraints.iter().any(violated) {
+        return Some(x0);
+    }
+    let back = |y: [f64; 2]| [y[0] / root[0], y[1] / root[1]];
+    let distance = |y: [f64; 2]| (y[0] - y0[0]).powi(2) + (y[1] - y0[1]).powi(2);
+    for c in constraints.iter().filter(|c| violated(c)) {
+        let (a, b) = line(c);
+        let norm = a[0] * a[0] + a[1] * a[1];
+        if norm > 0.0 {
+            // The foot of y₀ on the line a·y = b.
+            let t = (b - (a[0] * y0[0] + a[1] * y0[1])) / norm;
+            let foot = [y0[0] + t * a[0], y0[1] + t * a[1]];
+            if foot[0].is_finite() && foot[1].is_finite() && feasible(foot) {
+                return Some(back(foot));
+            }
+        }
+    }
+    let mut best: Option<[f64; 2]> = None;
+    for (i, ci) in constraints.iter().enumerate() {
+        if !violated(ci) {
+            continue;
+        }
+        let (a, b) = line(ci);
+        for (j, cj) in constraints.iter().enumerate() {
+            // A pair of violated lines once, from its lower index.
+            if j == i || (j < i && violated(cj)) {
+                continue;
+            }
+            let (c, d) = line(cj);
+            let det = a[0] * c[1] - a[1] * c[0];
+            let scale = (a[0].hypot(a[1])) * (c[0].hypot(c[1]));
+            if det.abs() > 1e-14 * scale {
+                let y = [(b * c[1] - d * a[1]) / det, (a[0] * d - c[0] * b) / det];
+                if y[0].is_finite() && y[1].is_finite() && best.is_none_or(|b| distance(y) < distance(b)) && feasible(y)
+                {
+                    best = Some(y);
+                }
+            }
+        }
+    }
+    best.map(back)
 }
 
 /// The box lo ≤ x ≤ hi as four constraints (bounds that are not finite are left out).

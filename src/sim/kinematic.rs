@@ -24,7 +24,6 @@
 
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
-use super::physics::proximity::Proximity;
 use super::ring::{LiveRing, coast};
 use super::safety::{SafetyLayer, Surroundings};
 use super::sensing::{EstimateView, TargetSensing};
@@ -78,8 +77,6 @@ pub struct KinematicPlant {
 #[derive(Debug, Clone)]
 struct Safety {
     layer: SafetyLayer,
-    proximity: Proximity,
-    radius: f64,
     x: Vec<f64>,
     y: Vec<f64>,
     velocity: Vec<Vec2>,
@@ -125,13 +122,9 @@ impl KinematicPlant {
     /// agents of `radius` (m) among `obstacles` and the `target` (its path
     /// and radius, m).
     pub fn safety(&mut self, settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target: Option<(Path, f64)>) {
-        let mut proximity = Proximity::new();
-        proximity.set_horizon(settings.horizon);
         let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
         self.safety = Some(Box::new(Safety {
             layer: SafetyLayer::new(settings, radius, obstacles, target_radius),
-            proximity,
-            radius,
             x: Vec::new(),
             y: Vec::new(),
             velocity: Vec::new(),
@@ -400,9 +393,20 @@ impl KinematicPlant {
             safety
                 .velocity
                 .extend(safety.trig.iter().zip(speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
-            safety.proximity.update(&safety.x, &safety.y, safety.radius, 0.0);
         }
         let target_now = self.safety.as_ref().and_then(|s| s.target.as_ref()).map(|p| p.at(time));
+        if let Some(safety) = self.safety.as_deref_mut() {
+            let world = Surroundings {
+                x: &safety.x,
+                y: &safety.y,
+                velocity: &safety.velocity,
+                speed: &safety.speed,
+                heading: &safety.trig,
+                alive: (!still).then_some(ring.alive_mask()),
+                target: target_now,
+            };
+            safety.layer.prepare(&world, &self.limits, dt);
+        }
         for i in 0..n {
             let state = AgentState::new(x[i], y[i], heading[i], speed[i]);
             let alive = still || ring.alive(i);
@@ -437,10 +441,7 @@ impl KinematicPlant {
                         alive: (!still).then_some(ring.alive_mask()),
                         target: target_now,
                     };
-                    let neighbours = safety.proximity.neighbours(i);
-                    let trig = safety.trig[i];
-                    let filtered =
-                        safety.layer.filter(time, i, command, state.speed, trig, neighbours, &world, &self.limits, dt);
+                    let filtered = safety.layer.filter(time, i, command, &world);
                     command = self.limits.saturate(filtered, state.speed, dt);
                 } else {
                     safety.layer.skip(i);

@@ -1,7 +1,7 @@
 //! The safety filter between the controller and the actuators: for each
 //! agent, the other sides of its barriers (neighbours within the horizon,
-//! from the proximity grid; every obstacle's nearest point; the target)
-//! handed to [`safety::decide`](crate::safety::decide), and what it did.
+//! obstacles' nearest points, the target) handed to
+//! [`safety::decide`](crate::safety::decide), and what it did.
 //!
 //! The filter reads everyone's true state now, as a bumper or a lidar
 //! would, not the target's estimate or the law's noisy self-knowledge: it
@@ -9,17 +9,41 @@
 //! formation law believes. It runs at every step, on the command acting
 //! then (after the controller's period and latency), before the limits.
 //!
-//! Another live agent shares each pair's barrier, each taking its
-//! capability less half the pair's slack (see
-//! [`barrier`](crate::safety::barrier)); a failed agent, coasting and not
-//! filtering, is kept away from in full. The target's acceleration is known.
+//! Another live agent shares each pair's barrier (half each while both
+//! can, see [`barrier`](crate::safety::barrier)); a failed agent, coasting
+//! and not filtering, is kept away from in full. The target's acceleration
+//! is known.
+//!
+//! # Neighbours
+//!
+//! A Verlet list: the proximity grid lists, for every agent, the others
+//! whose surfaces are within the horizon plus [`SKIN`], nearest first. The
+//! list is rebuilt only once some agent has moved more than half the skin
+//! beyond the rigid motion that best carries the team from where it was
+//! then (two agents cannot have closed by more than the skin, so no pair
+//! within the horizon is missing, and each listed distance less the skin
+//! is a floor under the distance now). A formation that travels and turns
+//! together keeps its list. Each
+//! step the filter reads an agent's neighbours nearest first, passes over
+//! the far ones with a bound ([`decide`](crate::safety::decide)'s step 2),
+//! and stops at the first whose floor is beyond any threshold the bound
+//! could give. That threshold needs a bound on the relative speed of any
+//! neighbour: the team's velocities are fitted by a rigid motion (a
+//! velocity at its centre and a turn rate ω, least squares), and
+//! |ṙᵢ − Vⱼ| ≤ (i's deviation from it) + |ω|·ρ + (the largest deviation).
+//! In a settled formation, travelling or turning, that stops the scan
+//! after a handful.
 
 use crate::formation::{Command, Limits, PointState};
 use crate::geometry::Vec2;
 use crate::safety::deadlock::{Watch, detour};
 use crate::safety::obstacle::nearest;
-use crate::safety::{Agent, Bounds, Other, Settings, Verdict, Workspace, capability, decide};
+use crate::safety::{Agent, Bounds, Neighbours, Other, Settings, Verdict, Workspace, capability, decide};
+use crate::sim::physics::proximity::Proximity;
 use crate::world::Obstacle;
+
+/// m: the neighbour list reaches this far beyond the horizon.
+pub const SKIN: f64 = 1.0;
 
 /// The filter's state in a plant.
 #[derive(Debug, Clone)]
@@ -35,6 +59,31 @@ pub struct SafetyLayer {
     verdict: Vec<u8>,
     /// Each agent's deadlock watch.
     watch: Vec<Watch>,
+    /// Per agent, set by [`prepare`](Self::prepare): its limits over the
+    /// step and the least its capability can be in any direction (m/s²; −∞
+    /// for one that does not filter).
+    bounds: Vec<Bounds>,
+    capability_low: Vec<f64>,
+    /// Per agent: x, y, vx, vy, and its capability's floor, side by side
+    /// for the neighbour scan.
+    packed: Vec<[f64; 5]>,
+    /// The grid that builds the Verlet list, every agent's position when it
+    /// was built, and the list: agent i's neighbours are
+    /// `entries[start[i]..start[i + 1]]`, (centre distance then, less the
+    /// skin, m; index), nearest first.
+    grid: Proximity,
+    built_at: Vec<Vec2>,
+    start: Vec<u32>,
+    entries: Vec<(f64, u32)>,
+    /// Per step: the team's motion as a rigid body (its centre, m, the
+    /// velocity there, m/s, and its turn rate, rad/s, fitted by least
+    /// squares), and the largest deviation from it of anyone's velocity
+    /// over the ground (m/s).
+    centre: Vec2,
+    mean_velocity: Vec2,
+    spin: f64,
+    deviation_max: f64,
+    capability_floor: f64,
 }
 
 /// Everyone's state now, by agent index, as the filter reads it.
@@ -55,6 +104,8 @@ pub struct Surroundings<'a> {
 impl SafetyLayer {
     #[must_use]
     pub fn new(settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target_radius: Option<f64>) -> Self {
+        let mut grid = Proximity::new();
+        grid.set_horizon(settings.horizon + SKIN);
         Self {
             settings,
             radius,
@@ -63,6 +114,18 @@ impl SafetyLayer {
             work: Workspace::default(),
             verdict: Vec::new(),
             watch: Vec::new(),
+            bounds: Vec::new(),
+            capability_low: Vec::new(),
+            packed: Vec::new(),
+            grid,
+            built_at: Vec::new(),
+            start: Vec::new(),
+            entries: Vec::new(),
+            centre: Vec2::zeros(),
+            mean_velocity: Vec2::zeros(),
+            spin: 0.0,
+            deviation_max: 0.0,
+            capability_floor: 0.0,
         }
     }
 
@@ -79,59 +142,153 @@ impl SafetyLayer {
         &self.verdict
     }
 
-    /// Marks agent `i` as not filtered this step (failed, or not yet there).
-    pub fn skip(&mut self, i: usize) {
-        self.set(i, Verdict::Unchanged);
+    /// Reads everyone's state for the coming step (limits over `dt` s):
+    /// call once a step, before filtering.
+    pub fn prepare(&mut self, world: &Surroundings<'_>, limits: &Limits, dt: f64) {
+        let n = world.x.len();
+        self.bounds.clear();
+        self.bounds.extend(world.speed.iter().map(|&v| Bounds::new(limits, v, dt)));
+        self.capability_low.clear();
+        self.capability_low.extend(self.bounds.iter().enumerate().map(|(j, b)| {
+            if world.alive.is_some_and(|a| !a[j]) {
+                // Kept away from in full: R ≤ −|r̈| is then enough, and the
+                // shared test's R ≤ −2|r̈| (capability 0) implies it.
+                0.0
+            } else {
+                // At ω = 0 the most e·r̈ is u_hi·(e·h) or u_lo·(e·h): never
+                // below min(0, −u_lo, u_hi).
+                0f64.min(-b.accel[0]).min(b.accel[1])
+            }
+        }));
+        self.capability_floor = self.capability_low.iter().copied().fold(0.0, f64::min);
+        self.packed.clear();
+        self.packed.extend(
+            (0..n).map(|j| [world.x[j], world.y[j], world.velocity[j].x, world.velocity[j].y, self.capability_low[j]]),
+        );
+        if self.verdict.len() < n {
+            self.verdict.resize(n, 0);
+            self.watch.resize(n, Watch::default());
+        }
+        let mean = |v: &mut dyn Iterator<Item = Vec2>| v.fold(Vec2::zeros(), |s, x| s + x) / n.max(1) as f64;
+        let position = |i: usize| Vec2::new(world.x[i], world.y[i]);
+        // The rigid motion nearest the team's: V(p) = v̄ + ω × (p − p̄).
+        self.centre = mean(&mut (0..n).map(position));
+        self.mean_velocity = mean(&mut world.velocity.iter().copied());
+        let (mut moment, mut spread) = (0.0, 0.0);
+        for (i, v) in world.velocity.iter().enumerate() {
+            let r = position(i) - self.centre;
+            moment += crate::geometry::cross(r, v - self.mean_velocity);
+            spread += r.norm_squared();
+        }
+        self.spin = if spread > 0.0 { moment / spread } else { 0.0 };
+        self.deviation_max =
+            world.velocity.iter().enumerate().map(|(i, v)| (v - self.rigid(position(i))).norm()).fold(0.0, f64::max);
+        let stale = self.built_at.len() != n || self.drift(world) > 0.5 * SKIN;
+        if stale {
+            self.rebuild(world);
+        }
     }
 
-    fn set(&mut self, i: usize, verdict: Verdict) {
+    /// How far (m) an agent has moved since the list was built, beyond the
+    /// rigid motion (a turn about the team's centre and a shift) that best
+    /// carries the positions then onto those now: a rigid motion keeps
+    /// every distance, so no pair has closed by more than twice this.
+    fn drift(&self, world: &Surroundings<'_>) -> f64 {
+        let n = world.x.len();
+        let now = |i: usize| Vec2::new(world.x[i], world.y[i]);
+        let (then_centre, now_centre) = (
+            self.built_at.iter().fold(Vec2::zeros(), |s, p| s + p) / n as f64,
+            (0..n).fold(Vec2::zeros(), |s, i| s + now(i)) / n as f64,
+        );
+        // The best turn (2-D Procrustes): atan2(Σ a × b, Σ a · b).
+        let (mut sin, mut cos) = (0.0, 0.0);
+        for (i, p) in self.built_at.iter().enumerate() {
+            let (a, b) = (p - then_centre, now(i) - now_centre);
+            sin += crate::geometry::cross(a, b);
+            cos += a.dot(&b);
+        }
+        let norm = sin.hypot(cos);
+        let (sin, cos) = if norm > 0.0 { (sin / norm, cos / norm) } else { (0.0, 1.0) };
+        self.built_at
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let a = p - then_centre;
+                let carried = now_centre + Vec2::new(cos * a.x - sin * a.y, sin * a.x + cos * a.y);
+                (now(i) - carried).norm_squared()
+            })
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// The team's rigid motion at `p`, m/s.
+    fn rigid(&self, p: Vec2) -> Vec2 {
+        let r = p - self.centre;
+        self.mean_velocity + self.spin * Vec2::new(-r.y, r.x)
+    }
+
+    /// The Verlet list from the positions now (see the module docs).
+    fn rebuild(&mut self, world: &Surroundings<'_>) {
+        let n = world.x.len();
+        self.grid.update(world.x, world.y, self.radius, 0.0);
+        self.built_at.clear();
+        self.built_at.extend((0..n).map(|i| Vec2::new(world.x[i], world.y[i])));
+        self.start.clear();
+        self.entries.clear();
+        self.start.push(0);
+        for i in 0..n {
+            let from = self.entries.len();
+            let p = self.built_at[i];
+            for &j in self.grid.neighbours(i) {
+                self.entries.push(((self.built_at[j as usize] - p).norm() - SKIN, j));
+            }
+            self.entries[from..].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            // A floor beyond the horizon ends the scan: +∞ from there on.
+            let reach = 2.0 * self.radius + self.settings.horizon;
+            for e in &mut self.entries[from..] {
+                if e.0 > reach {
+                    e.0 = f64::INFINITY;
+                }
+            }
+            self.start.push(self.entries.len() as u32);
+        }
+    }
+
+    /// Marks agent `i` as not filtered this step (failed, or not yet there).
+    pub fn skip(&mut self, i: usize) {
         if self.verdict.len() <= i {
             self.verdict.resize(i + 1, 0);
             self.watch.resize(i + 1, Watch::default());
         }
-        self.verdict[i] = verdict.code();
+        self.verdict[i] = Verdict::Unchanged.code();
     }
 
-    /// Agent `i`'s command `command` at `time` (s; held for `dt` s, within
-    /// `limits`), filtered against its `neighbours` and the rest of `world`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn filter(
-        &mut self,
-        time: f64,
-        i: usize,
-        command: Command,
-        speed: f64,
-        heading: (f64, f64),
-        neighbours: &[u32],
-        world: &Surroundings<'_>,
-        limits: &Limits,
-        dt: f64,
-    ) -> Command {
-        self.set(i, Verdict::Unchanged);
+    /// Agent `i`'s command `command` at `time` (s), filtered against its
+    /// neighbours and the rest of `world`, within the limits given to
+    /// [`prepare`](Self::prepare).
+    pub fn filter(&mut self, time: f64, i: usize, command: Command, world: &Surroundings<'_>) -> Command {
         let p = Vec2::new(world.x[i], world.y[i]);
+        let (speed, heading) = (world.speed[i], world.heading[i]);
         let agent = Agent { position: p, speed, heading };
         let s = self.settings;
         let r = self.radius;
-        // Surfaces farther than the horizon are left out (as neighbours are).
-        let within = |other: &Other| (p - other.point).norm() - other.clearance + s.margin <= s.horizon;
-        let agents = neighbours.iter().map(|&j| {
-            let j = j as usize;
-            let point = Vec2::new(world.x[j], world.y[j]);
-            let cooperative = world.alive.is_none_or(|a| a[j]);
-            let partner = cooperative.then(|| {
-                let away = (point - p).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
-                capability(world.speed[j], world.heading[j], away, &Bounds::new(limits, world.speed[j], dt))
-            });
-            Other {
-                point,
-                velocity: world.velocity[j],
-                acceleration: Vec2::zeros(),
-                curved: true,
-                clearance: 2.0 * r + s.margin,
-                partner,
-            }
-        });
-        let obstacles = self.obstacles.iter().filter_map(|o| nearest(o, p, r + s.margin)).filter(within);
+        let (sin, cos) = heading;
+        let own = speed * Vec2::new(cos, sin);
+        let neighbours = Near {
+            entries: &self.entries[self.start[i] as usize..self.start[i + 1] as usize],
+            world,
+            bounds: &self.bounds,
+            packed: &self.packed,
+            clearance: 2.0 * r + s.margin,
+            reach: 2.0 * r + s.horizon,
+            // |ṙᵢ − Vⱼ| ≤ |ṙᵢ − V(pᵢ)| + |V(pᵢ) − V(pⱼ)| + |V(pⱼ) − Vⱼ|, the middle |ω|ρ.
+            speed_bound: (own - self.rigid(p)).norm() + self.deviation_max,
+            speed_per_metre: self.spin.abs(),
+            capability_floor: self.capability_floor,
+        };
+        // Every obstacle and the target (the horizon is for neighbours): the
+        // filter leaves out those that cannot bind anywhere in the limits.
+        let obstacles = self.obstacles.iter().filter_map(|o| nearest(o, p, r + s.margin));
         let target = world.target.zip(self.target_radius).map(|(t, radius)| Other {
             point: t.position,
             velocity: t.velocity,
@@ -140,13 +297,13 @@ impl SafetyLayer {
             clearance: radius + r + s.margin,
             partner: None,
         });
-        let others = agents.chain(obstacles).chain(target.filter(within));
-        let bounds = Bounds::new(limits, speed, dt);
+        let fixed = obstacles.chain(target);
+        let bounds = self.bounds[i];
         let law = [command.turn_rate, command.accel];
         let watch = &mut self.watch[i];
         let detouring = watch.detouring(time);
         let nominal = if detouring { detour(law, bounds.turn_rate_max) } else { law };
-        let mut decision = decide(nominal, &agent, others, s.gain, &bounds, &mut self.work);
+        let mut decision = decide(nominal, &agent, &neighbours, fixed, s.gain, &bounds, &mut self.work);
         let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
         if watch.observe(time, speed, law_accel, &decision) {
             decision.verdict = Verdict::Deadlock;
@@ -158,5 +315,62 @@ impl SafetyLayer {
             Verdict::Unchanged => command,
             _ => Command { turn_rate: decision.command[0], accel: decision.command[1], ..command },
         }
+    }
+}
+
+/// One agent's listed neighbours, as [`decide`] reads them.
+struct Near<'a> {
+    entries: &'a [(f64, u32)],
+    world: &'a Surroundings<'a>,
+    bounds: &'a [Bounds],
+    packed: &'a [[f64; 5]],
+    clearance: f64,
+    /// 2r + horizon, m: centres farther apart are beyond the horizon.
+    reach: f64,
+    /// |ṙ_rel| ≤ speed_bound + speed_per_metre·ρ.
+    speed_bound: f64,
+    speed_per_metre: f64,
+    capability_floor: f64,
+}
+
+impl Neighbours for Near<'_> {
+    fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    fn entry(&self, k: usize) -> (f64, [f64; 5]) {
+        let (floor, j) = self.entries[k];
+        (floor, self.packed[j as usize])
+    }
+
+    fn bounds(&self) -> (f64, f64, f64) {
+        (self.speed_bound, self.speed_per_metre, self.capability_floor)
+    }
+
+    fn horizon(&self) -> f64 {
+        self.reach
+    }
+
+    fn other(&self, k: usize, position: Vec2) -> Other {
+        let j = self.entries[k].1 as usize;
+        let w = self.world;
+        let point = Vec2::new(w.x[j], w.y[j]);
+        let cooperative = w.alive.is_none_or(|a| a[j]);
+        let partner = cooperative.then(|| {
+            let away = (point - position).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
+            capability(w.speed[j], w.heading[j], away, &self.bounds[j])
+        });
+        Other {
+            point,
+            velocity: w.velocity[j],
+            acceleration: Vec2::zeros(),
+            curved: true,
+            clearance: self.clearance,
+            partner,
+        }
+    }
+
+    fn clearance(&self) -> f64 {
+        self.clearance
     }
 }

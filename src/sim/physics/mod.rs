@@ -519,10 +519,6 @@ impl PhysicsPlant {
         let safety = b
             .safety
             .map(|s| SafetyLayer::new(s, b.body.radius, b.obstacles.clone(), target.as_ref().map(|t| t.radius)));
-        let mut proximity = Proximity::new();
-        if let Some(s) = &safety {
-            proximity.set_horizon(s.settings().horizon);
-        }
         let mut agents = Agents::default();
         let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
         let spawn = Spawn { body: b.body, ccd: b.ccd, soft_ccd: if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 } };
@@ -571,7 +567,7 @@ impl PhysicsPlant {
             mass,
             inertia,
             agents,
-            proximity,
+            proximity: Proximity::new(),
             contacts_started: 0,
             contacts_total: 0,
             delay: CommandDelay::new(b.timing, b.agents.len()),
@@ -631,18 +627,10 @@ impl PhysicsPlant {
                             alive: (!self.ring.is_still()).then_some(self.ring.alive_mask()),
                             target: self.target.as_ref().map(|t| t.path.at(self.time)),
                         };
-                        let neighbours = self.proximity.neighbours(i);
-                        let filtered = safety.filter(
-                            self.time,
-                            i,
-                            wanted,
-                            a.speed[i],
-                            a.trig[i],
-                            neighbours,
-                            &world,
-                            &self.limits,
-                            dt,
-                        );
+                        if i == 0 {
+                            safety.prepare(&world, &self.limits, dt);
+                        }
+                        let filtered = safety.filter(self.time, i, wanted, &world);
                         command = self.limits.saturate(filtered, a.speed[i], dt);
                     }
                     let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
@@ -684,10 +672,9 @@ impl PhysicsPlant {
             }
             _ => self.leaders.at(self.time),
         };
-        // Proximity before planning: the safety filter reads its neighbours.
+        self.plan();
         let a = &self.agents;
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
-        self.plan();
     }
 
     /// The `[[event]]`s due now: a failed agent's actuators stop (it coasts
@@ -797,6 +784,18 @@ impl PhysicsPlant {
         self.delay.release(step);
         let still = self.ring.is_still();
         let target_now = self.safety.as_ref().and(self.target.as_ref()).map(|t| t.path.at(self.time));
+        if let Some(safety) = &mut self.safety {
+            let world = Surroundings {
+                x: &a.x,
+                y: &a.y,
+                velocity: &a.velocity,
+                speed: &a.speed,
+                heading: &a.trig,
+                alive: (!still).then_some(self.ring.alive_mask()),
+                target: target_now,
+            };
+            safety.prepare(&world, &self.limits, self.dt);
+        }
         for i in 0..a.handle.len() {
             let (p, speed, (sin, cos)) = (Vec2::new(a.x[i], a.y[i]), a.speed[i], a.trig[i]);
             if !still && !self.ring.alive(i) {
@@ -863,9 +862,7 @@ impl PhysicsPlant {
                     alive: (!still).then_some(self.ring.alive_mask()),
                     target: target_now,
                 };
-                let neighbours = self.proximity.neighbours(i);
-                let filtered =
-                    safety.filter(self.time, i, acting, speed, (sin, cos), neighbours, &world, &self.limits, self.dt);
+                let filtered = safety.filter(self.time, i, acting, &world);
                 acting = self.limits.saturate(filtered, speed, self.dt);
             }
             self.actuation.apply(&mut bodies[a.handle[i]], &acting, &motion, &mut a.planned, i);

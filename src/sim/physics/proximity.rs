@@ -93,8 +93,8 @@ impl Proximity {
         self.horizon = Some(horizon.max(0.0));
     }
 
-    /// Agent `i`'s neighbours within the horizon at the last update,
-    /// ascending (empty without a horizon).
+    /// Agent `i`'s neighbours within the horizon at the last update (empty
+    /// without a horizon).
     #[must_use]
     pub fn neighbours(&self, i: usize) -> &[u32] {
         match (self.neighbour_start.get(i), self.neighbour_start.get(i + 1)) {
@@ -112,9 +112,10 @@ impl Proximity {
         }
     }
 
-    /// Agent by agent, from the horizon's pairs.
+    /// Agent by agent, from the horizon's pairs (in the grid's order: it
+    /// depends only on the positions and the order kept from the last update,
+    /// so the same run lists them the same way).
     fn index_neighbours(&mut self, n: usize) {
-        self.horizon_pairs.sort_unstable();
         self.neighbour_start.clear();
         self.neighbour_start.resize(n + 1, 0);
         for &(i, j) in &self.horizon_pairs {
@@ -126,8 +127,6 @@ impl Proximity {
         }
         self.neighbours.clear();
         self.neighbours.resize(self.horizon_pairs.len() * 2, 0);
-        // Fill with a cursor per agent; pairs in order give ascending lists
-        // (for i: first every j < i as (j, i), then every j > i as (i, j)).
         let cursor = &mut self.cursor;
         cursor.clear();
         cursor.extend_from_slice(&self.neighbour_start[..n]);
@@ -343,7 +342,9 @@ mod tests {
                 let mut expected: Vec<u32> =
                     within.iter().filter_map(|&(a, b)| (a == i).then_some(b).or((b == i).then_some(a))).collect();
                 expected.sort_unstable();
-                assert_eq!(prox.neighbours(i as usize), &expected[..], "trial {trial}, agent {i}");
+                let mut listed = prox.neighbours(i as usize).to_vec();
+                listed.sort_unstable();
+                assert_eq!(listed, expected, "trial {trial}, agent {i}");
             }
         }
     }

@@ -234,19 +234,27 @@ fn safety_filter(c: &mut Criterion) {
         group.throughput(Throughput::Elements(n as u64));
         let mut state = None;
         group.bench_with_input(BenchmarkId::new("filter_per_agent", n), &n, |b, &n| {
-            let (layer, x, y, velocity, speed, heading, commands, limits, time) = state.get_or_insert_with(|| {
-                let plant = plant_safe(n);
-                let agents: Vec<_> = (0..n).map(|i| plant.agent(i)).collect();
-                let x: Vec<f64> = agents.iter().map(|z| z.x).collect();
-                let y: Vec<f64> = agents.iter().map(|z| z.y).collect();
-                let velocity: Vec<Vec2> = (0..n).map(|i| plant.velocity(i)).collect();
-                let speed: Vec<f64> = agents.iter().map(|z| z.speed).collect();
-                let heading: Vec<(f64, f64)> = agents.iter().map(|z| z.heading.sin_cos()).collect();
-                let commands: Vec<_> = (0..n).map(|i| plant.command(i)).collect();
-                let layer = SafetyLayer::new(SAFETY_DEFAULTS, 0.25, Vec::new(), Some(0.0));
-                let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
-                (layer, x, y, velocity, speed, heading, commands, limits, plant.time())
-            });
+            let (layer, x, y, velocity, speed, heading, turn_rate, commands, limits, time) =
+                state.get_or_insert_with(|| {
+                    let plant = plant_safe(n);
+                    let agents: Vec<_> = (0..n).map(|i| plant.agent(i)).collect();
+                    let x: Vec<f64> = agents.iter().map(|z| z.x).collect();
+                    let y: Vec<f64> = agents.iter().map(|z| z.y).collect();
+                    let velocity: Vec<Vec2> = (0..n).map(|i| plant.velocity(i)).collect();
+                    let speed: Vec<f64> = agents.iter().map(|z| z.speed).collect();
+                    let heading: Vec<(f64, f64)> = agents.iter().map(|z| z.heading.sin_cos()).collect();
+                    let commands: Vec<_> = (0..n).map(|i| plant.command(i)).collect();
+                    let turn_rate: Vec<f64> = (0..n).map(|i| plant.turn_rate(i)).collect();
+                    let layer = SafetyLayer::new(
+                        SAFETY_DEFAULTS,
+                        0.25,
+                        AgentBody::default().turn_accel_max,
+                        Vec::new(),
+                        Some(0.0),
+                    );
+                    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
+                    (layer, x, y, velocity, speed, heading, turn_rate, commands, limits, plant.time())
+                });
             b.iter(|| {
                 let world = Surroundings {
                     x,
@@ -254,6 +262,7 @@ fn safety_filter(c: &mut Criterion) {
                     velocity,
                     speed,
                     heading,
+                    turn_rate,
                     alive: None,
                     target: Some(leaders().path.at(*time)),
                 };

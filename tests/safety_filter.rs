@@ -106,6 +106,7 @@ fn obstacles_safe_keeps_the_margin_from_agents_and_obstacles_and_re_forms() {
         assert_eq!(m.filter_infeasible, Some(0), "{plant:?}");
     }
     let clearance = obstacle_clearance(&s);
+    eprintln!("closest approach to an obstacle: {clearance:.4} m");
     assert!(clearance >= margin - 1e-3, "an agent came within {clearance} m of an obstacle");
     // Without the filter the same world hits both obstacles.
     let bare = scenario(&world_text("obstacles.toml"));
@@ -222,5 +223,64 @@ fn filter_none_changes_nothing() {
         run(&scenario(&text), plant, &mut a, &mut |_| true).unwrap();
         run(&scenario(&none), plant, &mut b, &mut |_| true).unwrap();
         assert!(a.0 == b.0 && !a.0.is_empty(), "{plant:?}");
+    }
+}
+
+/// Two agents in line at 2 m/s; the leader fails at 5 s and coasts to a
+/// stop. The follower keeps the margin, its barrier knowing the failed
+/// robot's braking, whatever the gain.
+#[test]
+fn a_failed_leader_that_brakes_is_kept_clear_of() {
+    for gain in [2.0, 1.0, 0.5] {
+        let s = scenario(&format!(
+            r#"
+[world]
+duration = 30.0
+dt = 0.01
+[agent]
+radius = 0.25
+speed_min = 0.0
+speed_max = 3.0
+accel_max = 3.0
+turn_rate_max_deg_s = 180.0
+[formation]
+leader = "path"
+slots = [{{ d = 4.0, alpha_deg = 0.0 }}, {{ d = 2.0, alpha_deg = 0.0 }}]
+[formation.path]
+kind = "line"
+start = [0.0, 0.0]
+velocity = [2.0, 0.0]
+[initial]
+poses = [{{ x = 4.0, y = 0.0, speed = 2.0 }}, {{ x = 2.0, y = 0.0, speed = 2.0 }}]
+[[event]]
+at = 5.0
+kind = "agent_fail"
+agent = 0
+[safety]
+filter = "cbf"
+gain = {gain}
+"#
+        ));
+        for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+            let m = summary(&s, plant);
+            assert_eq!(m.contacts, 0, "gain {gain} on {plant:?}");
+            assert!(m.min_separation.unwrap() >= 0.2 - 1e-3, "gain {gain} on {plant:?}: {:?}", m.min_separation);
+        }
+    }
+}
+
+/// With the turn rate's change bounded (90°/s², a slow rate loop), the
+/// filter turns only as far as the loop can reach in a step: the random
+/// hexagons still never touch.
+#[test]
+fn a_slow_turn_rate_loop_is_within_the_filters_limits() {
+    for seed in 1..=20 {
+        let mut s = random_hexagon(seed, true);
+        s.agent.turn_accel_max = 90f64.to_radians();
+        for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+            let m = summary(&s, plant);
+            assert_eq!(m.contacts, 0, "seed {seed} on {plant:?}");
+            assert!(m.min_separation.unwrap() >= 0.2 - 1e-3, "seed {seed} on {plant:?}: {:?}", m.min_separation);
+        }
     }
 }

@@ -101,7 +101,7 @@ fn filter_problem(rng: &mut Rng) -> ([f64; 2], [f64; 2], Vec<Constraint>) {
     let limits = Limits { turn_rate_max: 3.0, accel_max: 3.0, speed_min: 0.0, speed_max: 3.0 };
     let speed = rng.uniform(0.0, 3.0);
     let heading = rng.uniform(-3.2, 3.2);
-    let agent = Agent { position: Vec2::zeros(), speed, heading: heading.sin_cos() };
+    let agent = Agent::rolling(Vec2::zeros(), speed, heading.sin_cos());
     let bounds = Bounds::new(&limits, speed, 0.01);
     let mut c = box_constraints([-bounds.turn_rate_max, bounds.accel[0]], [bounds.turn_rate_max, bounds.accel[1]]);
     for _ in 0..1 + rng.next_u64() % 4 {

@@ -69,10 +69,20 @@ pub struct Other {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Agent {
     pub position: Vec2,
+    /// Over the ground, m/s: v·h_θ when it rolls, plus any slip.
+    pub velocity: Vec2,
     /// v, m/s, along the heading.
     pub speed: f64,
     /// (sin θ, cos θ)
     pub heading: (f64, f64),
+}
+
+impl Agent {
+    /// An agent rolling at `speed` along `heading` (sin θ, cos θ).
+    #[must_use]
+    pub fn rolling(position: Vec2, speed: f64, heading: (f64, f64)) -> Self {
+        Self { position, velocity: speed * Vec2::new(heading.1, heading.0), speed, heading }
+    }
 }
 
 /// h, ḣ and the constraint a·(ω, u) ≥ b with the whole of R (see
@@ -88,7 +98,7 @@ pub fn constraint(agent: &Agent, other: &Other, gain: f64) -> Option<(f64, f64, 
     let e = d / rho;
     let (sin, cos) = agent.heading;
     let (heading, normal) = (Vec2::new(cos, sin), Vec2::new(-sin, cos));
-    let rel_velocity = agent.speed * heading - other.velocity;
+    let rel_velocity = agent.velocity - other.velocity;
     let h = rho - other.clearance;
     let h_rate = e.dot(&rel_velocity);
     // ṙᵀ H ṙ: the part of ḧ from the direction e turning.
@@ -136,11 +146,11 @@ mod tests {
         let gain = 1.7;
         for _ in 0..300 {
             let heading = rng.uniform(-3.1, 3.1);
-            let agent = Agent {
-                position: Vec2::new(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
-                speed: rng.uniform(0.2, 2.0),
-                heading: heading.sin_cos(),
-            };
+            let agent = Agent::rolling(
+                Vec2::new(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
+                rng.uniform(0.2, 2.0),
+                heading.sin_cos(),
+            );
             let (w, u) = (rng.uniform(-1.0, 1.0), rng.uniform(-2.0, 2.0));
             let curved = rng.unit() < 0.5;
             // A point moving with constant acceleration, or a fixed face (the line y = −5).

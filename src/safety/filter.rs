@@ -54,6 +54,9 @@ pub struct Bounds {
     pub turn_rate_max: f64,
     /// [u_lo, u_hi], m/s²: the speed window over the step within ±u_max.
     pub accel: [f64; 2],
+    /// [ω_lo, ω_hi], rad/s: within ±ω_max and, under a bounded dω/dt, what
+    /// the turn-rate loop can reach by the step's end.
+    pub turn: [f64; 2],
 }
 
 impl Bounds {
@@ -64,19 +67,40 @@ impl Bounds {
         let u = limits.accel_max;
         let lo = ((limits.speed_min - speed) / dt).clamp(-u, u);
         let hi = ((limits.speed_max - speed) / dt).clamp(-u, u);
-        Self { turn_rate_max: limits.turn_rate_max, accel: [lo, hi.max(lo)] }
+        let w = limits.turn_rate_max;
+        Self { turn_rate_max: w, accel: [lo, hi.max(lo)], turn: [-w, w] }
+    }
+
+    /// The same, with ω also within what a turn-rate loop at `turn_rate`
+    /// (rad/s) can reach in `dt` under |dω/dt| ≤ `turn_accel_max` (rad/s²).
+    #[must_use]
+    pub fn with_turn_loop(mut self, turn_rate: f64, turn_accel_max: f64, dt: f64) -> Self {
+        if turn_accel_max.is_finite() {
+            let reach = turn_accel_max * dt;
+            let [lo, hi] = self.turn;
+            let (a, b) = ((turn_rate - reach).max(lo), (turn_rate + reach).min(hi));
+            // A rate beyond ±ω_max is brought back towards the box.
+            self.turn = if a <= b {
+                [a, b]
+            } else if b < lo {
+                [b, b]
+            } else {
+                [a, a]
+            };
+        }
+        self
     }
 
     /// The most |r̈| = |(v·ω, u)| the box allows at `speed`, m/s².
     #[must_use]
     pub fn most_accel(&self, speed: f64) -> f64 {
-        let turn = if self.turn_rate_max.is_finite() { speed * self.turn_rate_max } else { f64::INFINITY };
+        let turn = speed * self.turn[0].abs().max(self.turn[1].abs());
         let accel = self.accel[0].abs().max(self.accel[1].abs());
         (turn * turn + accel * accel).sqrt()
     }
 
     fn clamp(&self, x: [f64; 2]) -> [f64; 2] {
-        [x[0].clamp(-self.turn_rate_max, self.turn_rate_max), x[1].clamp(self.accel[0], self.accel[1])]
+        [x[0].clamp(self.turn[0], self.turn[1]), x[1].clamp(self.accel[0], self.accel[1])]
     }
 
     /// The most a·x over the box.
@@ -88,24 +112,20 @@ impl Bounds {
     /// The least a·x over the box.
     #[must_use]
     pub fn min_of(&self, a: [f64; 2]) -> f64 {
-        let w = self.turn_rate_max;
-        let turn = if w.is_finite() {
-            -a[0].abs() * w
-        } else if a[0] == 0.0 {
-            0.0
-        } else {
-            f64::NEG_INFINITY
+        let pick = |k: f64, [lo, hi]: [f64; 2]| {
+            let v = if k >= 0.0 { k * lo } else { k * hi };
+            if v.is_nan() { 0.0 } else { v }
         };
-        let [lo, hi] = self.accel;
-        let accel = if a[1] >= 0.0 { a[1] * lo } else { a[1] * hi };
-        turn + if accel.is_nan() { 0.0 } else { accel }
+        pick(a[0], self.turn) + pick(a[1], self.accel)
     }
 
     fn constraints(&self, out: &mut Vec<Constraint>) {
-        let w = self.turn_rate_max;
-        if w.is_finite() {
-            out.push(Constraint { a: [1.0, 0.0], b: -w });
-            out.push(Constraint { a: [-1.0, 0.0], b: -w });
+        let [lo, hi] = self.turn;
+        if lo.is_finite() {
+            out.push(Constraint { a: [1.0, 0.0], b: lo });
+        }
+        if hi.is_finite() {
+            out.push(Constraint { a: [-1.0, 0.0], b: -hi });
         }
         let [lo, hi] = self.accel;
         if lo.is_finite() {
@@ -126,20 +146,16 @@ pub enum Verdict {
     Filtered,
     /// None met them all: the braking fallback.
     Infeasible,
-    /// A deadlock was detected at this step (see [`deadlock`](super::deadlock)):
-    /// a detour starts. The command was changed.
-    Deadlock,
 }
 
 impl Verdict {
-    /// 0, 1, 2 or 3, as trajectory.csv's `filtered` column writes it.
+    /// 0, 1 or 2, as trajectory.csv's `filtered` column writes it.
     #[must_use]
     pub fn code(self) -> u8 {
         match self {
             Verdict::Unchanged => 0,
             Verdict::Filtered => 1,
             Verdict::Infeasible => 2,
-            Verdict::Deadlock => 3,
         }
     }
 }
@@ -168,6 +184,16 @@ pub struct Workspace {
     constraints: Vec<Constraint>,
     /// Which neighbours' constraints are in `constraints`, or were tested.
     taken: Vec<bool>,
+}
+
+impl Workspace {
+    /// Room for `others` constraints besides the limits', so that deciding
+    /// does not grow the buffers.
+    pub fn reserve(&mut self, others: usize) {
+        let want = others + 4;
+        self.constraints.reserve(want.saturating_sub(self.constraints.len()));
+        self.taken.reserve(others.saturating_sub(self.taken.len()));
+    }
 }
 
 /// The weights (ℓ², 1) of the norm at `speed` (see the module docs).
@@ -241,7 +267,7 @@ pub fn decide(
         constraints.push(c);
         Some(c)
     };
-    let own = agent.speed * Vec2::new(agent.heading.1, agent.heading.0);
+    let own = agent.velocity;
     let most = bounds.most_accel(agent.speed);
     for other in fixed {
         // Kept alone, b ≤ 2γ|ṙ_rel| − γ²h + |r̈_other|, and a·x ≥ −|r̈| for
@@ -257,8 +283,7 @@ pub fn decide(
     let reach = |x: [f64; 2]| ((agent.speed * x[0]).powi(2) + x[1] * x[1]).sqrt();
     let clearance = neighbours.clearance();
     let horizon_sq = neighbours.horizon().powi(2);
-    let (sin, cos) = agent.heading;
-    let (vx, vy) = (agent.speed * cos, agent.speed * sin);
+    let (vx, vy) = (agent.velocity.x, agent.velocity.y);
     let (px, py) = (agent.position.x, agent.position.y);
     let (two_gain, inv_gain_sq) = (2.0 * gain, 1.0 / (gain * gain));
     let (speed_bound, speed_per_metre, capability_floor) = neighbours.bounds();
@@ -317,8 +342,9 @@ pub fn decide(
             let (sin, cos) = agent.heading;
             // e · n_θ: which side of the heading points away from the nearest.
             let side = nearest.map_or(0.0, |(_, e)| -e.x * sin + e.y * cos);
-            let w = if bounds.turn_rate_max.is_finite() { bounds.turn_rate_max } else { 0.0 };
-            let turn = if side > 0.0 { w } else { -w };
+            let [lo, hi] = bounds.turn;
+            let turn = if side > 0.0 { hi } else { lo };
+            let turn = if turn.is_finite() { turn } else { 0.0 };
             return Decision { command: [turn, bounds.accel[0]], verdict: Verdict::Infeasible };
         };
         let x = bounds.clamp(x);
@@ -338,7 +364,7 @@ mod tests {
     const LIMITS: Limits = Limits { turn_rate_max: 3.0, accel_max: 3.0, speed_min: 0.0, speed_max: 3.0 };
 
     fn agent(x: f64, y: f64, heading: f64, speed: f64) -> Agent {
-        Agent { position: Vec2::new(x, y), speed, heading: heading.sin_cos() }
+        Agent::rolling(Vec2::new(x, y), speed, heading.sin_cos())
     }
 
     /// No neighbours: every other is passed as fixed.
@@ -419,7 +445,7 @@ mod tests {
             let law = [rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0)];
             let mut work = Workspace::default();
             let all = decide(law, &a, &Alone, others.iter().copied(), 2.0, &bounds, &mut work);
-            let own = a.speed * Vec2::new(a.heading.1, a.heading.0);
+            let own = a.velocity;
             let lazy = decide(law, &a, &Listed(others.clone(), own), [], 2.0, &bounds, &mut work);
             passed += others.len() - work.taken.iter().filter(|&&t| t).count();
             assert_eq!(all.verdict, lazy.verdict);

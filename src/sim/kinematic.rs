@@ -83,6 +83,7 @@ struct Safety {
     speed: Vec<f64>,
     /// (sin θ, cos θ)
     trig: Vec<(f64, f64)>,
+    turn_rate: Vec<f64>,
     target: Option<Path>,
 }
 
@@ -124,12 +125,13 @@ impl KinematicPlant {
     pub fn safety(&mut self, settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target: Option<(Path, f64)>) {
         let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
         self.safety = Some(Box::new(Safety {
-            layer: SafetyLayer::new(settings, radius, obstacles, target_radius),
+            layer: SafetyLayer::new(settings, radius, self.train.turn_accel_max, obstacles, target_radius),
             x: Vec::new(),
             y: Vec::new(),
             velocity: Vec::new(),
             speed: Vec::new(),
             trig: Vec::new(),
+            turn_rate: Vec::new(),
             target,
         }));
     }
@@ -139,6 +141,12 @@ impl KinematicPlant {
     #[must_use]
     pub fn safety_verdicts(&self) -> Option<&[u8]> {
         self.safety.as_ref().map(|s| s.layer.verdicts())
+    }
+
+    /// Deadlocks the safety filter detected in the last step.
+    #[must_use]
+    pub fn safety_deadlocks(&self) -> u64 {
+        self.safety.as_ref().map_or(0, |s| s.layer.deadlocks_started())
     }
 
     /// Bounds dω/dt at `accel_max` (rad/s², the same bound as the physics
@@ -389,6 +397,8 @@ impl KinematicPlant {
             safety.speed.extend_from_slice(speed);
             safety.trig.clear();
             safety.trig.extend(heading.iter().map(|th| th.sin_cos()));
+            safety.turn_rate.clear();
+            safety.turn_rate.extend_from_slice(rates);
             safety.velocity.clear();
             safety
                 .velocity
@@ -402,6 +412,7 @@ impl KinematicPlant {
                 velocity: &safety.velocity,
                 speed: &safety.speed,
                 heading: &safety.trig,
+                turn_rate: &safety.turn_rate,
                 alive: (!still).then_some(ring.alive_mask()),
                 target: target_now,
             };
@@ -438,6 +449,7 @@ impl KinematicPlant {
                         velocity: &safety.velocity,
                         speed: &safety.speed,
                         heading: &safety.trig,
+                        turn_rate: &safety.turn_rate,
                         alive: (!still).then_some(ring.alive_mask()),
                         target: target_now,
                     };
@@ -477,6 +489,9 @@ impl KinematicPlant {
         self.last_dt = dt;
         if tick {
             self.delay.close_tick();
+        }
+        if let Some(safety) = self.safety.as_deref_mut() {
+            safety.layer.commit();
         }
         self.steps += 1;
         self.sense();

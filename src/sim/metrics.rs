@@ -87,6 +87,8 @@ pub struct StepView<'a> {
     /// What the safety filter did to each agent's command this step (0 left
     /// alone, 1 changed, 2 no feasible command); None without `[safety]`.
     pub filtered: Option<&'a [u8]>,
+    /// Deadlocks the safety filter detected this step.
+    pub deadlocks_started: u64,
 }
 
 /// The agents' headings θ in the form the plant keeps them.
@@ -379,11 +381,11 @@ impl MetricsRecorder {
                 f.changed += u64::from(code != 0);
                 f.changed_settled += u64::from(code != 0 && settled);
                 f.infeasible += u64::from(code == 2);
-                f.deadlocks += u64::from(code == 3);
             }
         }
-        if filter.is_some() {
-            self.filter = filter;
+        if let Some(mut f) = filter {
+            f.deadlocks += view.deadlocks_started;
+            self.filter = Some(f);
         }
         if settled {
             self.settled_samples += active_agents;
@@ -735,6 +737,7 @@ impl KinematicProbe {
             near_pairs: self.proximity.near_pairs(),
             contacts_started,
             filtered: plant.safety_verdicts(),
+            deadlocks_started: plant.safety_deadlocks(),
         });
     }
 }

@@ -38,8 +38,9 @@ use crate::formation::{Command, Limits, PointState};
 use crate::geometry::Vec2;
 use crate::safety::deadlock::{Watch, detour};
 use crate::safety::obstacle::nearest;
-use crate::safety::{Agent, Bounds, Neighbours, Other, Settings, Verdict, Workspace, capability, decide};
+use crate::safety::{Agent, Bounds, Decision, Neighbours, Other, Settings, Verdict, Workspace, capability, decide};
 use crate::sim::physics::proximity::Proximity;
+use crate::sim::ring::coast;
 use crate::world::Obstacle;
 
 /// m: the neighbour list reaches this far beyond the horizon.
@@ -54,9 +55,18 @@ pub struct SafetyLayer {
     obstacles: Vec<Obstacle>,
     /// The target's collider radius, m (None: no target).
     target_radius: Option<f64>,
+    /// |dω/dt| bound of the agents' turn-rate loop, rad/s² (+∞: none).
+    turn_accel_max: f64,
+    /// The step, s, from [`prepare`](Self::prepare).
+    dt: f64,
     work: Workspace,
-    /// What the filter did to each agent's command at the last step (as [`Verdict::code`]).
-    verdict: Vec<u8>,
+    /// Per agent, what the filter decided for the command about to act
+    /// (None: not filtered), and, once [`commit`](Self::commit)ted, what it
+    /// did to the command that acted (as [`Verdict::code`]).
+    planned: Vec<Option<Planned>>,
+    applied: Vec<u8>,
+    /// Deadlocks detected at the last commit.
+    deadlocks_started: u64,
     /// Each agent's deadlock watch.
     watch: Vec<Watch>,
     /// Per agent, set by [`prepare`](Self::prepare): its limits over the
@@ -86,6 +96,16 @@ pub struct SafetyLayer {
     capability_floor: f64,
 }
 
+/// What the filter decided for one agent's coming command.
+#[derive(Debug, Clone, Copy)]
+struct Planned {
+    time: f64,
+    speed: f64,
+    /// The law's u within the limits, m/s².
+    law_accel: f64,
+    decision: Decision,
+}
+
 /// Everyone's state now, by agent index, as the filter reads it.
 #[derive(Debug, Clone, Copy)]
 pub struct Surroundings<'a> {
@@ -93,17 +113,27 @@ pub struct Surroundings<'a> {
     pub y: &'a [f64],
     /// Velocity over the ground, m/s.
     pub velocity: &'a [Vec2],
-    /// v along the heading, m/s, and (sin θ, cos θ).
+    /// v along the heading, m/s, (sin θ, cos θ) and ω, rad/s.
     pub speed: &'a [f64],
     pub heading: &'a [(f64, f64)],
+    pub turn_rate: &'a [f64],
     /// Agent j is alive and filters its own command (None: all are).
     pub alive: Option<&'a [bool]>,
     pub target: Option<PointState>,
 }
 
 impl SafetyLayer {
+    /// The filter for agents of `radius` (m) whose turn-rate loop bounds
+    /// |dω/dt| at `turn_accel_max` (rad/s², +∞ for none), among `obstacles`
+    /// and a target of `target_radius` (m, None: no target).
     #[must_use]
-    pub fn new(settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target_radius: Option<f64>) -> Self {
+    pub fn new(
+        settings: Settings,
+        radius: f64,
+        turn_accel_max: f64,
+        obstacles: Vec<Obstacle>,
+        target_radius: Option<f64>,
+    ) -> Self {
         let mut grid = Proximity::new();
         grid.set_horizon(settings.horizon + SKIN);
         Self {
@@ -111,8 +141,12 @@ impl SafetyLayer {
             radius,
             obstacles,
             target_radius,
+            turn_accel_max,
+            dt: 0.0,
             work: Workspace::default(),
-            verdict: Vec::new(),
+            planned: Vec::new(),
+            applied: Vec::new(),
+            deadlocks_started: 0,
             watch: Vec::new(),
             bounds: Vec::new(),
             capability_low: Vec::new(),
@@ -134,26 +168,65 @@ impl SafetyLayer {
         &self.settings
     }
 
-    /// What the filter did to each agent's command at the last step: 0 left
-    /// alone, 1 changed, 2 no feasible command (the braking fallback), 3 a
-    /// deadlock detected (a detour starts).
+    /// What the filter did to each agent's command that acted in the last
+    /// committed step: 0 left alone, 1 changed, 2 no feasible command (the
+    /// braking fallback).
     #[must_use]
     pub fn verdicts(&self) -> &[u8] {
-        &self.verdict
+        &self.applied
+    }
+
+    /// Deadlocks detected in the last committed step.
+    #[must_use]
+    pub fn deadlocks_started(&self) -> u64 {
+        self.deadlocks_started
+    }
+
+    /// The filtered commands are acting now: their verdicts become the
+    /// step's, and the deadlock watches see them.
+    pub fn commit(&mut self) {
+        self.deadlocks_started = 0;
+        self.applied.resize(self.planned.len(), 0);
+        for (i, planned) in self.planned.iter_mut().enumerate() {
+            self.applied[i] = match planned.take() {
+                None => Verdict::Unchanged.code(),
+                Some(p) => {
+                    if self.watch[i].observe(p.time, p.speed, p.law_accel, &p.decision) {
+                        self.deadlocks_started += 1;
+                    }
+                    p.decision.verdict.code()
+                }
+            };
+        }
+    }
+
+    fn make_room(&mut self, n: usize) {
+        if self.planned.len() < n {
+            self.planned.resize(n, None);
+            self.watch.resize(n, Watch::default());
+        }
     }
 
     /// Reads everyone's state for the coming step (limits over `dt` s):
     /// call once a step, before filtering.
     pub fn prepare(&mut self, world: &Surroundings<'_>, limits: &Limits, dt: f64) {
         let n = world.x.len();
+        self.dt = dt;
         self.bounds.clear();
-        self.bounds.extend(world.speed.iter().map(|&v| Bounds::new(limits, v, dt)));
+        let turn_accel_max = self.turn_accel_max;
+        self.bounds.extend(
+            world
+                .speed
+                .iter()
+                .zip(world.turn_rate)
+                .map(|(&v, &w)| Bounds::new(limits, v, dt).with_turn_loop(w, turn_accel_max, dt)),
+        );
         self.capability_low.clear();
         self.capability_low.extend(self.bounds.iter().enumerate().map(|(j, b)| {
             if world.alive.is_some_and(|a| !a[j]) {
-                // Kept away from in full: R ≤ −|r̈| is then enough, and the
-                // shared test's R ≤ −2|r̈| (capability 0) implies it.
-                0.0
+                // Kept away from in full, its braking known: R ≤ −|r̈| − |r̈ⱼ|
+                // is then enough, which the shared test gives with cⱼ = −|r̈ⱼ|.
+                -coast_decel(world.speed[j], dt).abs()
             } else {
                 // At ω = 0 the most e·r̈ is u_hi·(e·h) or u_lo·(e·h): never
                 // below min(0, −u_lo, u_hi).
@@ -165,10 +238,7 @@ impl SafetyLayer {
         self.packed.extend(
             (0..n).map(|j| [world.x[j], world.y[j], world.velocity[j].x, world.velocity[j].y, self.capability_low[j]]),
         );
-        if self.verdict.len() < n {
-            self.verdict.resize(n, 0);
-            self.watch.resize(n, Watch::default());
-        }
+        self.make_room(n);
         let mean = |v: &mut dyn Iterator<Item = Vec2>| v.fold(Vec2::zeros(), |s, x| s + x) / n.max(1) as f64;
         let position = |i: usize| Vec2::new(world.x[i], world.y[i]);
         // The rigid motion nearest the team's: V(p) = v̄ + ω × (p − p̄).
@@ -252,29 +322,29 @@ impl SafetyLayer {
             }
             self.start.push(self.entries.len() as u32);
         }
+        let longest = self.start.windows(2).map(|w| (w[1] - w[0]) as usize).max().unwrap_or(0);
+        self.work.reserve(longest + self.obstacles.len() + 1);
     }
 
     /// Marks agent `i` as not filtered this step (failed, or not yet there).
     pub fn skip(&mut self, i: usize) {
-        if self.verdict.len() <= i {
-            self.verdict.resize(i + 1, 0);
-            self.watch.resize(i + 1, Watch::default());
-        }
-        self.verdict[i] = Verdict::Unchanged.code();
+        self.make_room(i + 1);
+        self.planned[i] = None;
     }
 
     /// Agent `i`'s command `command` at `time` (s), filtered against its
     /// neighbours and the rest of `world`, within the limits given to
     /// [`prepare`](Self::prepare).
     pub fn filter(&mut self, time: f64, i: usize, command: Command, world: &Surroundings<'_>) -> Command {
+        self.make_room(i + 1);
         let p = Vec2::new(world.x[i], world.y[i]);
         let (speed, heading) = (world.speed[i], world.heading[i]);
-        let agent = Agent { position: p, speed, heading };
+        let own = world.velocity[i];
+        let agent = Agent { position: p, velocity: own, speed, heading };
         let s = self.settings;
         let r = self.radius;
-        let (sin, cos) = heading;
-        let own = speed * Vec2::new(cos, sin);
         let neighbours = Near {
+            dt: self.dt,
             entries: &self.entries[self.start[i] as usize..self.start[i + 1] as usize],
             world,
             bounds: &self.bounds,
@@ -300,17 +370,15 @@ impl SafetyLayer {
         let fixed = obstacles.chain(target);
         let bounds = self.bounds[i];
         let law = [command.turn_rate, command.accel];
-        let watch = &mut self.watch[i];
-        let detouring = watch.detouring(time);
+        let detouring = self.watch[i].detouring(time);
         let nominal = if detouring { detour(law, bounds.turn_rate_max) } else { law };
         let mut decision = decide(nominal, &agent, &neighbours, fixed, s.gain, &bounds, &mut self.work);
-        let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
-        if watch.observe(time, speed, law_accel, &decision) {
-            decision.verdict = Verdict::Deadlock;
-        } else if detouring {
+        if detouring && decision.verdict == Verdict::Unchanged {
+            // The detour's command, not the law's.
             decision.verdict = Verdict::Filtered;
         }
-        self.verdict[i] = decision.verdict.code();
+        let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
+        self.planned[i] = Some(Planned { time, speed, law_accel, decision });
         match decision.verdict {
             Verdict::Unchanged => command,
             _ => Command { turn_rate: decision.command[0], accel: decision.command[1], ..command },
@@ -318,8 +386,14 @@ impl SafetyLayer {
     }
 }
 
+/// A failed agent's acceleration along its heading (rolling resistance), m/s².
+fn coast_decel(speed: f64, dt: f64) -> f64 {
+    coast(speed, dt).accel
+}
+
 /// One agent's listed neighbours, as [`decide`] reads them.
 struct Near<'a> {
+    dt: f64,
     entries: &'a [(f64, u32)],
     world: &'a Surroundings<'a>,
     bounds: &'a [Bounds],
@@ -360,14 +434,14 @@ impl Neighbours for Near<'_> {
             let away = (point - position).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
             capability(w.speed[j], w.heading[j], away, &self.bounds[j])
         });
-        Other {
-            point,
-            velocity: w.velocity[j],
-            acceleration: Vec2::zeros(),
-            curved: true,
-            clearance: self.clearance,
-            partner,
-        }
+        // A failed agent coasts: its braking is known.
+        let acceleration = if cooperative {
+            Vec2::zeros()
+        } else {
+            let (sin, cos) = w.heading[j];
+            coast_decel(w.speed[j], self.dt) * Vec2::new(cos, sin)
+        };
+        Other { point, velocity: w.velocity[j], acceleration, curved: true, clearance: self.clearance, partner }
     }
 
     fn clearance(&self) -> f64 {

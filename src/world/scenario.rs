@@ -348,6 +348,24 @@ impl Scenario {
                     .to_owned(),
             );
         }
+        if let Some(f) = &self.safety {
+            let closing = 2.0 * self.agent.limits.speed_max;
+            let needed = f.margin + closing / f.gain;
+            if f.horizon < needed {
+                out.push(format!(
+                    "[safety] horizon {} m is shorter than margin + 2·speed_max/gain = {needed:.3} m: two agents \
+                     closing at full speed would come inside their barrier before they see each other",
+                    f.horizon
+                ));
+            }
+            if matches!(self.agent.drive, DriveKind::Differential { .. }) {
+                out.push(
+                    "[safety] with a differential drive: the filter keeps a unicycle's limits, and the wheels' \
+                     bound |v ± ω·track/2| ≤ speed_max can refuse the turn it picks, so the margin is not guaranteed"
+                        .to_owned(),
+                );
+            }
+        }
         let r = self.agent.radius;
         let leaders = self.leaders.at(0.0);
         let slot_points: Vec<Vec2> =

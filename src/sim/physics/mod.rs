@@ -516,9 +516,15 @@ impl PhysicsPlant {
             };
             Target { path, handle, radius }
         });
-        let safety = b
-            .safety
-            .map(|s| SafetyLayer::new(s, b.body.radius, b.obstacles.clone(), target.as_ref().map(|t| t.radius)));
+        let safety = b.safety.map(|s| {
+            SafetyLayer::new(
+                s,
+                b.body.radius,
+                b.body.turn_accel_max,
+                b.obstacles.clone(),
+                target.as_ref().map(|t| t.radius),
+            )
+        });
         let mut agents = Agents::default();
         let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
         let spawn = Spawn { body: b.body, ccd: b.ccd, soft_ccd: if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 } };
@@ -607,7 +613,12 @@ impl PhysicsPlant {
         let a = &mut self.agents;
         match open_loop {
             // The law's effort is on the bodies already (see `observe`).
-            None => std::mem::swap(&mut a.applied, &mut a.planned),
+            None => {
+                std::mem::swap(&mut a.applied, &mut a.planned);
+                if let Some(safety) = &mut self.safety {
+                    safety.commit();
+                }
+            }
             Some(controls) => {
                 for (i, c) in controls.iter().enumerate().take(a.handle.len()) {
                     let wanted = Command {
@@ -624,18 +635,26 @@ impl PhysicsPlant {
                             velocity: &a.velocity,
                             speed: &a.speed,
                             heading: &a.trig,
+                            turn_rate: &a.turn_rate,
                             alive: (!self.ring.is_still()).then_some(self.ring.alive_mask()),
                             target: self.target.as_ref().map(|t| t.path.at(self.time)),
                         };
                         if i == 0 {
                             safety.prepare(&world, &self.limits, dt);
                         }
-                        let filtered = safety.filter(self.time, i, wanted, &world);
-                        command = self.limits.saturate(filtered, a.speed[i], dt);
+                        if self.ring.is_still() || self.ring.alive(i) {
+                            let filtered = safety.filter(self.time, i, wanted, &world);
+                            command = self.limits.saturate(filtered, a.speed[i], dt);
+                        } else {
+                            safety.skip(i);
+                        }
                     }
                     let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
                     let body = &mut self.world.bodies[a.handle[i]];
                     self.actuation.apply(body, &command, &motion, &mut a.applied, i);
+                }
+                if let Some(safety) = &mut self.safety {
+                    safety.commit();
                 }
             }
         }
@@ -791,6 +810,7 @@ impl PhysicsPlant {
                 velocity: &a.velocity,
                 speed: &a.speed,
                 heading: &a.trig,
+                turn_rate: &a.turn_rate,
                 alive: (!still).then_some(self.ring.alive_mask()),
                 target: target_now,
             };
@@ -859,6 +879,7 @@ impl PhysicsPlant {
                     velocity: &a.velocity,
                     speed: &a.speed,
                     heading: &a.trig,
+                    turn_rate: &a.turn_rate,
                     alive: (!still).then_some(self.ring.alive_mask()),
                     target: target_now,
                 };
@@ -904,6 +925,7 @@ impl PhysicsPlant {
             near_pairs: self.proximity.near_pairs(),
             contacts_started: self.contacts_started,
             filtered: self.safety.as_ref().map(SafetyLayer::verdicts),
+            deadlocks_started: self.safety.as_ref().map_or(0, SafetyLayer::deadlocks_started),
         });
     }
 

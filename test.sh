@@ -2,8 +2,10 @@
 # Every test the project has, in one command: cargo's tests (release: debug
 # Rapier is ~60x slower), then the Slurm job-array test (tests/slurm.sh),
 # which installs Slurm from Debian's packages when it is missing and skips,
-# saying why, only where it cannot be installed or started.
+# saying why, only where it cannot be installed or started, then the Python
+# package's pytest suite in a fresh virtual environment (tests/python.sh).
 set -euo pipefail
 cd "$(dirname "$0")"
 cargo test --release
 tests/slurm.sh
+tests/python.sh

@@ -63,6 +63,33 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
         }
         None => (request_from_flags(flags)?, None),
     };
+    let plan = sized(request, scenario)?;
+    if json {
+        let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
+        super::emit_json(&format!("{text}\n"))?;
+    } else {
+        super::emit(&plan.to_string())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The plan, as `vigil plan --json` prints it, for a resolved world
+/// (`scenario`) or for the flags given.
+pub fn plan_json(scenario: Option<&world::Scenario>, flags: &PlanFlags) -> Result<serde_json::Value, CliError> {
+    let (request, scenario) = match scenario {
+        Some(s) => {
+            let request = s.plan_request().ok_or_else(|| {
+                CliError::Input("`agent.sensor`: plan sizes a sensor ring; the world has no sensor".to_owned())
+            })?;
+            (request, Some(s.clone()))
+        }
+        None => (request_from_flags(flags)?, None),
+    };
+    serde_json::to_value(sized(request, scenario)?).map_err(|e| CliError::Failed(e.to_string()))
+}
+
+/// The ring sized for `request`, with the fault margin of a world's ring.
+fn sized(request: PlanRequest, scenario: Option<world::Scenario>) -> Result<Plan, CliError> {
     let mut plan: Plan = request.build().map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?;
     // A world's ring round its target: what it can lose.
     if let Some(s) = scenario.filter(|s| s.target.is_some() && !s.slots.is_empty()) {
@@ -73,11 +100,5 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
                 .map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?,
         );
     }
-    if json {
-        let text = serde_json::to_string_pretty(&plan).map_err(|e| CliError::Failed(e.to_string()))?;
-        super::emit_json(&format!("{text}\n"))?;
-    } else {
-        super::emit(&plan.to_string())?;
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(plan)
 }

@@ -140,7 +140,12 @@ fn counts(records: &[RunRecord]) -> String {
 }
 
 pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
-    let signal = watch_signals()?;
+    sweep_until(args, &*watch_signals()?)
+}
+
+/// The sweep, stopping when `signal` becomes non-zero (the CLI's SIGINT or
+/// SIGTERM; a library caller's own flag, without touching signal handlers).
+pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) -> Result<ExitCode, CliError> {
     let study = study::load(&args.study)?;
     let shard = shard(args.shard.as_deref())?;
     let jobs = match args.jobs {

@@ -163,25 +163,29 @@ pub fn render(data: &FigureData) -> String {
     let raster_rows = if data.has_target { data.agent_paths.len().min(MAX_RASTER_ROWS) + 1 } else { 2 };
     let row_h = if raster_rows > 20 { 6.0 } else { 12.0 };
     let timeline_height = if data.has_target { raster_rows as f64 * row_h + 70.0 } else { 230.0 };
-    let height = PLAN_HEIGHT + timeline_height + MARGIN;
-    let mut svg = String::with_capacity(1 << 20);
+    let mut plan = String::with_capacity(1 << 20);
+    let plan_height = plan_view(&mut plan, data);
+    let height = plan_height + timeline_height + MARGIN;
+    let mut svg = String::with_capacity(plan.len() + (1 << 16));
     let _ = writeln!(
         svg,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height:.0}" viewBox="0 0 {WIDTH} {height:.0}" font-family="sans-serif" font-size="12">"#
     );
     let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(svg, r#"<text x="{MARGIN}" y="24" font-size="15">{}</text>"#, escape(&data.title));
-    plan_view(&mut svg, data);
+    svg.push_str(&plan);
     if data.has_target {
-        coverage_raster(&mut svg, data, PLAN_HEIGHT + 10.0, row_h);
+        coverage_raster(&mut svg, data, plan_height + 10.0, row_h);
     } else {
-        error_plot(&mut svg, data, PLAN_HEIGHT + 10.0, timeline_height - 40.0);
+        error_plot(&mut svg, data, plan_height + 10.0, timeline_height - 40.0);
     }
     svg.push_str("</svg>\n");
     svg
 }
 
-fn plan_view(svg: &mut String, data: &FigureData) {
+/// Draws the plan view; returns its height (px): the drawing area takes the
+/// content's aspect, between the legend's height and [`PLAN_HEIGHT`].
+fn plan_view(svg: &mut String, data: &FigureData) -> f64 {
     let reach = data.sensor.map_or(0.0, |s| s.range_max);
     let snapshot_points = data.snapshots.iter().flat_map(|s| {
         s.agents.iter().flat_map(move |a| [a.position - Vec2::repeat(reach), a.position + Vec2::repeat(reach)])
@@ -202,12 +206,23 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         .chain(data.leader_path.iter().copied())
         .chain(data.estimate_path.iter().copied())
         .chain(snapshot_points)
-        .chain(obstacle_points);
-    // The legend keeps the right-hand column of the panel.
-    let view = View::fit(all, MARGIN, 36.0, WIDTH - 2.0 * MARGIN - LEGEND_WIDTH, PLAN_HEIGHT - 60.0);
+        .chain(obstacle_points)
+        .filter(|p| p.x.is_finite() && p.y.is_finite());
+    let points: Vec<Vec2> = all.collect();
+    // The legend keeps the right-hand column of the panel; the panel is as
+    // tall as the content's aspect needs, at least the legend's height.
+    let width = WIDTH - 2.0 * MARGIN - LEGEND_WIDTH;
+    let (lo, hi) = points
+        .iter()
+        .fold((Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let span = if lo.x.is_finite() { (hi - lo).sup(&Vec2::repeat(1e-6)) } else { Vec2::new(1.0, 1.0) };
+    let legend_height = if data.has_target { 200.0 } else { 140.0 };
+    let drawing_height = (width * span.y / span.x).clamp(legend_height, PLAN_HEIGHT - 60.0);
+    let plan_height = drawing_height + 60.0;
+    let view = View::fit(points.into_iter(), MARGIN, 36.0, width, drawing_height);
     // Scale bar.
     let bar = nice_length(120.0 / view.scale);
-    let (bx, by) = (MARGIN, PLAN_HEIGHT - 14.0);
+    let (bx, by) = (MARGIN, plan_height - 14.0);
     let _ = writeln!(
         svg,
         r#"<g stroke="black"><line x1="{bx}" y1="{by}" x2="{:.1}" y2="{by}"/></g><text x="{:.1}" y="{:.1}">{bar} m</text>"#,
@@ -267,8 +282,9 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         }
         let _ = writeln!(svg, "</g>");
     }
+    let mut labels: Vec<(f64, f64, f64)> = Vec::new();
     for snap in &data.snapshots {
-        snapshot(svg, &view, data, snap);
+        snapshot(svg, &view, data, snap, &mut labels);
     }
     // Legend: (swatch drawn at (x, y), label).
     type Swatch = fn(f64, f64) -> String;
@@ -347,9 +363,12 @@ fn plan_view(svg: &mut String, data: &FigureData) {
         let y = 50.0 + 16.0 * k as f64;
         let _ = writeln!(svg, r#"{}<text x="{:.1}" y="{:.1}">{label}</text>"#, swatch(lx, y), lx + 26.0, y + 4.0);
     }
+    plan_height
 }
 
-fn snapshot(svg: &mut String, view: &View, data: &FigureData, snap: &Snapshot) {
+/// Draws one snapshot; its time label goes beside its anchor, moved down a
+/// line at a time past the labels already placed (`labels`: x, y, width px).
+fn snapshot(svg: &mut String, view: &View, data: &FigureData, snap: &Snapshot, labels: &mut Vec<(f64, f64, f64)>) {
     let _ = writeln!(svg, r#"<g class="snapshot" data-t="{:.2}">"#, snap.time);
     if let Some(sensor) = &data.sensor {
         for a in &snap.agents {
@@ -433,13 +452,14 @@ fn snapshot(svg: &mut String, view: &View, data: &FigureData, snap: &Snapshot) {
         );
     }
     let anchor = snap.target.unwrap_or(snap.leaders[0]);
-    let _ = writeln!(
-        svg,
-        r##"<text x="{:.1}" y="{:.1}" fill="#333">t = {:.1} s</text>"##,
-        view.x(anchor) + 8.0,
-        view.y(anchor) - 10.0,
-        snap.time
-    );
+    let text = format!("t = {:.1} s", snap.time);
+    let (x, mut y) = (view.x(anchor) + 8.0, view.y(anchor) - 10.0);
+    let w = 7.0 * text.chars().count() as f64;
+    while labels.iter().any(|&(lx, ly, lw)| x < lx + lw && lx < x + w && (y - ly).abs() < 14.0) {
+        y += 14.0;
+    }
+    labels.push((x, y, w));
+    let _ = writeln!(svg, r##"<text x="{x:.1}" y="{y:.1}" fill="#333">{text}</text>"##);
     svg.push_str("</g>\n");
 }
 

@@ -369,6 +369,39 @@ impl KinematicPlant {
 
     /// Advances every agent by `dt` (s): law, saturation, RK4, in one pass.
     pub fn step(&mut self, dt: f64) {
+        self.advance(dt, None);
+    }
+
+    /// Advances one step with given controls instead of the law, agent by
+    /// agent (still through the limits, the safety filter and the drive).
+    ///
+    /// # Panics
+    /// If `controls` has fewer entries than there are agents.
+    pub fn step_with_controls(&mut self, dt: f64, controls: &[crate::formation::Controls]) {
+        assert!(controls.len() >= self.len(), "one control per agent");
+        self.advance(dt, Some(controls));
+    }
+
+    /// The paper's law (eq. 5) for every agent now, before the limits
+    /// (a failed agent's coasting command).
+    #[must_use]
+    pub fn law_commands(&self) -> Vec<crate::formation::Controls> {
+        let still = self.ring.is_still();
+        (0..self.len())
+            .map(|i| {
+                let state = AgentState::new(self.x[i], self.y[i], self.heading[i], self.speed[i]);
+                let c = if still || self.ring.alive(i) {
+                    let slot = if still { self.slots[i] } else { self.ring.slot(i, self.time) };
+                    self.law.command(&slot, &state, &self.leader_now)
+                } else {
+                    coast(state.speed, self.event_dt)
+                };
+                crate::formation::Controls { turn_rate: c.turn_rate, accel: c.accel }
+            })
+            .collect()
+    }
+
+    fn advance(&mut self, dt: f64, open_loop: Option<&[crate::formation::Controls]>) {
         debug_assert!(
             self.sensing.as_ref().is_none_or(|s| (s.tracker().config().dt - dt).abs() <= 1e-12 * dt),
             "a tracking plant steps by the dt given to `track`"
@@ -436,6 +469,14 @@ impl KinematicPlant {
             // as it acts, on the true speed.
             let mut command = if !alive {
                 coast(state.speed, dt)
+            } else if let Some(c) = open_loop {
+                let wanted = Command {
+                    turn_rate: c[i].turn_rate,
+                    accel: c[i].accel,
+                    case: LawCase::Regular,
+                    saturation: Saturation::NONE,
+                };
+                self.limits.saturate(wanted, state.speed, dt)
             } else if late_or_noisy {
                 self.limits.saturate(*delay.acting(i), state.speed, dt)
             } else {

@@ -9,7 +9,7 @@ use crate::world::{Overrides, Scenario, WorldError};
 /// Sets `value` at the dotted `key` of `table`, making tables on the way;
 /// a whole-number part indexes an array of tables (`event.0.at` is the
 /// first `[[event]]`'s time).
-fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
+pub fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
     let parts: Vec<&str> = key.split('.').collect();
     let mut here: &mut toml::Value = table
         .entry(parts[0].to_owned())

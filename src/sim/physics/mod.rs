@@ -627,7 +627,10 @@ impl PhysicsPlant {
                         case: LawCase::Regular,
                         saturation: Saturation::NONE,
                     };
-                    let mut command = self.limits.saturate(wanted, a.speed[i], dt);
+                    let failed = !self.ring.is_still() && !self.ring.alive(i);
+                    // A failed agent coasts whatever it is told.
+                    let mut command =
+                        if failed { coast(a.speed[i], dt) } else { self.limits.saturate(wanted, a.speed[i], dt) };
                     if let Some(safety) = &mut self.safety {
                         let world = Surroundings {
                             x: &a.x,
@@ -642,11 +645,11 @@ impl PhysicsPlant {
                         if i == 0 {
                             safety.prepare(&world, &self.limits, dt);
                         }
-                        if self.ring.is_still() || self.ring.alive(i) {
-                            let filtered = safety.filter(self.time, i, wanted, &world);
-                            command = self.limits.saturate(filtered, a.speed[i], dt);
-                        } else {
+                        if failed {
                             safety.skip(i);
+                        } else {
+                            let filtered = safety.filter(self.time, i, command, &world);
+                            command = self.limits.saturate(filtered, a.speed[i], dt);
                         }
                     }
                     let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
@@ -956,6 +959,31 @@ impl PhysicsPlant {
     #[must_use]
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// The paper's law (eq. 5) for every agent now, before the limits, as
+    /// the next [`step`](Self::step) would evaluate it (a failed agent's
+    /// coasting command).
+    #[must_use]
+    pub fn law_commands(&self) -> Vec<Controls> {
+        let a = &self.agents;
+        let still = self.ring.is_still();
+        (0..a.handle.len())
+            .map(|i| {
+                let c = if still || self.ring.alive(i) {
+                    let slot = if still { a.slot[i] } else { self.ring.slot(i, self.time) };
+                    let state = HeadingVectorState {
+                        position: Vec2::new(a.x[i], a.y[i]),
+                        speed: a.speed[i],
+                        sin_cos: a.trig[i],
+                    };
+                    self.law.evaluate(&slot, &state, &self.leader_now).0
+                } else {
+                    coast(a.speed[i], self.dt)
+                };
+                Controls { turn_rate: c.turn_rate, accel: c.accel }
+            })
+            .collect()
     }
 
     /// Agent `i`'s state z = (x, y, θ, v), v along the heading.

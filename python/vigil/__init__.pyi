@@ -1,0 +1,150 @@
+"""Vigil from Python: formation control and cooperative surveillance of a
+moving target by nonholonomic ground robots, simulated on Rapier.
+
+Five lines::
+
+    import vigil
+    world = vigil.World.load("worlds/ring-paper.toml")
+    run = vigil.run(world)
+    print(run.summary["coverage_settled"])
+    x = run.trajectory["x"]          # NumPy float64, one entry per agent row
+"""
+
+from typing import Any, Callable, Mapping, Optional, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class WorldError(ValueError):
+    """A world (or study) that cannot be read: the CLI's message, located.
+
+    ``path`` is the file (or ``"<string>"``, ``"<dict>"``), ``line`` and
+    ``column`` count from 1 (0 when the error has no position, e.g. for a
+    dict), ``key`` is the dotted key (``"agent.radius"``; may be empty)."""
+
+    path: str
+    line: int
+    column: int
+    key: str
+
+class RunError(RuntimeError):
+    """A run that failed: the plant could not be built, the state diverged,
+    or it was interrupted (``KeyboardInterrupt`` is raised for Ctrl-C)."""
+
+class World:
+    """A resolved world file (immutable)."""
+
+    @staticmethod
+    def load(path: str) -> "World":
+        """Reads and validates a world file (as ``vigil check``)."""
+    @staticmethod
+    def from_toml(text: str, name: str = "<string>") -> "World":
+        """A world from TOML text; ``name`` names it in errors."""
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "World":
+        """A world from a dict shaped like the TOML file (tables as dicts,
+        arrays of tables as lists of dicts)."""
+    def with_values(self, values: Mapping[str, Any]) -> "World":
+        """A copy with values set at dotted keys, as studies set them
+        (``{"formation.agents": 4, "event.0.at": 30.0}``)."""
+    def check(self) -> dict[str, Any]:
+        """The resolved scenario, as summary.json's ``scenario`` entry."""
+    def warnings(self) -> list[str]:
+        """What ``vigil check`` warns about."""
+    def to_toml(self) -> str:
+        """The world's TOML text."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def agents(self) -> int: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def dt(self) -> float: ...
+
+class Run:
+    """The result of :func:`run`."""
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        """summary.json's keys and values exactly."""
+    @property
+    def trajectory(self) -> Optional[dict[str, Any]]:
+        """trajectory.csv's columns as NumPy arrays (one entry per agent row):
+        ``t``, ``x``, ``y``, ``heading_deg``, ``speed``, ``turn_rate_deg_s``,
+        ``accel``, ``e_dist``, ``e_angle_deg`` (float64), ``agent`` (int64),
+        ``sees_target`` (bool; absent without a target and sensor),
+        ``position_sigma`` (float64, with ``[tracking]``), ``filtered``
+        (uint8, with ``[safety]``); ``target`` and ``estimate``: dicts of the
+        target's and the estimate's rows (``t``, ``x``, ``y``,
+        ``heading_deg``, ``speed``, ``turn_rate_deg_s``, and for the estimate
+        ``position_sigma``), or None. None when run with ``trajectory=False``."""
+    def to_pandas(self) -> Any:
+        """The agents' rows as a pandas DataFrame (pandas is not a dependency)."""
+    def figure_svg(self) -> str:
+        """plot.svg's text."""
+    def write(self, dir: str) -> None:
+        """Writes the CLI's files (trajectory.csv, plot.svg, summary.json)
+        into ``dir``, each whole or not at all."""
+
+def run(
+    world: World,
+    plant: str = "physics",
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    trajectory: bool = True,
+    progress: Optional[Callable[[float], Optional[bool]]] = None,
+) -> Run:
+    """Runs ``world`` on ``plant`` (``"physics"`` or ``"kinematic"``), as
+    ``vigil run``. The GIL is released while it runs; ``progress`` is called
+    with the fraction done every 64 steps (return False to stop: RunError);
+    Ctrl-C raises KeyboardInterrupt within 64 steps."""
+
+class Simulation:
+    """A world stepped from Python, for your own controllers."""
+
+    def __init__(self, world: World, plant: str = "physics") -> None: ...
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+    @property
+    def steps(self) -> int: ...
+    def __len__(self) -> int:
+        """Number of agents."""
+    def state(self) -> dict[str, Any]:
+        """Now: ``x``, ``y``, ``theta`` (rad), ``v`` (m/s), ``omega``
+        (rad/s) as float64 arrays of shape (N,); ``target``: a dict
+        (``x``, ``y``, ``heading``, ``speed``) or None; ``leaders``: a dict
+        (``x1``, ``y1``, ``x2``, ``y2``, ``frame_angle``)."""
+    def law_commands(self) -> npt.NDArray[np.float64]:
+        """The paper's law (eq. 5) for every agent now, before the limits:
+        an (N, 2) array of (ω rad/s, u m/s²)."""
+    def step(self, commands: Optional[npt.ArrayLike] = None) -> None:
+        """One step of dt: the law (None), or an (N, 2) array of (ω, u)
+        through the same limits, safety filter and actuators."""
+    def run(self, steps: int) -> None:
+        """``steps`` steps under the law, without the GIL."""
+    def summary(self) -> dict[str, Any]:
+        """The metrics so far (summary.json's metric keys)."""
+
+def plan(
+    world: Optional[World] = None,
+    *,
+    fov_deg: Optional[float] = None,
+    speed_min: Optional[float] = None,
+    speed_max: Optional[float] = None,
+    axis_deg: Optional[float] = None,
+    radius: Optional[float] = None,
+    spin_deg_s: Optional[float] = None,
+    target_speed: Optional[float] = None,
+) -> dict[str, Any]:
+    """``vigil plan --json``: from a world, or from the flags given (the
+    CLI's ``--fov-deg``, ``--speed-min``, … with ``_`` for ``-``)."""
+
+def sweep(study: str, out: Optional[str] = None, jobs: Optional[int] = None) -> Any:
+    """``vigil sweep STUDY --out OUT``: runs.csv as a dict of NumPy arrays
+    (float64 for numbers, str for text; a pandas DataFrame when pandas is
+    installed). Without ``out`` the files go to a temporary folder. The
+    sweep runs without the GIL; Ctrl-C takes effect when it returns."""

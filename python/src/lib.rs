@@ -644,27 +644,23 @@ impl Simulation {
             Vec::with_capacity(n),
             Vec::with_capacity(n),
         );
+        let mut read = |agent: &dyn Fn(usize) -> vigil::formation::AgentState, rate: &dyn Fn(usize) -> f64| {
+            for i in 0..n {
+                let z = agent(i);
+                x.push(z.x);
+                y.push(z.y);
+                theta.push(z.heading);
+                v.push(z.speed);
+                omega.push(rate(i));
+            }
+        };
         let (target, leaders) = match &self.plant {
             Plant::Physics { plant } => {
-                for i in 0..n {
-                    let z = plant.agent(i);
-                    x.push(z.x);
-                    y.push(z.y);
-                    theta.push(z.heading);
-                    v.push(z.speed);
-                    omega.push(plant.turn_rate(i));
-                }
+                read(&|i| plant.agent(i), &|i| plant.turn_rate(i));
                 (plant.target_state(), plant.leader_state())
             }
             Plant::Kinematic { plant, .. } => {
-                for i in 0..n {
-                    let z = plant.agent(i);
-                    x.push(z.x);
-                    y.push(z.y);
-                    theta.push(z.heading);
-                    v.push(z.speed);
-                    omega.push(plant.turn_rate(i));
-                }
+                read(&|i| plant.agent(i), &|i| plant.turn_rate(i));
                 let target = self
                     .scenario
                     .target

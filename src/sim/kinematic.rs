@@ -28,8 +28,8 @@ use super::ring::{LiveRing, coast};
 use super::safety::{SafetyLayer, Surroundings};
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
-use crate::formation::Path;
 use crate::formation::{AgentState, Command, Law, LawCase, LeaderState, Leaders, Limits, Saturation, Slot};
+use crate::formation::{Path, PointState};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
@@ -73,10 +73,17 @@ pub struct KinematicPlant {
 }
 
 /// The safety filter and what it reads: everyone's state at the step's
-/// start (the step updates the agents in place), their neighbours, the target.
+/// start (the step updates the agents in place), and the target.
 #[derive(Debug, Clone)]
 struct Safety {
     layer: SafetyLayer,
+    state: Snapshot,
+    target: Option<Path>,
+}
+
+/// Everyone's state at the step's start.
+#[derive(Debug, Clone, Default)]
+struct Snapshot {
     x: Vec<f64>,
     y: Vec<f64>,
     velocity: Vec<Vec2>,
@@ -84,7 +91,22 @@ struct Safety {
     /// (sin θ, cos θ)
     trig: Vec<(f64, f64)>,
     turn_rate: Vec<f64>,
-    target: Option<Path>,
+}
+
+impl Snapshot {
+    /// The filter's view of the step's start: `alive` agents, the target now.
+    fn surroundings<'a>(&'a self, alive: Option<&'a [bool]>, target: Option<PointState>) -> Surroundings<'a> {
+        Surroundings {
+            x: &self.x,
+            y: &self.y,
+            velocity: &self.velocity,
+            speed: &self.speed,
+            heading: &self.trig,
+            turn_rate: &self.turn_rate,
+            alive,
+            target,
+        }
+    }
 }
 
 impl KinematicPlant {
@@ -126,12 +148,7 @@ impl KinematicPlant {
         let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
         self.safety = Some(Box::new(Safety {
             layer: SafetyLayer::new(settings, radius, self.train.turn_accel_max, obstacles, target_radius),
-            x: Vec::new(),
-            y: Vec::new(),
-            velocity: Vec::new(),
-            speed: Vec::new(),
-            trig: Vec::new(),
-            turn_rate: Vec::new(),
+            state: Snapshot::default(),
             target,
         }));
     }
@@ -422,33 +439,25 @@ impl KinematicPlant {
         let (ring, time) = (&self.ring, self.time);
         let still = ring.is_still();
         if let Some(safety) = self.safety.as_deref_mut() {
-            safety.x.clear();
-            safety.x.extend_from_slice(x);
-            safety.y.clear();
-            safety.y.extend_from_slice(y);
-            safety.speed.clear();
-            safety.speed.extend_from_slice(speed);
-            safety.trig.clear();
-            safety.trig.extend(heading.iter().map(|th| th.sin_cos()));
-            safety.turn_rate.clear();
-            safety.turn_rate.extend_from_slice(rates);
-            safety.velocity.clear();
-            safety
+            safety.state.x.clear();
+            safety.state.x.extend_from_slice(x);
+            safety.state.y.clear();
+            safety.state.y.extend_from_slice(y);
+            safety.state.speed.clear();
+            safety.state.speed.extend_from_slice(speed);
+            safety.state.trig.clear();
+            safety.state.trig.extend(heading.iter().map(|th| th.sin_cos()));
+            safety.state.turn_rate.clear();
+            safety.state.turn_rate.extend_from_slice(rates);
+            let state = &mut safety.state;
+            state.velocity.clear();
+            state
                 .velocity
-                .extend(safety.trig.iter().zip(speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
+                .extend(state.trig.iter().zip(speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
         }
         let target_now = self.safety.as_ref().and_then(|s| s.target.as_ref()).map(|p| p.at(time));
         if let Some(safety) = self.safety.as_deref_mut() {
-            let world = Surroundings {
-                x: &safety.x,
-                y: &safety.y,
-                velocity: &safety.velocity,
-                speed: &safety.speed,
-                heading: &safety.trig,
-                turn_rate: &safety.turn_rate,
-                alive: (!still).then_some(ring.alive_mask()),
-                target: target_now,
-            };
+            let world = safety.state.surroundings((!still).then_some(ring.alive_mask()), target_now);
             safety.layer.prepare(&world, &self.limits, dt);
         }
         for i in 0..n {
@@ -484,16 +493,7 @@ impl KinematicPlant {
             };
             if let Some(safety) = self.safety.as_deref_mut() {
                 if alive {
-                    let world = Surroundings {
-                        x: &safety.x,
-                        y: &safety.y,
-                        velocity: &safety.velocity,
-                        speed: &safety.speed,
-                        heading: &safety.trig,
-                        turn_rate: &safety.turn_rate,
-                        alive: (!still).then_some(ring.alive_mask()),
-                        target: target_now,
-                    };
+                    let world = safety.state.surroundings((!still).then_some(ring.alive_mask()), target_now);
                     let filtered = safety.layer.filter(time, i, command, &world);
                     command = self.limits.saturate(filtered, state.speed, dt);
                 } else {

@@ -187,6 +187,22 @@ struct Agents {
     saturated: Vec<bool>,
 }
 
+impl Agents {
+    /// The safety filter's view of everyone now: `alive` agents, the target.
+    fn surroundings<'a>(&'a self, alive: Option<&'a [bool]>, target: Option<PointState>) -> Surroundings<'a> {
+        Surroundings {
+            x: &self.x,
+            y: &self.y,
+            velocity: &self.velocity,
+            speed: &self.speed,
+            heading: &self.trig,
+            turn_rate: &self.turn_rate,
+            alive,
+            target,
+        }
+    }
+}
+
 /// How an agent's body is made, at the start or when it joins.
 #[derive(Debug, Clone, Copy)]
 struct Spawn {
@@ -632,16 +648,10 @@ impl PhysicsPlant {
                     let mut command =
                         if failed { coast(a.speed[i], dt) } else { self.limits.saturate(wanted, a.speed[i], dt) };
                     if let Some(safety) = &mut self.safety {
-                        let world = Surroundings {
-                            x: &a.x,
-                            y: &a.y,
-                            velocity: &a.velocity,
-                            speed: &a.speed,
-                            heading: &a.trig,
-                            turn_rate: &a.turn_rate,
-                            alive: (!self.ring.is_still()).then_some(self.ring.alive_mask()),
-                            target: self.target.as_ref().map(|t| t.path.at(self.time)),
-                        };
+                        let world = a.surroundings(
+                            (!self.ring.is_still()).then_some(self.ring.alive_mask()),
+                            self.target.as_ref().map(|t| t.path.at(self.time)),
+                        );
                         if i == 0 {
                             safety.prepare(&world, &self.limits, dt);
                         }
@@ -807,16 +817,7 @@ impl PhysicsPlant {
         let still = self.ring.is_still();
         let target_now = self.safety.as_ref().and(self.target.as_ref()).map(|t| t.path.at(self.time));
         if let Some(safety) = &mut self.safety {
-            let world = Surroundings {
-                x: &a.x,
-                y: &a.y,
-                velocity: &a.velocity,
-                speed: &a.speed,
-                heading: &a.trig,
-                turn_rate: &a.turn_rate,
-                alive: (!still).then_some(self.ring.alive_mask()),
-                target: target_now,
-            };
+            let world = a.surroundings((!still).then_some(self.ring.alive_mask()), target_now);
             safety.prepare(&world, &self.limits, self.dt);
         }
         for i in 0..a.handle.len() {
@@ -876,16 +877,7 @@ impl PhysicsPlant {
                 *self.delay.acting(i)
             };
             if let Some(safety) = &mut self.safety {
-                let world = Surroundings {
-                    x: &a.x,
-                    y: &a.y,
-                    velocity: &a.velocity,
-                    speed: &a.speed,
-                    heading: &a.trig,
-                    turn_rate: &a.turn_rate,
-                    alive: (!still).then_some(self.ring.alive_mask()),
-                    target: target_now,
-                };
+                let world = a.surroundings((!still).then_some(self.ring.alive_mask()), target_now);
                 let filtered = safety.filter(self.time, i, acting, &world);
                 acting = self.limits.saturate(filtered, speed, self.dt);
             }

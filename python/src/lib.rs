@@ -79,8 +79,20 @@ fn json_to_py<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// Nesting deeper than a world file may (32 levels) is refused.
+const MAX_DEPTH: usize = 32;
+
 /// A Python value as TOML (bool, int, float, str, list, tuple, dict).
 fn py_to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    py_to_toml_at(value, key, 0)
+}
+
+fn py_to_toml_at(value: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Value> {
+    if depth > MAX_DEPTH {
+        return Err(PyValueError::new_err(format!(
+            "`{key}`: nests deeper than {MAX_DEPTH} levels (a world file may not; is the dict its own member?)"
+        )));
+    }
     if value.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(value.extract()?));
     }
@@ -99,13 +111,15 @@ fn py_to_toml(value: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
             let k: String =
                 k.extract().map_err(|_| PyTypeError::new_err(format!("`{key}`: table keys must be strings")))?;
             let inner = if key.is_empty() { k.clone() } else { format!("{key}.{k}") };
-            table.insert(k, py_to_toml(&v, &inner)?);
+            table.insert(k, py_to_toml_at(&v, &inner, depth + 1)?);
         }
         return Ok(toml::Value::Table(table));
     }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
-        return Ok(toml::Value::Array(items.iter().map(|v| py_to_toml(v, key)).collect::<PyResult<_>>()?));
+        return Ok(toml::Value::Array(
+            items.iter().map(|v| py_to_toml_at(v, key, depth + 1)).collect::<PyResult<_>>()?,
+        ));
     }
     if let Ok(f) = value.call_method0("__float__").and_then(|f| f.extract::<f64>()) {
         // NumPy scalars and other numbers.
@@ -484,6 +498,7 @@ fn run(
         if let Some(e) = interrupted {
             return Err(e);
         }
+        py.check_signals()?;
         let summary = match result {
             Ok(s) => s,
             Err(CoreRunError::Stopped { time }) => {
@@ -731,6 +746,9 @@ impl Simulation {
                         view.shape()
                     )));
                 }
+                if view.iter().any(|v| !v.is_finite()) {
+                    return Err(PyValueError::new_err("commands: expected finite numbers, got NaN or ±inf"));
+                }
                 Some((0..n).map(|i| Controls { turn_rate: view[[i, 0]], accel: view[[i, 1]] }).collect::<Vec<_>>())
             }
         };
@@ -746,10 +764,13 @@ impl Simulation {
         while done < steps {
             let chunk = every.min(steps - done);
             py.allow_threads(|| {
-                for _ in 0..chunk {
-                    self.advance(None);
-                }
-            });
+                guarded(|| {
+                    for _ in 0..chunk {
+                        self.advance(None);
+                    }
+                    Ok(())
+                })
+            })?;
             done += chunk;
             py.check_signals()?;
         }
@@ -816,6 +837,7 @@ fn sweep<'py>(
     // interpreter. A flag of our own, never raised: Ctrl-C acts after it.
     let stop = std::sync::atomic::AtomicUsize::new(0);
     let result = py.allow_threads(|| guarded_plain(|| vigil::cli::sweep::sweep_until(&args, &stop)));
+    py.check_signals()?;
     match result {
         Ok(Ok(_)) => {}
         Ok(Err(vigil::cli::CliError::Input(m))) => return Err(PyValueError::new_err(m)),
@@ -884,6 +906,9 @@ fn _vigil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("WorldError", py.get_type::<WorldError>())?;
     m.add("RunError", py.get_type::<RunError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // Set NumPy's C API up now, not inside a later call where a pending
+    // KeyboardInterrupt could interrupt it.
+    let _ = Vec::<f64>::new().into_pyarray(py);
     m.add_class::<World>()?;
     m.add_class::<Run>()?;
     m.add_class::<Simulation>()?;

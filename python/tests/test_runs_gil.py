@@ -184,6 +184,9 @@ def test_progress_exception_propagates_not_a_panic():
 # cannot take this test session with it.
 CTRL_C_SCRIPT = r"""
 import os, signal, sys, threading, time
+# A child of a non-interactive shell may inherit SIGINT ignored: Ctrl-C
+# must reach Python's handler for the test to mean anything.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import vigil
 
 swarm = vigil.World.load(sys.argv[1])

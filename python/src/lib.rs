@@ -158,6 +158,7 @@ impl World {
 
 #[pymethods]
 impl World {
+    /// Reads and validates a world file (as `vigil check`).
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         guarded(|| {
@@ -179,12 +180,14 @@ impl World {
         })
     }
 
+    /// A world from TOML text; `name` names it in errors.
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>".to_owned()))]
     fn from_toml(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
         guarded(|| Self::parse(py, text, name))
     }
 
+    /// A world from a dict shaped like the TOML file.
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
         guarded(|| {
@@ -199,6 +202,7 @@ impl World {
         })
     }
 
+    /// A copy with values set at dotted keys, as studies set them.
     fn with_values(&self, py: Python<'_>, values: &Bound<'_, PyDict>) -> PyResult<Self> {
         guarded(|| {
             let mut table: toml::Table =
@@ -223,14 +227,18 @@ impl World {
         })
     }
 
+    /// The resolved scenario, as summary.json's `scenario` entry.
     fn check<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &vigil::report::scenario::scenario_json(&self.scenario))
+        let value = guarded(|| Ok(vigil::report::scenario::scenario_json(&self.scenario)))?;
+        json_to_py(py, &value)
     }
 
+    /// What `vigil check` warns about.
     fn warnings(&self) -> Vec<String> {
         self.scenario.warnings()
     }
 
+    /// The world's TOML text.
     fn to_toml(&self) -> String {
         self.text.clone()
     }
@@ -385,20 +393,25 @@ fn point_rows<'py>(py: Python<'py>, r: PointRows, sigma: bool) -> PyResult<Bound
 
 #[pymethods]
 impl Run {
+    /// summary.json's keys and values exactly.
     #[getter]
+    /// The metrics so far (summary.json's metric keys).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         py.import("json")?.call_method1("loads", (self.summary_text.clone(),))
     }
 
+    /// trajectory.csv's columns as NumPy arrays (None without `trajectory=True`).
     #[getter]
     fn trajectory(&self, py: Python<'_>) -> Py<PyAny> {
         self.trajectory.clone_ref(py)
     }
 
+    /// plot.svg's text.
     fn figure_svg(&self) -> String {
         self.svg.clone()
     }
 
+    /// Writes the CLI's files (trajectory.csv, plot.svg, summary.json) into `dir`.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
         let Some((_, csv)) = &self.csv else {
             return Err(run_error("write: this run kept no trajectory (run with trajectory=True)"));
@@ -454,6 +467,7 @@ fn progress_check(progress: &Option<Py<PyAny>>, fraction: f64, interrupted: &mut
     })
 }
 
+/// Runs a world on a plant ("physics" or "kinematic"), as `vigil run`, without the GIL.
 #[pyfunction]
 #[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None))]
 fn run(
@@ -650,6 +664,7 @@ impl Simulation {
         self.len()
     }
 
+    /// Every agent's x, y, theta, v, omega now, the target's and the leaders' states.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.len();
         let (mut x, mut y, mut theta, mut v, mut omega) = (
@@ -711,15 +726,19 @@ impl Simulation {
         Ok(d)
     }
 
+    /// The paper's law (eq. 5) for every agent now: an (N, 2) array of (ω rad/s, u m/s²).
     fn law_commands<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let commands = match &self.plant {
-            Plant::Physics { plant } => plant.law_commands(),
-            Plant::Kinematic { plant, .. } => plant.law_commands(),
-        };
+        let commands = guarded(|| {
+            Ok(match &self.plant {
+                Plant::Physics { plant } => plant.law_commands(),
+                Plant::Kinematic { plant, .. } => plant.law_commands(),
+            })
+        })?;
         let flat: Vec<f64> = commands.iter().flat_map(|c| [c.turn_rate, c.accel]).collect();
         flat.into_pyarray(py).reshape([commands.len(), 2])
     }
 
+    /// One step of dt: the law (None), or an (N, 2) array of (ω, u) through the same limits and actuators.
     #[pyo3(signature = (commands = None))]
     fn step(&mut self, py: Python<'_>, commands: Option<Bound<'_, PyAny>>) -> PyResult<()> {
         // Any array-like of numbers, as float64 (one copy at most).
@@ -758,6 +777,7 @@ impl Simulation {
         })
     }
 
+    /// `steps` steps under the law, without the GIL.
     fn run(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
         let every = vigil::sim::run::PROGRESS_EVERY;
         let mut done = 0;
@@ -779,10 +799,12 @@ impl Simulation {
 
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let _ = self.kind;
-        json_to_py(py, &serde_json::Value::Object(metrics_json(&self.recorder.summary())))
+        let value = guarded(|| Ok(serde_json::Value::Object(metrics_json(&self.recorder.summary()))))?;
+        json_to_py(py, &value)
     }
 }
 
+/// `vigil plan --json`: from a world, or from the CLI's flags.
 #[pyfunction]
 #[pyo3(signature = (world = None, *, fov_deg = None, speed_min = None, speed_max = None, axis_deg = None, radius = None, spin_deg_s = None, target_speed = None))]
 #[allow(clippy::too_many_arguments)]
@@ -808,6 +830,7 @@ fn plan<'py>(
     json_to_py(py, &value)
 }
 
+/// `vigil sweep`: runs.csv as a dict of NumPy arrays (a DataFrame with pandas).
 #[pyfunction]
 #[pyo3(signature = (study, out = None, jobs = None))]
 fn sweep<'py>(
@@ -844,7 +867,7 @@ fn sweep<'py>(
         Ok(Err(e)) => return Err(run_error(format!("{e:?}"))),
         Err(m) => return Err(run_error(m)),
     }
-    read_runs(py, &dir.join("runs.csv"))
+    guarded(|| read_runs(py, &dir.join("runs.csv")))
 }
 
 fn guarded_plain<T>(f: impl FnOnce() -> T) -> Result<T, String> {

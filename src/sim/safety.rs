@@ -69,13 +69,10 @@ pub struct SafetyLayer {
     deadlocks_started: u64,
     /// Each agent's deadlock watch.
     watch: Vec<Watch>,
-    /// Per agent, set by [`prepare`](Self::prepare): its limits over the
-    /// step and the least its capability can be in any direction (m/s²; −∞
-    /// for one that does not filter).
+    /// Per agent, set by [`prepare`](Self::prepare): its limits over the step.
     bounds: Vec<Bounds>,
-    capability_low: Vec<f64>,
-    /// Per agent: x, y, vx, vy, and its capability's floor, side by side
-    /// for the neighbour scan.
+    /// Per agent: x, y, vx, vy, and the least its capability can be in any
+    /// direction (m/s²), side by side for the neighbour scan.
     packed: Vec<[f64; 5]>,
     /// The grid that builds the Verlet list, every agent's position when it
     /// was built, and the list: agent i's neighbours are
@@ -149,7 +146,6 @@ impl SafetyLayer {
             deadlocks_started: 0,
             watch: Vec::new(),
             bounds: Vec::new(),
-            capability_low: Vec::new(),
             packed: Vec::new(),
             grid,
             built_at: Vec::new(),
@@ -221,8 +217,7 @@ impl SafetyLayer {
                 .zip(world.turn_rate)
                 .map(|(&v, &w)| Bounds::new(limits, v, dt).with_turn_loop(w, turn_accel_max, dt)),
         );
-        self.capability_low.clear();
-        self.capability_low.extend(self.bounds.iter().enumerate().map(|(j, b)| {
+        let capability_low = |j: usize, b: &Bounds| {
             if world.alive.is_some_and(|a| !a[j]) {
                 // Kept away from in full, its braking known: R ≤ −|r̈| − |r̈ⱼ|
                 // is then enough, which the shared test gives with cⱼ = −|r̈ⱼ|.
@@ -232,12 +227,15 @@ impl SafetyLayer {
                 // below min(0, −u_lo, u_hi).
                 0f64.min(-b.accel[0]).min(b.accel[1])
             }
-        }));
-        self.capability_floor = self.capability_low.iter().copied().fold(0.0, f64::min);
+        };
         self.packed.clear();
         self.packed.extend(
-            (0..n).map(|j| [world.x[j], world.y[j], world.velocity[j].x, world.velocity[j].y, self.capability_low[j]]),
+            self.bounds
+                .iter()
+                .enumerate()
+                .map(|(j, b)| [world.x[j], world.y[j], world.velocity[j].x, world.velocity[j].y, capability_low(j, b)]),
         );
+        self.capability_floor = self.packed.iter().map(|p| p[4]).fold(0.0, f64::min);
         self.make_room(n);
         let mean = |v: &mut dyn Iterator<Item = Vec2>| v.fold(Vec2::zeros(), |s, x| s + x) / n.max(1) as f64;
         let position = |i: usize| Vec2::new(world.x[i], world.y[i]);

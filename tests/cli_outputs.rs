@@ -31,9 +31,9 @@ fn listing(dir: &Path) -> Vec<String> {
     names
 }
 
-const SET: [&str; 3] = ["plot.svg", "summary.json", "trajectory.csv"];
+const SET: [&str; 4] = ["plot.svg", "replay.html", "summary.json", "trajectory.csv"];
 
-/// The three outputs, read.
+/// The four outputs, read.
 fn outputs(dir: &Path) -> Vec<Vec<u8>> {
     SET.iter().map(|n| std::fs::read(dir.join(n)).unwrap()).collect()
 }

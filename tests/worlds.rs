@@ -59,6 +59,9 @@ fn every_shipped_world_meets_its_expectations_on_the_physics_plant() {
         assert_eq!(code, Some(0), "{name}: exit code");
         assert_eq!(summary["plant"], "physics");
         assert!(dir.join("plot.svg").exists() && dir.join("trajectory.csv").exists());
+        // The replay's size rule: well under the trajectory it plays.
+        let size = |f: &str| std::fs::metadata(dir.join(f)).unwrap().len();
+        assert!(size("replay.html") * 4 < size("trajectory.csv"), "{name}: replay.html {} B", size("replay.html"));
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

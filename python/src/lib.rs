@@ -18,11 +18,13 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
+use vigil::cli::run::OUTPUT_FILES;
 use vigil::formation::Controls;
-use vigil::report::atomic::prepare;
+use vigil::report::atomic::{OutputDir, prepare};
 use vigil::report::csv::{Columns, TrajectoryCsv, time_text};
 use vigil::report::figure::render;
 use vigil::report::figure_recorder::FigureRecorder;
+use vigil::report::replay::{self, ReplayRecorder};
 use vigil::report::summary::{check_expectations, metrics_json, summary_json};
 use vigil::sim::run::{Observer, kinematic_plant, physics_plant, run as run_scenario};
 use vigil::sim::{
@@ -297,10 +299,11 @@ struct PointRows {
 }
 
 /// Everything a Python run keeps: the CLI's files (the trajectory to a
-/// temporary file, the figure) and the trajectory's columns.
+/// temporary file, the figure, the replay) and the trajectory's columns.
 struct Recorder {
     csv: Option<TrajectoryCsv>,
     figure: FigureRecorder,
+    replay: ReplayRecorder,
     columns: Option<Columns_>,
     target: PointRows,
     estimate: PointRows,
@@ -314,11 +317,16 @@ fn csv_time(t: f64) -> f64 {
 }
 
 impl Observer for Recorder {
+    fn every_step(&mut self, v: &StepView<'_>) {
+        self.replay.every_step(v);
+    }
+
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         if let Some(csv) = self.csv.as_mut() {
             csv.observe(v)?;
         }
         self.figure.observe(v)?;
+        self.replay.observe(v)?;
         let Some(c) = self.columns.as_mut() else { return Ok(()) };
         let t = csv_time(v.time);
         for i in 0..v.x.len() {
@@ -368,6 +376,7 @@ impl Observer for Recorder {
 struct Run {
     summary_text: String,
     svg: String,
+    replay: String,
     /// The trajectory's file, in a folder that lives as long as the run.
     csv: Option<(tempfile::TempDir, PathBuf)>,
     trajectory: Py<PyAny>,
@@ -411,22 +420,33 @@ impl Run {
         self.svg.clone()
     }
 
-    /// Writes the CLI's files (trajectory.csv, plot.svg, summary.json) into `dir`.
+    /// replay.html's text: the self-contained page that plays the run back.
+    fn replay_html(&self) -> String {
+        self.replay.clone()
+    }
+
+    /// Writes the CLI's files (trajectory.csv, plot.svg, replay.html,
+    /// summary.json) into `dir`, as `vigil run --out` does: the folder
+    /// locked while writing, every file checked replaceable first, each
+    /// sealed before any is renamed into place, summary.json last.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
         let Some((_, csv)) = &self.csv else {
             return Err(run_error("write: this run kept no trajectory (run with trajectory=True)"));
         };
         py.allow_threads(|| -> Result<(), String> {
-            std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            let cannot = |e: &dyn std::fmt::Display| format!("cannot write the outputs to {}: {e}", dir.display());
+            let locked = OutputDir::lock(&dir).map_err(|e| cannot(&e))?;
+            locked.check_replaceable(&OUTPUT_FILES).map_err(|e| cannot(&e))?;
             let bytes = std::fs::read(csv).map_err(|e| e.to_string())?;
-            let files = [
-                ("trajectory.csv", bytes),
-                ("plot.svg", self.svg.clone().into_bytes()),
-                ("summary.json", self.summary_text.clone().into_bytes()),
-            ];
             let mut sealed = Vec::new();
-            for (name, contents) in &files {
-                let path = dir.join(name);
+            for name in OUTPUT_FILES {
+                let contents: &[u8] = match name {
+                    "trajectory.csv" => &bytes,
+                    "plot.svg" => self.svg.as_bytes(),
+                    "replay.html" => self.replay.as_bytes(),
+                    _ => self.summary_text.as_bytes(),
+                };
+                let path = locked.path().join(name);
                 sealed.push(prepare(&path, contents).map_err(|e| format!("cannot write {}: {e}", path.display()))?);
             }
             for file in sealed {
@@ -498,6 +518,7 @@ fn run(
         let mut recorder = Recorder {
             csv: writer,
             figure: FigureRecorder::new(&scenario),
+            replay: ReplayRecorder::new(&scenario),
             columns: trajectory.then(Columns_::default),
             target: PointRows::default(),
             estimate: PointRows::default(),
@@ -528,6 +549,7 @@ fn run(
             sealed.commit().map_err(|e| run_error(e.to_string()))?;
         }
         let svg = render(&recorder.figure.finish());
+        let replay = replay::render(&recorder.replay.finish(), kind.name(), &metrics_json(&summary));
         let trajectory_obj: Py<PyAny> = match recorder.columns.take() {
             None => py.None(),
             Some(c) => {
@@ -567,7 +589,7 @@ fn run(
                 d.into_any().unbind()
             }
         };
-        Ok(Run { summary_text, svg, csv: csv_dir, trajectory: trajectory_obj })
+        Ok(Run { summary_text, svg, replay, csv: csv_dir, trajectory: trajectory_obj })
     })
 }
 

@@ -147,6 +147,25 @@ def test_write_gives_the_cli_files(cli, tmp_path):
     svg = (out / "plot.svg").read_text()
     assert svg == run.figure_svg()
     assert svg == (cli_out / "plot.svg").read_text(), "plot.svg differs from the CLI's"
+    page = (out / "replay.html").read_text()
+    assert page == run.replay_html()
+    assert page == (cli_out / "replay.html").read_text(), "replay.html differs from the CLI's"
+
+
+def test_write_refuses_a_blocked_folder_and_keeps_the_previous_set(tmp_path):
+    run = vigil.run(vigil.World.load(world_path("hexagon.toml")), duration=5.0)
+    out = tmp_path / "out"
+    run.write(str(out))
+    before = (out / "trajectory.csv").read_bytes()
+    (out / "plot.svg").unlink()
+    (out / "plot.svg" / "inside").mkdir(parents=True)
+    other = vigil.run(vigil.World.load(world_path("hexagon.toml")), seed=7, duration=5.0)
+    with pytest.raises(vigil.RunError, match="plot.svg is in the way"):
+        other.write(str(out))
+    assert (out / "trajectory.csv").read_bytes() == before, "trajectory.csv was replaced"
+    assert not [p.name for p in out.iterdir() if "tmp" in p.name], "temporary files left"
+    with pytest.raises(vigil.RunError, match="not a folder"):
+        other.write(str(out / "summary.json"))
 
 
 def test_figure_svg_is_svg():

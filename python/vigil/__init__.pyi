@@ -85,9 +85,15 @@ class Run:
         """The agents' rows as a pandas DataFrame (pandas is not a dependency)."""
     def figure_svg(self) -> str:
         """plot.svg's text."""
+    def replay_html(self) -> str:
+        """replay.html's text: one self-contained page (no network) that
+        plays the run back in a browser."""
     def write(self, dir: str) -> None:
-        """Writes the CLI's files (trajectory.csv, plot.svg, summary.json)
-        into ``dir``, each whole or not at all."""
+        """Writes the CLI's files (trajectory.csv, plot.svg, replay.html,
+        summary.json) into ``dir`` as ``vigil run --out`` does: the folder
+        locked while writing, every file checked replaceable first, each
+        sealed before any is renamed into place. Raises RunError when
+        another run holds the folder or something stands in a file's way."""
 
 def run(
     world: World,

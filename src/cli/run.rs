@@ -12,6 +12,7 @@ use crate::report::atomic::{OutputDir, OutputDirError, prepare};
 use crate::report::csv::{Columns, TrajectoryCsv};
 use crate::report::figure::render;
 use crate::report::figure_recorder::FigureRecorder;
+use crate::report::replay::{self, ReplayRecorder};
 use crate::report::summary::{check_expectations, metrics_json, summary_json};
 use crate::sim::run::RunError;
 use crate::sim::run::run as run_scenario;
@@ -35,12 +36,18 @@ pub struct RunArgs {
 struct Outputs {
     csv: TrajectoryCsv,
     figure: FigureRecorder,
+    replay: ReplayRecorder,
 }
 
 impl Observer for Outputs {
     fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
         self.csv.observe(view)?;
-        self.figure.observe(view)
+        self.figure.observe(view)?;
+        self.replay.observe(view)
+    }
+
+    fn every_step(&mut self, view: &StepView<'_>) {
+        self.replay.every_step(view);
     }
 }
 
@@ -84,8 +91,9 @@ impl Progress {
     }
 }
 
-/// The files a run with `--out` writes.
-const OUTPUT_FILES: [&str; 3] = ["trajectory.csv", "plot.svg", "summary.json"];
+/// The files a run with `--out` writes, in the order they are renamed into
+/// place (summary.json last).
+pub const OUTPUT_FILES: [&str; 4] = ["trajectory.csv", "plot.svg", "replay.html", "summary.json"];
 
 pub(super) fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
     let message = format!("cannot write the outputs to {}: {e}", dir.display());
@@ -146,7 +154,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             let path = dir.path().join("trajectory.csv");
             let csv = TrajectoryCsv::create(&path, Columns::of(&scenario))
                 .map_err(|e| io_error("the trajectory", &path, e))?;
-            Some(Outputs { csv, figure: FigureRecorder::new(&scenario) })
+            Some(Outputs { csv, figure: FigureRecorder::new(&scenario), replay: ReplayRecorder::new(&scenario) })
         }
         None => None,
     };
@@ -179,16 +187,19 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
         let dir = out_dir.path();
         out_dir.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
-        // All three are written and synced before any is renamed into place,
-        // summary.json last. (Three renames are not one atomic step: a rename
+        // All four are written and synced before any is renamed into place,
+        // summary.json last. (Four renames are not one atomic step: a rename
         // failing midway is reported, exit 1, and leaves no temporary file; a
         // signal from here on lets the renames finish.)
         let svg = render(&o.figure.finish());
         let (plot_path, summary_path) = (dir.join("plot.svg"), dir.join("summary.json"));
         let plot = prepare(&plot_path, svg.as_bytes()).map_err(|e| io_error("the figure", &plot_path, e))?;
+        let page = replay::render(&o.replay.finish(), plant.name(), &metrics_json(&summary));
+        let replay_path = dir.join("replay.html");
+        let replay = prepare(&replay_path, page.as_bytes()).map_err(|e| io_error("the replay", &replay_path, e))?;
         let summary = prepare(&summary_path, text.as_bytes()).map_err(|e| io_error("the summary", &summary_path, e))?;
         let trajectory = o.csv.finish().map_err(|e| io_error("the trajectory", &dir.join("trajectory.csv"), e))?;
-        for file in [trajectory, plot, summary] {
+        for file in [trajectory, plot, replay, summary] {
             let path = file.path().to_owned();
             file.commit().map_err(|e| io_error("the output", &path, e))?;
         }

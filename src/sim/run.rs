@@ -38,9 +38,15 @@ impl PlantKind {
 }
 
 /// Something that watches a run: called with every `record_every`-th step and
-/// with the last one. An error stops the run.
+/// with the last one (and, if it asks, with every step). An error stops the
+/// run.
 pub trait Observer {
     fn observe(&mut self, view: &StepView<'_>) -> Result<(), String>;
+
+    /// Called with every step (the recorded ones too, before `observe`),
+    /// for what must not be missed between recorded steps. Does nothing
+    /// unless overridden.
+    fn every_step(&mut self, _view: &StepView<'_>) {}
 }
 
 /// An observer that watches nothing.
@@ -95,6 +101,9 @@ impl StepSink for Fanout<'_> {
         self.recorder.record(view);
         self.finite &=
             view.x.iter().chain(view.y).chain(view.speed).all(|v| v.is_finite()) && !view.min_separation.is_nan();
+        if self.error.is_none() {
+            self.observer.every_step(view);
+        }
         if self.error.is_none() && (self.step.is_multiple_of(self.every) || self.step == self.last) {
             self.error = self.observer.observe(view).err();
         }

@@ -21,7 +21,7 @@ use crate::sim::run::{NoObserver, RunError, run};
 
 /// Summary keys left out of a study's tables: they measure the machine,
 /// not the run, and would make equal studies differ.
-pub const TIMING_KEYS: [&str; 2] = ["wall_s", "agent_steps_per_s"];
+pub use crate::report::summary::TIMING_KEYS;
 
 /// The run indices of shard `k` of `n`: those ≡ k (mod n). Interleaved
 /// rather than in blocks, so that each shard gets every part of the grid

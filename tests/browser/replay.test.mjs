@@ -1,0 +1,336 @@
+// replay.html in a real browser: Debian's Chromium, headless, driven by
+// playwright-core. Run by tests/browser.sh, which installs what is missing.
+//
+// Each world below is run with the release `vigil` binary; its replay.html
+// is opened from a file:// URL and checked against its trajectory.csv.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, rmSync, statSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, resolve } from "node:path";
+import { inflateSync } from "node:zlib";
+import { pathToFileURL } from "node:url";
+import { chromium } from "playwright-core";
+
+const ROOT = resolve(import.meta.dirname, "../..");
+const VIGIL = process.env.VIGIL_BIN || join(ROOT, "target/release/vigil");
+const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const WORLDS = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "hexagon"];
+const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"]
+  .map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
+
+let dir, browser;
+const runs = {};
+
+before(async () => {
+  dir = mkdtempSync(join(tmpdir(), "vigil-replay-"));
+  for (const w of WORLDS) {
+    const out = join(dir, w);
+    execFileSync(VIGIL, ["run", join(ROOT, "worlds", `${w}.toml`), "--out", out, "--quiet"], { stdio: "inherit" });
+    runs[w] = { out, url: pathToFileURL(join(out, "replay.html")).href };
+  }
+  browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+      "--disable-default-apps", "--no-first-run", "--disable-background-timer-throttling", "--disable-renderer-backgrounding"],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  if (dir) rmSync(dir, { recursive: true, force: true });
+});
+
+// Opens a run's page; records console errors, page errors and every request.
+async function open(world, viewport = { width: 1280, height: 860 }) {
+  const page = await browser.newPage({ viewport });
+  const problems = [];
+  const requests = [];
+  page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") problems.push(`console ${m.type()}: ${m.text()}`); });
+  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  page.on("request", (r) => requests.push(r.url()));
+  await page.goto(runs[world].url);
+  await page.waitForFunction(() => window.vigil && window.vigil.ready);
+  return { page, problems, requests };
+}
+
+// trajectory.csv as rows grouped by printed time.
+function readCsv(world) {
+  const lines = readFileSync(join(runs[world].out, "trajectory.csv"), "utf8").trim().split("\n");
+  const header = lines[0].split(",");
+  const byTime = new Map();
+  for (const line of lines.slice(1)) {
+    const cells = line.split(",");
+    const row = Object.fromEntries(header.map((h, k) => [h, cells[k]]));
+    const t = row.t;
+    if (!byTime.has(t)) byTime.set(t, []);
+    byTime.get(t).push(row);
+  }
+  return byTime;
+}
+
+// A PNG (8-bit RGB or RGBA, not interlaced, as Chromium writes them) to RGBA pixels.
+function decodePng(buf) {
+  let pos = 8, width = 0, height = 0, type = 0;
+  const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos), kind = buf.toString("ascii", pos + 4, pos + 8), body = buf.subarray(pos + 8, pos + 8 + len);
+    if (kind === "IHDR") {
+      width = body.readUInt32BE(0); height = body.readUInt32BE(4); type = body[9];
+      assert.equal(body[8], 8, "8-bit PNG");
+      assert.equal(body[12], 0, "not interlaced");
+    } else if (kind === "IDAT") idat.push(body);
+    pos += 12 + len;
+  }
+  const channels = type === 6 ? 4 : type === 2 ? 3 : assert.fail(`PNG colour type ${type}`);
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * channels, out = new Uint8Array(width * height * 4);
+  let prev = new Uint8Array(stride);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)], line = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    const cur = new Uint8Array(stride);
+    for (let i = 0; i < stride; i++) {
+      const a = i >= channels ? cur[i - channels] : 0, b = prev[i], c = i >= channels ? prev[i - channels] : 0;
+      let p = line[i];
+      if (filter === 1) p += a;
+      else if (filter === 2) p += b;
+      else if (filter === 3) p += (a + b) >> 1;
+      else if (filter === 4) {
+        const q = a + b - c, pa = Math.abs(q - a), pb = Math.abs(q - b), pc = Math.abs(q - c);
+        p += pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      }
+      cur[i] = p & 255;
+    }
+    for (let x = 0; x < width; x++) for (let k = 0; k < 4; k++) out[(y * width + x) * 4 + k] = k < channels ? cur[x * channels + k] : 255;
+    prev = cur;
+  }
+  return { width, height, pixels: out };
+}
+
+function countPixels(png, pred) {
+  let n = 0;
+  for (let i = 0; i < png.pixels.length; i += 4) if (pred(png.pixels[i], png.pixels[i + 1], png.pixels[i + 2])) n++;
+  return n;
+}
+const isAgentColour = (r, g, b) => PALETTE.some(([pr, pg, pb]) => Math.abs(r - pr) + Math.abs(g - pg) + Math.abs(b - pb) < 24);
+// A footprint holding the target: the green at 35 % over white, or two overlapping.
+const isFootprintGreen = (r, g, b) => g > 190 && g - r > 25 && g - b > 25 && r > 110;
+
+test("every page loads from a file URL with no console errors and no network requests", async () => {
+  for (const w of WORLDS) {
+    const { page, problems, requests } = await open(w);
+    await page.evaluate(() => { window.vigil.setSpeed(16); window.vigil.play(); });
+    await page.waitForTimeout(600);
+    await page.mouse.move(640, 400);
+    await page.mouse.wheel(0, -300);
+    await page.keyboard.press("End");
+    await page.waitForTimeout(100);
+    assert.deepEqual(problems, [], `${w}: ${problems.join("; ")}`);
+    assert.deepEqual(requests.filter((u) => u !== runs[w].url), [], `${w} made requests`);
+    assert.ok(requests.length <= 1);
+    await page.close();
+  }
+});
+
+test("replay.html is smaller than trajectory.csv", () => {
+  for (const w of WORLDS) {
+    const html = statSync(join(runs[w].out, "replay.html")).size, csv = statSync(join(runs[w].out, "trajectory.csv")).size;
+    assert.ok(html <= csv, `${w}: replay ${html} B, trajectory ${csv} B`);
+  }
+});
+
+test("after scrubbing, every agent, the target and the estimate are where trajectory.csv has them (1 mm, 0.1°)", async () => {
+  for (const w of ["ring-paper", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "swarm-1000"]) {
+    const csv = readCsv(w);
+    const { page } = await open(w);
+    const { frames, frameEvery } = await page.evaluate(() => ({ frames: window.vigil.frames, frameEvery: window.vigil.data.frame_every }));
+    assert.equal(frameEvery, 1, `${w} keeps every recorded frame`);
+    assert.equal(frames, csv.size, `${w}: one frame per recorded time`);
+    // Every frame of the run, scrubbed to in turn through the slider's path (seek snaps to the nearest frame).
+    const got = await page.evaluate(() => {
+      const v = window.vigil, out = [];
+      for (let f = 0; f < v.frames; f++) {
+        v.seek(v.times[f] + 1e-4);
+        out.push({ time: v.time, frame: v.frame, agents: v.agents(), target: v.target(), estimate: v.estimate() });
+      }
+      return out;
+    });
+    const times = [...csv.keys()];
+    let checked = 0;
+    got.forEach((g, f) => {
+      const rows = csv.get(times[f]);
+      assert.equal(g.frame, f);
+      assert.ok(Math.abs(g.time - Number(times[f])) <= 1e-6, `${w} frame ${f}: time ${g.time} vs ${times[f]}`);
+      const agents = rows.filter((r) => /^\d+$/.test(r.agent));
+      assert.equal(g.agents.length, agents.length, `${w} at ${times[f]}`);
+      for (const r of agents) {
+        const a = g.agents[Number(r.agent)];
+        const where = `${w} t=${r.t} agent ${r.agent}`;
+        assert.ok(Math.abs(a.x - r.x) <= 5e-4 + 1e-9 && Math.abs(a.y - r.y) <= 5e-4 + 1e-9, `${where}: (${a.x}, ${a.y}) vs (${r.x}, ${r.y})`);
+        const dh = Math.abs(((a.heading_deg - r.heading_deg + 540) % 360) - 180);
+        assert.ok(dh <= 0.05 + 1e-6, `${where}: heading ${a.heading_deg} vs ${r.heading_deg}`);
+        assert.ok(Math.abs(a.speed - r.speed) <= 5e-4 + 1e-6, `${where}: speed`);
+        assert.ok(Math.abs(a.turn_rate_deg_s - r.turn_rate_deg_s) <= 0.05 + 1e-4, `${where}: turn rate`);
+        assert.ok(Math.abs(a.e_dist - r.e_dist) <= 5e-4 + 1e-6, `${where}: e_dist`);
+        assert.ok(Math.abs(a.e_angle_deg - r.e_angle_deg) <= 0.05 + 1e-4, `${where}: e_angle`);
+        if (r.sees_target !== "") assert.equal(a.sees_target, r.sees_target === "1", `${where}: sees_target`);
+        if (r.filtered !== undefined) assert.equal(a.filtered, Number(r.filtered), `${where}: filtered`);
+        checked++;
+      }
+      const t = rows.find((r) => r.agent === "target");
+      if (t) {
+        assert.ok(Math.abs(g.target.x - t.x) <= 5e-4 + 1e-9 && Math.abs(g.target.y - t.y) <= 5e-4 + 1e-9, `${w} target at ${t.t}`);
+        assert.ok(Math.abs(((g.target.heading_deg - t.heading_deg + 540) % 360) - 180) <= 0.05 + 1e-6, `${w} target heading`);
+      }
+      const e = rows.find((r) => r.agent === "estimate");
+      if (e) assert.ok(Math.abs(g.estimate.x - e.x) <= 5e-4 + 1e-9 && Math.abs(g.estimate.y - e.y) <= 5e-4 + 1e-9, `${w} estimate at ${e.t}`);
+    });
+    assert.ok(checked > 1000, `${w}: ${checked} agent-frames checked`);
+    await page.close();
+  }
+});
+
+test("failed agents are reported failed from their failure on", async () => {
+  const { page } = await open("ring-fault-respace");
+  const r = await page.evaluate(() => {
+    const v = window.vigil, e = v.data.events.find((x) => x.kind === "agent_fail");
+    v.seek(e.t - 1);
+    const before = v.agents()[e.agent].failed;
+    v.seek(e.t + 1);
+    return { before, after: v.agents()[e.agent].failed, layer: "failed" in v.layers };
+  });
+  assert.deepEqual(r, { before: false, after: true, layer: true });
+  await page.close();
+});
+
+test("play advances time at the chosen speed, pause holds it, and the keys move through frames", async () => {
+  const { page } = await open("ring-paper");
+  for (const speed of [0.5, 4, 16]) {
+    const r = await page.evaluate(async (speed) => {
+      const v = window.vigil;
+      v.seek(0);
+      v.setSpeed(speed);
+      v.play();
+      await new Promise((ok) => requestAnimationFrame(ok));
+      await new Promise((ok) => requestAnimationFrame(ok));
+      const t0 = v.time, w0 = performance.now();
+      await new Promise((ok) => setTimeout(ok, 1500));
+      const t1 = v.time, w1 = performance.now();
+      v.pause();
+      return { rate: (t1 - t0) / ((w1 - w0) / 1000), playing: v.playing };
+    }, speed);
+    assert.ok(Math.abs(r.rate / speed - 1) < 0.15, `at ${speed}×, run time went ${r.rate.toFixed(3)}× the wall clock`);
+  }
+  const held = await page.evaluate(async () => {
+    const v = window.vigil, t0 = v.time;
+    await new Promise((ok) => setTimeout(ok, 500));
+    return [t0, v.time, v.playing];
+  });
+  assert.equal(held[0], held[1], "paused time holds");
+  assert.equal(held[2], false);
+  // Keyboard: Home, → steps one frame, space plays and pauses, End.
+  await page.locator("#view").focus();
+  await page.keyboard.press("Home");
+  assert.equal(await page.evaluate(() => window.vigil.frame), 0);
+  await page.keyboard.press("ArrowRight");
+  await page.keyboard.press("ArrowRight");
+  assert.equal(await page.evaluate(() => window.vigil.frame), 2);
+  await page.keyboard.press("ArrowLeft");
+  assert.equal(await page.evaluate(() => window.vigil.frame), 1);
+  await page.keyboard.press(" ");
+  await page.waitForTimeout(300);
+  assert.equal(await page.evaluate(() => window.vigil.playing), true);
+  await page.keyboard.press(" ");
+  assert.equal(await page.evaluate(() => window.vigil.playing), false);
+  await page.keyboard.press("End");
+  assert.equal(await page.evaluate(() => window.vigil.frame), await page.evaluate(() => window.vigil.frames - 1));
+  // The slider scrubs: half way along it is half way through the run.
+  const box = await page.locator("#scrub").boundingBox();
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  const mid = await page.evaluate(() => window.vigil.time / window.vigil.times[window.vigil.frames - 1]);
+  assert.ok(Math.abs(mid - 0.5) < 0.03, `slider at its middle gave ${mid}`);
+  await page.close();
+});
+
+test("the first frame shows agents in their colours; ring-paper mid-run shows a green footprint", async () => {
+  const { page } = await open("ring-paper");
+  // Panels off (key h): the legend's swatches are in the same colours.
+  await page.locator("#view").focus();
+  await page.keyboard.press("h");
+  assert.equal(await page.locator("#legend").isVisible(), false);
+  await page.evaluate(() => window.vigil.seek(0));
+  const first = decodePng(await page.locator("#view").screenshot());
+  const agentPixels = countPixels(first, isAgentColour);
+  assert.ok(agentPixels >= 20, `first frame: ${agentPixels} pixels of agent colours`);
+  // Trails off: agent 2's trail is the same green.
+  await page.evaluate(() => { window.vigil.setLayer("trails", false); window.vigil.seek(60); });
+  const mid = decodePng(await page.locator("#view").screenshot());
+  const green = countPixels(mid, isFootprintGreen);
+  assert.ok(green >= 300, `mid-run: ${green} footprint-green pixels`);
+  // With the footprints layer off, the green goes.
+  await page.evaluate(() => { window.vigil.setLayer("footprints", false); window.vigil.seek(60); });
+  const off = decodePng(await page.locator("#view").screenshot());
+  assert.ok(countPixels(off, isFootprintGreen) < green / 20, "footprints hidden");
+  await page.close();
+});
+
+test("hovering an agent shows its index, speed, turn rate and errors at the cursor's time", async () => {
+  const { page } = await open("ring-paper");
+  const a = await page.evaluate(() => {
+    const v = window.vigil;
+    v.seek(40);
+    const a = v.agents()[3];
+    const [sx, sy] = v.toScreen(a.x, a.y);
+    return { ...a, sx, sy };
+  });
+  const box = await page.locator("#view").boundingBox();
+  await page.mouse.move(box.x + a.sx, box.y + a.sy);
+  await page.waitForTimeout(100);
+  const info = await page.locator("#info").innerText();
+  assert.match(info, /agent 3/);
+  assert.ok(info.includes(`${a.speed.toFixed(3)} m/s`), info);
+  assert.ok(info.includes(`${a.turn_rate_deg_s.toFixed(1)} °/s`), info);
+  assert.ok(info.includes(`${a.e_dist.toFixed(3)} m`), info);
+  assert.ok(info.includes(`${a.e_angle_deg.toFixed(1)} °`), info);
+  await page.close();
+});
+
+test("wheel zooms about the cursor, drag pans, fit restores", async () => {
+  const { page } = await open("hexagon");
+  const box = await page.locator("#view").boundingBox();
+  const probe = () => page.evaluate(() => window.vigil.toScreen(0, 0).concat(window.vigil.toScreen(1, 0)));
+  const [x0, y0, x1] = await probe();
+  await page.mouse.move(box.x + 300, box.y + 200);
+  await page.mouse.wheel(0, -400);
+  await page.waitForTimeout(50);
+  const [zx0, , zx1] = await probe();
+  assert.ok(zx1 - zx0 > 1.5 * (x1 - x0), "zoomed in");
+  await page.mouse.down();
+  await page.mouse.move(box.x + 400, box.y + 260, { steps: 4 });
+  await page.mouse.up();
+  const [px0, py0] = await probe();
+  assert.ok(Math.abs(px0 - zx0 - 100) < 1 && Math.abs(py0 - y0) > 1, "panned");
+  await page.click("#fit");
+  const [fx0, fy0] = await probe();
+  assert.ok(Math.abs(fx0 - x0) < 1e-6 && Math.abs(fy0 - y0) < 1e-6, "fit restores the first view");
+  await page.close();
+});
+
+test("swarm-1000 plays at 30 frames per second or more", async () => {
+  const { page } = await open("swarm-1000");
+  const fps = await page.evaluate(async () => {
+    const v = window.vigil;
+    v.seek(0);
+    v.setSpeed(1);
+    v.play();
+    await new Promise((ok) => setTimeout(ok, 3000));
+    const fps = v.fps();
+    v.pause();
+    return { fps, drawMs: v.stats.drawMs };
+  });
+  console.log(`swarm-1000: ${fps.fps.toFixed(1)} frames/s from requestAnimationFrame, last draw ${fps.drawMs.toFixed(1)} ms`);
+  assert.ok(fps.fps >= 30, `${fps.fps} fps`);
+  await page.close();
+});

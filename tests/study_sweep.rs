@@ -70,6 +70,14 @@ fn threads_and_shards_give_the_same_files() {
     let reference = files(&one);
     assert!(reference.iter().all(|(_, bytes)| !bytes.is_empty()));
     assert_eq!(files(&two), reference, "--jobs 2 differs from --jobs 1");
+    // More jobs than runs start only as many workers as runs; absurd counts are refused.
+    let many = dir.join("many");
+    assert_ok(&sweep(&study, &many, &["--jobs", "4096"]), "--jobs 4096");
+    assert_eq!(files(&many), reference, "--jobs 4096 differs from --jobs 1");
+    let refused = sweep(&study, &dir.join("refused"), &["--jobs", "1000000"]);
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("`--jobs`: expected a whole number from 1 to 4096, got 1000000"), "{stderr}");
     let runs = String::from_utf8(reference[0].1.clone()).unwrap();
     assert_eq!(runs.lines().count(), 1 + 27, "{runs}");
     // Shards 0/3, 1/3, 2/3, merged.

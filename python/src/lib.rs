@@ -760,7 +760,9 @@ impl Simulation {
         flat.into_pyarray(py).reshape([commands.len(), 2])
     }
 
-    /// One step of dt: the law (None), or an (N, 2) array of (ω, u) through the same limits and actuators.
+    /// One step of dt: the law (None), or an (N, 2) array of (ω, u) through the same limits, safety filter
+    /// and actuators. Passing law_commands() back equals vigil.run only without a controller period,
+    /// latency or self-noise (those sit between the law and the plant; your commands replace them).
     #[pyo3(signature = (commands = None))]
     fn step(&mut self, py: Python<'_>, commands: Option<Bound<'_, PyAny>>) -> PyResult<()> {
         // Any array-like of numbers, as float64 (one copy at most).

@@ -139,3 +139,9 @@ def test_plan_without_world_or_flags_raises():
     with pytest.raises((ValueError, TypeError)) as e:
         vigil.plan()
     assert "Panic" not in type(e.value).__name__
+
+
+def test_plan_refuses_a_world_with_values():
+    w = vigil.World.load(world_path("ring-paper.toml"))
+    with pytest.raises(ValueError, match="not both .*fov_deg, speed_max"):
+        vigil.plan(w, fov_deg=90, speed_max=2)

@@ -129,7 +129,11 @@ class Simulation:
         an (N, 2) array of (ω rad/s, u m/s²)."""
     def step(self, commands: Optional[npt.ArrayLike] = None) -> None:
         """One step of dt: the law (None), or an (N, 2) array of (ω, u)
-        through the same limits, safety filter and actuators."""
+        through the same limits, safety filter and actuators. Passing
+        ``law_commands()`` back gives ``vigil.run``'s results exactly only
+        in worlds without a controller period, latency or self-noise: with
+        those, the law's clock and noise sit between the law and the plant,
+        and your commands replace that whole chain."""
     def run(self, steps: int) -> None:
         """``steps`` steps under the law, without the GIL."""
     def summary(self) -> dict[str, Any]:

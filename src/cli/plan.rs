@@ -20,6 +20,24 @@ pub struct PlanFlags {
     pub target_speed: Option<f64>,
 }
 
+impl PlanFlags {
+    /// The names of the values given (world-file spelling).
+    fn given(&self) -> Vec<&'static str> {
+        [
+            ("fov_deg", self.fov_deg),
+            ("speed_min", self.speed_min),
+            ("speed_max", self.speed_max),
+            ("axis_deg", self.axis_deg),
+            ("radius", self.radius),
+            ("spin_deg_s", self.spin_deg_s),
+            ("target_speed", self.target_speed),
+        ]
+        .into_iter()
+        .filter_map(|(name, v)| v.map(|_| name))
+        .collect()
+    }
+}
+
 fn request_from_world(path: &Path) -> Result<(PlanRequest, world::Scenario), CliError> {
     let s = world::load(path)?;
     let request = s.plan_request().ok_or_else(|| {
@@ -77,6 +95,12 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
 /// (`scenario`) or for the flags given.
 pub fn plan_json(scenario: Option<&world::Scenario>, flags: &PlanFlags) -> Result<serde_json::Value, CliError> {
     let (request, scenario) = match scenario {
+        Some(_) if !flags.given().is_empty() => {
+            return Err(CliError::Input(format!(
+                "plan sizes a world's ring or one from the values given, not both (given with a world: {})",
+                flags.given().join(", ")
+            )));
+        }
         Some(s) => {
             let request = s.plan_request().ok_or_else(|| {
                 CliError::Input("`agent.sensor`: plan sizes a sensor ring; the world has no sensor".to_owned())

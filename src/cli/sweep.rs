@@ -143,13 +143,18 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
     sweep_until(args, &*watch_signals()?)
 }
 
+/// `--jobs` at most: beyond it a sweep would spend itself starting threads.
+pub const MAX_JOBS: usize = 4096;
+
 /// The sweep, stopping when `signal` becomes non-zero (the CLI's SIGINT or
 /// SIGTERM; a library caller's own flag, without touching signal handlers).
 pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) -> Result<ExitCode, CliError> {
     let study = study::load(&args.study)?;
     let shard = shard(args.shard.as_deref())?;
     let jobs = match args.jobs {
-        Some(0) => return Err(CliError::Input("`--jobs`: expected a whole number ≥ 1, got 0".into())),
+        Some(n) if n == 0 || n > MAX_JOBS => {
+            return Err(CliError::Input(format!("`--jobs`: expected a whole number from 1 to {MAX_JOBS}, got {n}")));
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };

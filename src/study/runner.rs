@@ -128,7 +128,8 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
         stop.store(true, Ordering::Relaxed);
     };
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        // Never more workers than runs.
+        .num_threads(jobs.clamp(1, todo.len().max(1)))
         .build()
         .map_err(|e| Stop::Io(format!("cannot start {jobs} threads: {e}")))?;
     // One writer appends and syncs each record while the workers go on

@@ -24,7 +24,7 @@ enum Command {
     Run {
         /// The world file (TOML).
         world: PathBuf,
-        /// Write trajectory.csv, summary.json and plot.svg here.
+        /// Write trajectory.csv, summary.json, plot.svg and replay.html here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Which plant integrates the agents.

@@ -18,8 +18,8 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use vigil::cli::run::OUTPUT_FILES;
 use vigil::formation::Controls;
+use vigil::report::RUN_OUTPUTS;
 use vigil::report::atomic::{OutputDir, prepare};
 use vigil::report::csv::{Columns, TrajectoryCsv, time_text};
 use vigil::report::figure::render;
@@ -436,10 +436,10 @@ impl Run {
         py.allow_threads(|| -> Result<(), String> {
             let cannot = |e: &dyn std::fmt::Display| format!("cannot write the outputs to {}: {e}", dir.display());
             let locked = OutputDir::lock(&dir).map_err(|e| cannot(&e))?;
-            locked.check_replaceable(&OUTPUT_FILES).map_err(|e| cannot(&e))?;
+            locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| cannot(&e))?;
             let bytes = std::fs::read(csv).map_err(|e| e.to_string())?;
             let mut sealed = Vec::new();
-            for name in OUTPUT_FILES {
+            for name in RUN_OUTPUTS {
                 let contents: &[u8] = match name {
                     "trajectory.csv" => &bytes,
                     "plot.svg" => self.svg.as_bytes(),

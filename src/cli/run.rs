@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
+use crate::report::RUN_OUTPUTS;
 use crate::report::atomic::{OutputDir, OutputDirError, prepare};
 use crate::report::csv::{Columns, TrajectoryCsv};
 use crate::report::figure::render;
@@ -91,10 +92,6 @@ impl Progress {
     }
 }
 
-/// The files a run with `--out` writes, in the order they are renamed into
-/// place (summary.json last).
-pub const OUTPUT_FILES: [&str; 4] = ["trajectory.csv", "plot.svg", "replay.html", "summary.json"];
-
 pub(super) fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
     let message = format!("cannot write the outputs to {}: {e}", dir.display());
     match e {
@@ -106,7 +103,7 @@ pub(super) fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
 /// Locks `dir` for this run and checks its outputs can be put in place.
 fn lock_output_dir(dir: &Path) -> Result<OutputDir, CliError> {
     let locked = OutputDir::lock(dir).map_err(|e| output_dir_error(dir, e))?;
-    locked.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
+    locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
     Ok(locked)
 }
 
@@ -186,7 +183,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
     if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
         let dir = out_dir.path();
-        out_dir.check_replaceable(&OUTPUT_FILES).map_err(|e| output_dir_error(dir, e))?;
+        out_dir.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
         // All four are written and synced before any is renamed into place,
         // summary.json last. (Four renames are not one atomic step: a rename
         // failing midway is reported, exit 1, and leaves no temporary file; a

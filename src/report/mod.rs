@@ -2,6 +2,10 @@
 //! `replay.html`; and of a study: `runs.csv`, `aggregate.csv`, `study.json`
 //! and `plot.svg`; each written whole or not at all.
 
+/// The files of `vigil run --out`, in the order they are renamed into
+/// place (summary.json last: its presence means the set is complete).
+pub const RUN_OUTPUTS: [&str; 4] = ["trajectory.csv", "plot.svg", "replay.html", "summary.json"];
+
 pub mod atomic;
 pub mod csv;
 pub mod figure;

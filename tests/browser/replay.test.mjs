@@ -6,7 +6,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { mkdtempSync, readFileSync, rmSync, statSync } from "node:fs";
+import { mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
 import { inflateSync } from "node:zlib";
@@ -16,7 +16,68 @@ import { chromium } from "playwright-core";
 const ROOT = resolve(import.meta.dirname, "../..");
 const VIGIL = process.env.VIGIL_BIN || join(ROOT, "target/release/vigil");
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
-const WORLDS = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "hexagon"];
+const SHIPPED = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "hexagon"];
+// Worlds written here: a ring 100 km from the origin with a hostile name,
+// a failure, a sensor that fails and comes back, and two agents joining;
+// and swarm-1000 with a target and sensors (1,000 footprints a frame).
+const FAR = `[world]
+name = "</script><script>window.pwned = 1</script> <!-- \\"far\\" & Ünïcødé ☃"
+duration = 80.0
+dt = 0.01
+seed = 3
+settle_time = 30.0
+[agent]
+radius = 0.25
+speed_min = 1.0
+speed_max = 2.0
+accel_max = 3.0
+turn_rate_max_deg_s = 180.0
+no_slip = "ideal"
+sensor = { fov_deg = 90.0, range_min = 2.0, range_max = 8.0, axis_deg = 90.0 }
+[target]
+x = 100000.0
+y = -50000.0
+heading_deg = 0.0
+speed = 1.4
+[formation]
+leader = "target"
+b1 = 1.0
+spin_deg_s = -4.5
+radius = 5.0
+agents = 7
+on_failure = "respace"
+[initial]
+region = { x = [99988.0, 100012.0], y = [-50012.0, -49988.0] }
+speed = 1.2
+[[event]]
+at = 30.0
+kind = "agent_fail"
+agent = 2
+[[event]]
+at = 40.0
+kind = "agent_join"
+pose = { x = 100020.0, y = -50020.0, heading_deg = 45.0, speed = 1.0 }
+[[event]]
+at = 50.0
+kind = "sensor_fail"
+agent = 3
+[[event]]
+at = 60.0
+kind = "sensor_restore"
+agent = 3
+[[event]]
+at = 65.0
+kind = "agent_join"
+pose = { x = 100120.0, y = -49980.0, heading_deg = 180.0, speed = 1.0 }
+`;
+function swarmWithSensors() {
+  return readFileSync(join(ROOT, "worlds/swarm-1000.toml"), "utf8")
+    .replace("record_every = 25", "record_every = 5")
+    .replace('no_slip = "ideal"', 'no_slip = "ideal"\nsensor = { fov_deg = 90.0, range_min = 2.0, range_max = 8.0, axis_deg = 90.0 }')
+    .replace("[formation]", "[target]\nx = 0.0\ny = 0.0\nheading_deg = 0.0\nspeed = 1.0\nturn_rate_deg_s = 3.0\n\n[formation]")
+    .replace(/\[expect\][\s\S]*$/, "");
+}
+const WORLDS = [...SHIPPED, "far", "swarm-sensors"];
 const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"]
   .map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
 
@@ -25,9 +86,12 @@ const runs = {};
 
 before(async () => {
   dir = mkdtempSync(join(tmpdir(), "vigil-replay-"));
+  writeFileSync(join(dir, "far.toml"), FAR);
+  writeFileSync(join(dir, "swarm-sensors.toml"), swarmWithSensors());
   for (const w of WORLDS) {
     const out = join(dir, w);
-    execFileSync(VIGIL, ["run", join(ROOT, "worlds", `${w}.toml`), "--out", out, "--quiet"], { stdio: "inherit" });
+    const file = SHIPPED.includes(w) ? join(ROOT, "worlds", `${w}.toml`) : join(dir, `${w}.toml`);
+    execFileSync(VIGIL, ["run", file, "--out", out, "--quiet"], { stdio: "inherit" });
     runs[w] = { out, url: pathToFileURL(join(out, "replay.html")).href };
   }
   browser = await chromium.launch({
@@ -128,10 +192,20 @@ test("every page loads from a file URL with no console errors and no network req
     await page.keyboard.press("End");
     await page.waitForTimeout(100);
     assert.deepEqual(problems, [], `${w}: ${problems.join("; ")}`);
+    assert.equal(await page.evaluate(() => window.pwned), undefined, `${w}: the world's name ran as script`);
     assert.deepEqual(requests.filter((u) => u !== runs[w].url), [], `${w} made requests`);
     assert.ok(requests.length <= 1);
     await page.close();
   }
+});
+
+test("the world's name is shown as text, not markup", async () => {
+  const { page } = await open("far");
+  const title = await page.locator("#title").innerText();
+  assert.ok(title.startsWith("</script><script>window.pwned = 1</script> <!-- "), title);
+  assert.ok(title.endsWith("& Ünïcødé ☃"), title);
+  assert.ok((await page.title()).includes("<!--"), await page.title());
+  await page.close();
 });
 
 test("replay.html is smaller than trajectory.csv", () => {
@@ -142,7 +216,7 @@ test("replay.html is smaller than trajectory.csv", () => {
 });
 
 test("after scrubbing, every agent, the target and the estimate are where trajectory.csv has them (1 mm, 0.1°)", async () => {
-  for (const w of ["ring-paper", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "swarm-1000"]) {
+  for (const w of ["ring-paper", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "swarm-1000", "far"]) {
     const csv = readCsv(w);
     const { page } = await open(w);
     const { frames, frameEvery } = await page.evaluate(() => ({ frames: window.vigil.frames, frameEvery: window.vigil.data.frame_every }));
@@ -205,6 +279,23 @@ test("failed agents are reported failed from their failure on", async () => {
   await page.close();
 });
 
+test("joined agents appear from their join, a failed sensor is marked, positions stay absolute far out", async () => {
+  const { page } = await open("far");
+  const r = await page.evaluate(() => {
+    const v = window.vigil, at = (t) => { v.seek(t); return v.agents(); };
+    return {
+      before: at(39.5).length, after: at(40.5).length, later: at(70).length,
+      sensor: [at(49.5)[3].sensor_failed, at(55)[3].sensor_failed, at(60.5)[3].sensor_failed],
+      failed: at(31)[2].failed, x: at(70)[0].x, origin: v.origin,
+    };
+  });
+  assert.deepEqual([r.before, r.after, r.later], [7, 8, 9]);
+  assert.deepEqual(r.sensor, [false, true, false]);
+  assert.equal(r.failed, true);
+  assert.ok(Math.abs(r.x - 100000) < 200 && r.origin.x === 100000, JSON.stringify(r));
+  await page.close();
+});
+
 test("play advances time at the chosen speed, pause holds it, and the keys move through frames", async () => {
   const { page } = await open("ring-paper");
   for (const speed of [0.5, 4, 16]) {
@@ -239,6 +330,22 @@ test("play advances time at the chosen speed, pause holds it, and the keys move 
   assert.equal(await page.evaluate(() => window.vigil.frame), 2);
   await page.keyboard.press("ArrowLeft");
   assert.equal(await page.evaluate(() => window.vigil.frame), 1);
+  // From between two frames, ← goes to the earlier of them.
+  const between = await page.evaluate(async () => {
+    const v = window.vigil;
+    v.seekFrame(50);
+    v.setSpeed(0.25);
+    v.play();
+    await new Promise((ok) => setTimeout(ok, 150));
+    v.pause();
+    return [v.time > v.times[50] && v.time < v.times[51], v.frame];
+  });
+  assert.deepEqual(between, [true, 50]);
+  await page.keyboard.press("ArrowLeft");
+  assert.equal(await page.evaluate(() => window.vigil.frame), 50);
+  assert.equal(await page.evaluate(() => window.vigil.time === window.vigil.times[50]), true);
+  await page.keyboard.press("ArrowLeft");
+  assert.equal(await page.evaluate(() => window.vigil.frame), 49);
   await page.keyboard.press(" ");
   await page.waitForTimeout(300);
   assert.equal(await page.evaluate(() => window.vigil.playing), true);
@@ -318,19 +425,32 @@ test("wheel zooms about the cursor, drag pans, fit restores", async () => {
   await page.close();
 });
 
-test("swarm-1000 plays at 30 frames per second or more", async () => {
-  const { page } = await open("swarm-1000");
-  const fps = await page.evaluate(async () => {
-    const v = window.vigil;
+// Frames drawn per second from requestAnimationFrame while the whole run
+// plays at 4× (the work per drawn frame does not depend on the speed).
+async function playedFps(world) {
+  const { page } = await open(world);
+  const r = await page.evaluate(async () => {
+    const v = window.vigil, end = v.times[v.frames - 1];
     v.seek(0);
-    v.setSpeed(1);
+    v.setSpeed(4);
     v.play();
-    await new Promise((ok) => setTimeout(ok, 3000));
-    const fps = v.fps();
-    v.pause();
-    return { fps, drawMs: v.stats.drawMs };
+    const start = v.stats.draws, w0 = performance.now();
+    await new Promise((ok) => { const check = () => (v.playing ? setTimeout(check, 50) : ok()); check(); });
+    const fps = ((v.stats.draws - start) * 1000) / (performance.now() - w0);
+    return { fps, last2s: v.fps(), end, parts: v.stats.parts };
   });
-  console.log(`swarm-1000: ${fps.fps.toFixed(1)} frames/s from requestAnimationFrame, last draw ${fps.drawMs.toFixed(1)} ms`);
-  assert.ok(fps.fps >= 30, `${fps.fps} fps`);
   await page.close();
+  console.log(`${world}: ${r.fps.toFixed(1)} frames/s over the whole run at 4×; last draw ${JSON.stringify(Object.fromEntries(Object.entries(r.parts).map(([k, x]) => [k, +x.toFixed(1)])))} ms`);
+  return r.fps;
+}
+
+test("swarm-1000 plays at 30 frames per second or more", async () => {
+  const fps = await playedFps("swarm-1000");
+  assert.ok(fps >= 30, `${fps} fps`);
+});
+
+test("1,000 agents with footprints play at 24 frames per second or more", async () => {
+  // Measured 38–44 on the 2-core VM; the bound catches a regression, not a goal.
+  const fps = await playedFps("swarm-sensors");
+  assert.ok(fps >= 24, `${fps} fps`);
 });

@@ -1,5 +1,6 @@
 // Vigil replay: plays one run back from the data embedded in this page.
-// No network: everything it draws is in the <script id="vigil-data"> document,
+// No network: everything it draws is in the JSON document of the page's
+// "vigil-data" script element,
 // whose streams are base64 zigzag-varint deltas (src/report/replay/encode.rs).
 // window.vigil exposes the state for tests and for the curious.
 "use strict";
@@ -13,7 +14,8 @@
   };
   const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16];
   const TRAIL_S = 12; // seconds of trail behind each agent
-  const TRAIL_POINTS = 90; // points per trail at most
+  const TRAIL_POINTS = 90; // points per trail at most…
+  const TRAIL_BUDGET = 24000; // …and in all trails together (large teams get shorter steps)
   const TRAIL_BUCKETS = 5; // fading steps
   const FLASH_S = 2; // a contact flashes this long (run time)
   const MAX_STRIP_ROWS = 48;
@@ -44,10 +46,11 @@
     }
     return out;
   }
-  function scalar(b64, per) {
+  // Cumulative sums of the deltas, less `origin` (in quanta), in units.
+  function scalar(b64, per, origin = 0) {
     const d = varints(b64);
     let acc = 0;
-    for (let i = 0; i < d.length; i++) { acc += d[i]; d[i] = acc / per; }
+    for (let i = 0; i < d.length; i++) { acc += d[i]; d[i] = (acc - origin) / per; }
     return d;
   }
   const S = DATA.streams;
@@ -57,30 +60,57 @@
   const offset = new Float64Array(F + 1);
   let maxAgents = 0;
   for (let f = 0; f < F; f++) { offset[f + 1] = offset[f] + count[f]; maxAgents = Math.max(maxAgents, count[f]); }
-  function perAgent(b64, per, Type) {
+  // Each agent's values, frame after frame, less `origin` (in quanta), in units.
+  function perAgent(b64, per, origin = 0) {
     const d = varints(b64);
-    const out = new Type(d.length);
+    const out = new Float64Array(d.length);
     const last = new Float64Array(maxAgents);
     for (let f = 0; f < F; f++) {
       const o = offset[f];
-      for (let i = 0; i < count[f]; i++) { last[i] += d[o + i]; out[o + i] = last[i] / per; }
+      for (let i = 0; i < count[f]; i++) { last[i] += d[o + i]; out[o + i] = (last[i] - origin) / per; }
     }
     return out;
   }
+  // Positions are kept relative to an origin near the run (a whole km), so
+  // the canvas, which works in single precision, draws far-off runs sharply.
+  // ORIGIN is in metres; everything the page reports is absolute.
+  const firstValue = (b64) => varints((b64 || "").slice(0, 16))[0] || 0; // 12 bytes hold any varint
+  const firstX = firstValue(S.x), firstY = firstValue(S.y);
+  const ORIGIN = { xq: Math.round(firstX / 1e6) * 1e6, yq: Math.round(firstY / 1e6) * 1e6 };
+  ORIGIN.x = ORIGIN.xq / 1e3;
+  ORIGIN.y = ORIGIN.yq / 1e3;
   const A = {
-    x: perAgent(S.x, 1e3, Float64Array), y: perAgent(S.y, 1e3, Float64Array),
-    heading: perAgent(S.heading, 10, Float64Array), speed: perAgent(S.speed, 1e3, Float32Array),
-    turn: perAgent(S.turn_rate, 10, Float32Array), eDist: perAgent(S.distance_error, 1e3, Float32Array),
-    eAngle: perAgent(S.angle_error, 10, Float32Array), status: bytesOf(S.status),
+    x: perAgent(S.x, 1e3, ORIGIN.xq), y: perAgent(S.y, 1e3, ORIGIN.yq),
+    heading: perAgent(S.heading, 10), speed: perAgent(S.speed, 1e3),
+    turn: perAgent(S.turn_rate, 10), eDist: perAgent(S.distance_error, 1e3),
+    eAngle: perAgent(S.angle_error, 10), status: bytesOf(S.status),
   };
-  const point = (kx, ky, kh) => S[kx] ? { x: scalar(S[kx], 1e3), y: scalar(S[ky], 1e3), h: kh && S[kh] ? scalar(S[kh], 10) : null } : null;
+  const point = (kx, ky, kh) => S[kx] ? { x: scalar(S[kx], 1e3, ORIGIN.xq), y: scalar(S[ky], 1e3, ORIGIN.yq), h: kh && S[kh] ? scalar(S[kh], 10) : null } : null;
   const target = point("target_x", "target_y", "target_heading");
   const estimate = point("estimate_x", "estimate_y", null);
   const ellipse = S.ellipse_major ? { a: scalar(S.ellipse_major, 1e3), b: scalar(S.ellipse_minor, 1e3), angle: scalar(S.ellipse_angle, 10) } : null;
   const vl1 = point("vl1_x", "vl1_y", null), vl2 = point("vl2_x", "vl2_y", null);
+  const OBSTACLES = DATA.obstacles.map((o) => o.circle
+    ? { circle: { ...o.circle, x: o.circle.x - ORIGIN.x, y: o.circle.y - ORIGIN.y } }
+    : { box: { ...o.box, x: o.box.x - ORIGIN.x, y: o.box.y - ORIGIN.y } });
+  // Contacts: [frame, t, x, y, kind, a, b], positions relative.
+  const CONTACTS = DATA.contacts.map((c) => [c[0], c[1], c[2] - ORIGIN.x, c[3] - ORIGIN.y, c[4], c[5], c[6]]);
+  // Sensor failures from the events: per agent, [from, to) intervals.
+  const sensorOff = new Map();
+  for (const e of [...DATA.events].sort((a, b) => a.t - b.t)) {
+    if (e.agent === null || e.agent === undefined) continue;
+    const list = sensorOff.get(e.agent) || [];
+    if (e.kind === "sensor_fail" && !(list.length && list[list.length - 1][1] === Infinity)) list.push([e.t, Infinity]);
+    if (e.kind === "sensor_restore" && list.length && list[list.length - 1][1] === Infinity) list[list.length - 1][1] = e.t;
+    sensorOff.set(e.agent, list);
+  }
+  const sensorFailed = (i, t) => (sensorOff.get(i) || []).some(([a, b]) => t + 1e-9 >= a && t + 1e-9 < b);
   const sensor = DATA.sensor;
   const hasCoverage = !!(target && sensor);
   const R = DATA.agent_radius;
+  const anySensorEvent = DATA.events.some((e) => e.kind === "sensor_fail");
+  let FASTEST = 0; // m/s over the ground at most, for what may trail into view
+  for (let k = 0; k < A.speed.length; k++) FASTEST = Math.max(FASTEST, Math.abs(A.speed[k]));
   const duration = F > 0 ? times[F - 1] : 0;
 
   // ---- layers -----------------------------------------------------------
@@ -93,7 +123,7 @@
     ["leaders", "VL1 and VL2", true, true],
     ["slots", "slot points", true, false],
     ["obstacles", "obstacles", DATA.obstacles.length > 0, true],
-    ["contacts", "contacts", true, true],
+    ["contacts", "contacts", DATA.contacts.length > 0, true],
     ["filter", "safety filter activity", !!DATA.filter, true],
     ["failed", "failed agents (greyed)", anyFailed || DATA.events.some((e) => e.kind === "agent_fail"), true],
     ["labels", "agent numbers", true, maxAgents <= 20],
@@ -108,7 +138,7 @@
   const sctx = strip.getContext("2d");
   const state = { time: 0, playing: false, speed: 1, lastTs: null, dirty: true, selected: -1, hover: -1, follow: false };
   const cam = { scale: 10, ox: 0, oy: 0 }; // screen = (ox + s·x, oy − s·y), CSS pixels
-  const stats = { rafs: 0, draws: 0, drawMs: 0, fpsWindow: [] };
+  const stats = { rafs: 0, draws: 0, drawMs: 0, fpsWindow: [], parts: {} }; // parts: ms per stage of the last draw
   // The strip without its cursor, drawn once per size.
   const stripBase = document.createElement("canvas");
   let stripReady = false;
@@ -144,6 +174,7 @@
       agent: i, x: A.x[k], y: A.y[k], heading_deg: A.heading[k], speed: A.speed[k], turn_rate_deg_s: A.turn[k],
       e_dist: A.eDist[k], e_angle_deg: A.eAngle[k], sees_target: (A.status[k] & 1) === 1,
       filtered: (A.status[k] >> 1) & 3, failed: (A.status[k] & 8) !== 0, frame: f, time: times[f],
+      sensor_failed: anySensorEvent && sensorFailed(i, times[f]),
     };
     if (w > 0 && i < count[f + 1]) {
       const n = offset[f + 1] + i;
@@ -154,6 +185,7 @@
     }
     return out;
   }
+  const absolute = (p) => (p ? { ...p, x: p.x + ORIGIN.x, y: p.y + ORIGIN.y } : null);
   function pointAt(p, t) {
     if (!p) return null;
     const [f, w] = blendAt(t);
@@ -170,7 +202,7 @@
     };
     for (let k = 0; k < A.x.length; k++) add(A.x[k], A.y[k], R);
     if (target) for (let f = 0; f < F; f++) add(target.x[f], target.y[f], DATA.target_radius || 0);
-    for (const o of DATA.obstacles) {
+    for (const o of OBSTACLES) {
       if (o.circle) add(o.circle.x, o.circle.y, o.circle.radius);
       else add(o.box.x, o.box.y, Math.hypot(o.box.half_x, o.box.half_y));
     }
@@ -178,6 +210,20 @@
     return { minX, minY, maxX, maxY };
   }
   const BOUNDS = bounds();
+  // The live team's largest extent at any frame, footprints included (m).
+  const FORMATION_SPAN = (() => {
+    let span = 0;
+    for (let f = 0; f < F; f++) {
+      let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+      for (let i = 0; i < count[f]; i++) {
+        const k = offset[f] + i;
+        if (A.status[k] & 8) continue;
+        x0 = Math.min(x0, A.x[k]); x1 = Math.max(x1, A.x[k]); y0 = Math.min(y0, A.y[k]); y1 = Math.max(y1, A.y[k]);
+      }
+      if (x1 >= x0) span = Math.max(span, x1 - x0, y1 - y0);
+    }
+    return span + 2 * (sensor ? sensor.range_max : 0) + 4 * R;
+  })();
   function fit() {
     const w = view.clientWidth, h = view.clientHeight;
     const spanX = Math.max(BOUNDS.maxX - BOUNDS.minX, 1), spanY = Math.max(BOUNDS.maxY - BOUNDS.minY, 1);
@@ -186,6 +232,7 @@
     cam.oy = h / 2 + cam.scale * (BOUNDS.minY + BOUNDS.maxY) / 2;
     state.dirty = true;
   }
+  // Relative metres to CSS pixels and back (the API's toScreen takes absolute metres).
   const toScreen = (x, y) => [cam.ox + cam.scale * x, cam.oy - cam.scale * y];
   const toWorld = (sx, sy) => [(sx - cam.ox) / cam.scale, (cam.oy - sy) / cam.scale];
 
@@ -221,11 +268,18 @@
   }
   const px = (n) => n / cam.scale; // n CSS pixels in metres
 
+  // The view's extent in relative metres, widened by `margin` m.
+  function visibleBox(margin) {
+    const [x0, y1] = toWorld(0, 0), [x1, y0] = toWorld(view.clientWidth, view.clientHeight);
+    return [x0 - margin, y0 - margin, x1 + margin, y1 + margin];
+  }
+  const inBox = (b, x, y) => x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3];
+
   function drawObstacles() {
     ctx.fillStyle = COLOURS.obstacle;
     ctx.strokeStyle = "#999";
     ctx.lineWidth = px(1);
-    for (const o of DATA.obstacles) {
+    for (const o of OBSTACLES) {
       ctx.beginPath();
       if (o.circle) ctx.arc(o.circle.x, o.circle.y, o.circle.radius, 0, 2 * Math.PI);
       else {
@@ -256,11 +310,16 @@
     for (let k = 0; k < PALETTE.length * TRAIL_BUCKETS; k++) paths.push(null);
     let first = f;
     while (first > 0 && times[f] - times[first - 1] <= TRAIL_S) first--;
-    const stride = Math.max(1, Math.ceil((f - first) / TRAIL_POINTS));
+    const points = Math.max(8, Math.min(TRAIL_POINTS, Math.floor(TRAIL_BUDGET / Math.max(1, count[f]))));
+    const stride = Math.max(1, Math.ceil((f - first) / points));
     const n = count[f];
+    const greyPaths = [];
+    const box = visibleBox(TRAIL_S * (FASTEST + 1));
     for (let i = 0; i < n; i++) {
       const k0 = offset[f] + i;
-      if (!layers.failed && A.status[k0] & 8) continue;
+      const failed = (A.status[k0] & 8) !== 0;
+      if (!layers.failed && failed) continue;
+      if (!inBox(box, A.x[k0], A.y[k0])) continue;
       const now = agentAt(i, t);
       let px0 = now.x, py0 = now.y, bucket = -1, path = null;
       for (let g = f; g >= first; g -= stride) {
@@ -270,7 +329,7 @@
         const b = Math.min(TRAIL_BUCKETS - 1, Math.floor(age * TRAIL_BUCKETS));
         if (b !== bucket) {
           const slot = (i % PALETTE.length) * TRAIL_BUCKETS + b;
-          path = paths[slot] || (paths[slot] = new Path2D());
+          path = failed ? (greyPaths[b] || (greyPaths[b] = new Path2D())) : paths[slot] || (paths[slot] = new Path2D());
           path.moveTo(px0, py0);
           bucket = b;
         }
@@ -285,6 +344,12 @@
       ctx.strokeStyle = PALETTE[Math.floor(k / TRAIL_BUCKETS)];
       ctx.stroke(paths[k]);
     }
+    greyPaths.forEach((p, b) => {
+      if (!p) return;
+      ctx.globalAlpha = 0.75 * (1 - b / TRAIL_BUCKETS);
+      ctx.strokeStyle = COLOURS.failed;
+      ctx.stroke(p);
+    });
     ctx.globalAlpha = 1;
   }
   function sector(path, x, y, headingDeg) {
@@ -301,13 +366,25 @@
     path.closePath();
   }
   function drawFootprints(agents) {
-    const seen = new Path2D(), unseen = new Path2D();
-    // A failed agent's sensor counts no more: no footprint.
-    for (const a of agents) if (!a.failed) sector(a.sees_target ? seen : unseen, a.x, a.y, a.heading_deg);
+    const seen = new Path2D(), unseen = new Path2D(), off = new Path2D();
+    const box = visibleBox(sensor.range_max);
+    let anyOff = false;
+    for (const a of agents) {
+      // A failed agent has no footprint; a failed sensor's is only outlined.
+      if (a.failed || !inBox(box, a.x, a.y)) continue;
+      if (a.sensor_failed) { sector(off, a.x, a.y, a.heading_deg); anyOff = true; } else sector(a.sees_target ? seen : unseen, a.x, a.y, a.heading_deg);
+    }
     ctx.fillStyle = COLOURS.unseen;
     ctx.fill(unseen, "nonzero");
     ctx.fillStyle = COLOURS.seen;
     ctx.fill(seen, "nonzero");
+    if (anyOff) {
+      ctx.setLineDash([px(4), px(3)]);
+      ctx.strokeStyle = "#888";
+      ctx.lineWidth = px(1);
+      ctx.stroke(off);
+      ctx.setLineDash([]);
+    }
   }
   function slotPoint(a, l1) {
     // e_dist = |r − VL1| − d and e_angle = ∠(r − VL1) − φ − α, so the slot
@@ -350,8 +427,9 @@
     const r = Math.max(R, px(1.5));
     const bodies = PALETTE.map(() => new Path2D());
     const grey = new Path2D(), noses = new Path2D(), crosses = new Path2D();
+    const box = visibleBox(2 * r);
     for (const a of agents) {
-      if (a.failed && !layers.failed) continue;
+      if ((a.failed && !layers.failed) || !inBox(box, a.x, a.y)) continue;
       const path = a.failed ? grey : bodies[a.agent % PALETTE.length];
       path.moveTo(a.x + r, a.y);
       path.arc(a.x, a.y, r, 0, 2 * Math.PI);
@@ -422,7 +500,7 @@
   function drawContacts(t) {
     let any = false;
     const p = new Path2D();
-    for (const c of DATA.contacts) {
+    for (const c of CONTACTS) {
       const age = t - c[1];
       if (age < 0 || age > FLASH_S) continue;
       const r = Math.max(2 * R, px(8)) * (1 + age);
@@ -486,13 +564,19 @@
       if (n > 0) { cam.ox = w / 2 - cam.scale * (sx / n); cam.oy = h / 2 + cam.scale * (sy / n); }
     }
     worldTransform();
+    const lap = (key, t1) => { const now = performance.now(); stats.parts[key] = now - t1; return now; };
+    let t1 = performance.now();
     if (layers.obstacles) drawObstacles();
     if (target && layers.target) drawTargetPath();
+    t1 = lap("setup", t0);
     if (layers.trails) drawTrails(t, f);
+    t1 = lap("trails", t1);
     if (sensor && layers.footprints) drawFootprints(agents);
+    t1 = lap("footprints", t1);
     if (layers.slots) drawSlots(agents, pointAt(vl1, t));
     if (layers.leaders) drawLeaders(t);
     drawAgents(agents);
+    t1 = lap("agents", t1);
     if (DATA.filter && layers.filter) drawFilter(agents);
     if (target && layers.target) drawTarget(t);
     if (estimate && layers.estimate) drawEstimate(t, f);
@@ -501,7 +585,9 @@
     drawSelection(agents);
     screenTransform();
     updateReadouts(t, f, agents);
+    t1 = lap("overlays", t1);
     drawStripCursor(t);
+    lap("strip", t1);
     stats.draws++;
     stats.drawMs = performance.now() - t0;
   }
@@ -509,8 +595,17 @@
   // ---- readouts ---------------------------------------------------------
   const el = (id) => document.getElementById(id);
   const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : "—");
+  const EVENT_SHOW_S = 4; // an event's line stays this long (run time) under the clock
+  function describeEvent(e) {
+    const who = `agent ${e.agent}`;
+    return { agent_fail: `${who} fails`, sensor_fail: `${who}'s sensor fails`, sensor_restore: `${who}'s sensor is back`,
+      agent_join: "an agent joins" }[e.kind] || e.kind + (e.agent !== null && e.agent !== undefined ? ` (${who})` : "");
+  }
+  let eventsShown = "";
   function updateReadouts(t, f, agents) {
     el("clock").textContent = `t = ${fmt(t, 2)} s`;
+    const recent = DATA.events.filter((e) => t + 1e-9 >= e.t && t < e.t + EVENT_SHOW_S).map((e) => `${fmt(e.t, 1)} s · ${describeEvent(e)}`).join("\n");
+    if (recent !== eventsShown) { el("events").textContent = recent; eventsShown = recent; }
     el("time").textContent = `${fmt(t, 2)} / ${fmt(duration, 2)} s · frame ${f + 1}/${F}`;
     const scrub = el("scrub");
     if (document.activeElement !== scrub || state.playing) scrub.value = String(t);
@@ -525,9 +620,10 @@
       ["distance error", `${fmt(a.e_dist, 3)} m`],
       ["angle error", `${fmt(a.e_angle_deg, 1)} \u00b0`],
       ["heading", `${fmt(a.heading_deg, 1)} \u00b0`],
-      ["position", `${fmt(a.x, 3)}, ${fmt(a.y, 3)} m`],
+      ["position", `${fmt(a.x + ORIGIN.x, 3)}, ${fmt(a.y + ORIGIN.y, 3)} m`],
     ];
     if (hasCoverage) rows.push(["sees the target", a.sees_target ? "yes" : "no"]);
+    if (a.sensor_failed) rows.push(["sensor", "failed"]);
     if (DATA.filter) rows.push(["safety filter", ["left alone", "changed", "infeasible"][a.filtered] || "—"]);
     if (a.failed) rows.push(["state", "failed"]);
     info.innerHTML = "";
@@ -551,9 +647,10 @@
   // ---- coverage strip ---------------------------------------------------
   const STRIP_LABEL = 56;
   const stripRows = hasCoverage ? Math.min(maxAgents, MAX_STRIP_ROWS) + 1 : 0;
-  const rowH = hasCoverage ? Math.max(2, Math.min(10, Math.floor(120 / stripRows))) : 0;
+  const ANY_ROW = 10; // the "any agent" row's height, px
+  const rowH = hasCoverage ? Math.max(2, Math.min(10, Math.floor(120 / (stripRows - 1)))) : 0; // an agent row's
   const FILTER_ROW = DATA.filter ? 6 : 0; // where the safety filter acted, under the rows
-  const stripHeight = (hasCoverage ? stripRows * rowH + 26 : 70) + FILTER_ROW;
+  const stripHeight = (hasCoverage ? ANY_ROW + (stripRows - 1) * rowH + 26 : 70) + FILTER_ROW;
   function stripX(t) {
     const w = strip.clientWidth - STRIP_LABEL - 10;
     return STRIP_LABEL + (duration > 0 ? (t / duration) * w : 0);
@@ -588,7 +685,7 @@
           }
           if (!present) continue;
           sctx.fillStyle = seen ? "#2ca02c" : failed ? "#c8c8c8" : "#f1f1f1";
-          sctx.fillRect(STRIP_LABEL + c, top + (row + 1) * rowH, 1, rowH - (rowH > 3 ? 1 : 0));
+          sctx.fillRect(STRIP_LABEL + c, top + ANY_ROW + row * rowH, 1, rowH - (rowH > 3 ? 1 : 0));
         }
         for (let g = fa; g < fb && g < F; g++) {
           let any = false;
@@ -596,14 +693,16 @@
           if (!any) gap = true;
         }
         sctx.fillStyle = gap ? "#d62728" : "#2ca02c";
-        sctx.fillRect(STRIP_LABEL + c, top, 1, rowH - 1);
+        sctx.fillRect(STRIP_LABEL + c, top, 1, ANY_ROW - 2);
       }
       sctx.fillStyle = "#333";
       sctx.textBaseline = "middle";
-      sctx.fillText("any agent", 4, top + rowH / 2);
-      if (rowH >= 8) for (let row = 0; row < agentsShown; row++) sctx.fillText(`agent ${row}`, 4, top + (row + 1.5) * rowH);
-      else sctx.fillText(`agents 0–${agentsShown - 1}`, 4, top + (agentsShown / 2 + 1) * rowH);
-      if (maxAgents > agentsShown) sctx.fillText(`(first ${agentsShown} of ${maxAgents})`, 4, stripHeight - 8);
+      sctx.fillText("any agent", 4, top + ANY_ROW / 2 - 1);
+      if (rowH >= 8) for (let row = 0; row < agentsShown; row++) sctx.fillText(`agent ${row}`, 4, top + ANY_ROW + (row + 0.5) * rowH);
+      else {
+        sctx.fillText(`agents 0–${agentsShown - 1}`, 4, top + ANY_ROW + 6);
+        if (maxAgents > agentsShown) sctx.fillText(`(of ${maxAgents})`, 4, top + ANY_ROW + 18);
+      }
     } else {
       // No target: the worst distance error over time.
       const worst = new Float64Array(cols);
@@ -653,7 +752,7 @@
     sctx.fillStyle = COLOURS.event;
     for (const e of DATA.events) sctx.fillRect(stripX(e.t) - 1, y1, 3, 7);
     sctx.fillStyle = COLOURS.contact;
-    for (const c of DATA.contacts) sctx.fillRect(stripX(c[1]), y1 + 8, 1, 6);
+    for (const c of CONTACTS) sctx.fillRect(stripX(c[1]), y1 + 1, 1, 5);
     sctx.fillStyle = "#555";
     sctx.textBaseline = "alphabetic";
     sctx.fillText("0 s", STRIP_LABEL, stripHeight - 2);
@@ -681,7 +780,11 @@
     f = Math.min(Math.max(f, 0), F - 1);
     setTime(times[f]);
   }
-  function currentFrame() { return frameAt(state.time + 1e-9); }
+  // n frames back: from between two frames the earlier one counts as the first.
+  function frameBefore(n) {
+    const f = frameAt(state.time);
+    return times[f] === state.time ? f - n : f - n + 1;
+  }
   function play() {
     if (state.time >= duration) setTime(0);
     state.playing = true;
@@ -740,7 +843,11 @@
     const r = view.getBoundingClientRect();
     if (drag) {
       const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
-      if (Math.abs(dx) + Math.abs(dy) > 3) { drag.moved = true; view.classList.add("dragging"); }
+      if (!drag.moved && Math.abs(dx) + Math.abs(dy) > 3) {
+        drag.moved = true;
+        view.classList.add("dragging");
+        if (state.follow) { setFollow(false); drag.ox = cam.ox; drag.oy = cam.oy; }
+      }
       if (drag.moved) { cam.ox = drag.ox + dx; cam.oy = drag.oy + dy; state.dirty = true; }
       return;
     }
@@ -777,13 +884,20 @@
   }
   let stripDrag = false;
   strip.addEventListener("pointerdown", (e) => { stripDrag = true; strip.setPointerCapture(e.pointerId); stripSeek(e); });
-  strip.addEventListener("pointermove", (e) => { if (stripDrag) stripSeek(e); });
+  strip.addEventListener("pointermove", (e) => {
+    if (stripDrag) { stripSeek(e); return; }
+    // Name the events and contacts under the pointer.
+    const x = e.clientX - strip.getBoundingClientRect().left;
+    const near = DATA.events.filter((ev) => Math.abs(stripX(ev.t) - x) <= 3).map((ev) => `${fmt(ev.t, 2)} s: ${describeEvent(ev)}`);
+    for (const c of DATA.contacts) if (Math.abs(stripX(c[1]) - x) <= 2) near.push(`${fmt(c[1], 2)} s: contact (${c[4]}: ${c[5]}${c[6] !== null ? `, ${c[6]}` : ""})`);
+    strip.title = near.join("\n");
+  });
   strip.addEventListener("pointerup", () => { stripDrag = false; });
   el("scrub").addEventListener("input", (e) => { pause(); seekFrame(nearestFrame(+e.target.value)); });
   el("play").addEventListener("click", () => (state.playing ? pause() : play()));
   el("to-start").addEventListener("click", () => { pause(); seekFrame(0); });
   el("to-end").addEventListener("click", () => { pause(); seekFrame(F - 1); });
-  el("step-back").addEventListener("click", () => { pause(); seekFrame(currentFrame() - 1); });
+  el("step-back").addEventListener("click", () => { pause(); seekFrame(frameBefore(1)); });
   el("step-forward").addEventListener("click", () => { pause(); seekFrame(frameAt(state.time) + 1); });
   el("fit").addEventListener("click", fit);
   function setFollow(on) {
@@ -799,7 +913,7 @@
     switch (e.key) {
       case " ": state.playing ? pause() : play(); break;
       case "ArrowRight": pause(); seekFrame(frameAt(state.time) + n); break;
-      case "ArrowLeft": pause(); seekFrame(currentFrame() - n); break;
+      case "ArrowLeft": pause(); seekFrame(frameBefore(n)); break;
       case "Home": pause(); seekFrame(0); break;
       case "End": pause(); seekFrame(F - 1); break;
       case "+": case "=": setSpeed(SPEEDS[Math.min(SPEEDS.indexOf(state.speed) + 1, SPEEDS.length - 1)]); break;
@@ -830,11 +944,21 @@
       facts.append(span, " ");
     }
     const notices = [];
-    if (DATA.frame_every > 1) notices.push(`Frames decimated: every ${DATA.frame_every}th recorded frame is shown (frames × agents capped at ${DATA.max_agent_frames.toLocaleString("en")}).`);
+    if (DATA.frame_every > 1) notices.push(`Frames decimated: one recorded frame in ${DATA.frame_every} is shown, and the last (frames × agents is capped at ${DATA.max_agent_frames.toLocaleString("en")}; trajectory.csv has them all).`);
     if (DATA.contacts_dropped > 0) notices.push(`${DATA.contacts_dropped} contacts beyond the first ${DATA.contacts.length} are not shown.`);
     if (DATA.contacts_unplaced > 0) notices.push(`${DATA.contacts_unplaced} contacts had no pair within ${DATA.contact_tolerance_m * 1000} mm to show them at.`);
     if (notices.length) { el("notice").textContent = notices.join(" "); el("notice").hidden = false; }
-    const panel = el("layers");
+    // Both panels fold (their headings), and start folded in a short window.
+    const fold = (id, title) => {
+      const d = document.createElement("details");
+      d.open = window.innerHeight >= 600;
+      const sm = document.createElement("summary");
+      sm.textContent = title;
+      d.append(sm);
+      el(id).append(d);
+      return d;
+    };
+    const panel = fold("layers", "layers");
     for (const [key, label] of LAYERS) {
       const l = document.createElement("label");
       const box = document.createElement("input");
@@ -845,8 +969,8 @@
       l.append(box, ` ${label}`);
       panel.append(l);
     }
-    const legend = el("legend");
-    const keys = [["agents (colour per agent)", PALETTE[0]]];
+    const legend = fold("legend", "legend");
+    const keys = [["agents (colour per agent)", `linear-gradient(90deg, ${PALETTE.slice(0, 5).map((c, k) => `${c} ${k * 20}% ${(k + 1) * 20}%`).join(", ")})`]];
     if (sensor) keys.push(["footprint holding the target", COLOURS.seen], ["footprint without it", "rgba(150,150,150,0.35)"]);
     if (target) keys.push(["target", COLOURS.target]);
     if (estimate) keys.push(["estimate, 2\u03c3 ellipse", COLOURS.estimate]);
@@ -857,6 +981,7 @@
       const d = document.createElement("div");
       const i = document.createElement("i");
       i.style.background = colour;
+      if (colour.startsWith("linear")) i.style.width = "20px";
       d.append(i, label);
       legend.append(d);
     }
@@ -875,6 +1000,13 @@
     el("scrub").max = String(duration);
     renderStrip();
     fit();
+    // A formation small against its run (a long path) opens followed and
+    // zoomed to its own size; "fit" (f) shows the whole run.
+    const runSpan = Math.max(BOUNDS.maxX - BOUNDS.minX, BOUNDS.maxY - BOUNDS.minY);
+    if (FORMATION_SPAN > 0 && runSpan > 3 * FORMATION_SPAN) {
+      cam.scale = 0.85 * Math.min(view.clientWidth, view.clientHeight) / FORMATION_SPAN;
+      setFollow(true);
+    }
     new ResizeObserver(() => { renderStrip(); state.dirty = true; }).observe(document.getElementById("stage"));
     requestAnimationFrame(loop);
   }
@@ -907,11 +1039,14 @@
       state.dirty = true;
     },
     select(i) { state.selected = i; state.dirty = true; },
-    // The agents at the current time (at a frame, that frame's recorded values).
-    agents() { return currentAgents(state.time); },
-    target() { return pointAt(target, state.time); },
-    estimate() { return pointAt(estimate, state.time); },
-    toScreen,
+    // The agents at the current time (at a frame, that frame's recorded
+    // values), in absolute metres.
+    agents() { return currentAgents(state.time).map((a) => ({ ...a, x: a.x + ORIGIN.x, y: a.y + ORIGIN.y })); },
+    target() { return absolute(pointAt(target, state.time)); },
+    estimate() { return absolute(pointAt(estimate, state.time)); },
+    // Absolute metres to CSS pixels in the view.
+    toScreen(x, y) { return toScreen(x - ORIGIN.x, y - ORIGIN.y); },
+    origin: ORIGIN,
     ready: true,
   };
 })();

@@ -16,8 +16,9 @@ pub fn push_varint(bytes: &mut Vec<u8>, value: i64) {
     bytes.push(z as u8);
 }
 
-/// `x / quantum` rounded to the nearest integer (saturating at the ends of
-/// i64; the world's bounds keep real values far from them).
+/// `x / quantum` rounded to the nearest integer, saturating at the ends of
+/// i64. A run's states are finite (a non-finite state fails the run before
+/// any output is written), so NaN, which would become 0, never reaches here.
 #[must_use]
 pub fn quantise(x: f64, quantum: f64) -> i64 {
     (x / quantum).round() as i64

@@ -158,6 +158,16 @@ mod tests {
         }
     }
 
+    /// Inside `<script>` and `<style>`, these would end the element early or
+    /// (`<!--` with `<script`) keep it from ending at all.
+    #[test]
+    fn the_viewer_holds_nothing_that_changes_how_its_elements_end() {
+        for banned in ["</script", "<!--", "<script", "</style"] {
+            assert!(!APP.to_lowercase().contains(banned), "app.js holds {banned}");
+            assert!(!STYLE.to_lowercase().contains(banned), "app.css holds {banned}");
+        }
+    }
+
     #[test]
     fn embedded_text_cannot_close_its_script() {
         let safe = script_safe(r#"{"name":"</script><b>&"}"#);

@@ -47,7 +47,7 @@ pub enum Touching {
     Target(u32),
 }
 
-/// A contact that started at a recorded view.
+/// A contact the plant counted, placed at a pair touching at its step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
     /// The kept frame at or after it.

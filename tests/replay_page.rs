@@ -37,19 +37,10 @@ fn document(dir: &Path) -> Value {
     serde_json::from_str(&page[from..to]).unwrap()
 }
 
-/// Zigzag LEB128 varints, as `varints` in app.js.
+/// A base64 stream's zigzag LEB128 varints, as `varints` in app.js.
 fn varints(stream: &Value) -> Vec<i64> {
     let bytes = base64::engine::general_purpose::STANDARD.decode(stream.as_str().unwrap()).unwrap();
-    let (mut out, mut z, mut shift) = (Vec::new(), 0u64, 0);
-    for b in bytes {
-        z |= u64::from(b & 0x7f) << shift;
-        shift += 7;
-        if b & 0x80 == 0 {
-            out.push((z >> 1) as i64 ^ -((z & 1) as i64));
-            (z, shift) = (0, 0);
-        }
-    }
-    out
+    vigil::report::replay::encode::read_varints(&bytes)
 }
 
 /// A delta-coded scalar stream, in units of `quantum`.

@@ -16,6 +16,23 @@ pub fn push_varint(bytes: &mut Vec<u8>, value: i64) {
     bytes.push(z as u8);
 }
 
+/// The inverse of [`push_varint`] over a whole stream: the page's
+/// decoding rule (`varints` in `app.js`), in Rust, for tests and tools.
+#[must_use]
+pub fn read_varints(bytes: &[u8]) -> Vec<i64> {
+    let mut out = Vec::new();
+    let (mut z, mut shift) = (0u64, 0u32);
+    for &b in bytes {
+        z |= u64::from(b & 0x7f).checked_shl(shift).unwrap_or(0);
+        shift += 7;
+        if b & 0x80 == 0 {
+            out.push((z >> 1) as i64 ^ -((z & 1) as i64));
+            (z, shift) = (0, 0);
+        }
+    }
+    out
+}
+
 /// `x / quantum` rounded to the nearest integer, saturating at the ends of
 /// i64. A run's states are finite (a non-finite state fails the run before
 /// any output is written), so NaN, which would become 0, never reaches here.
@@ -61,20 +78,7 @@ impl AgentStream {
 mod tests {
     use super::*;
 
-    /// The page's decoder, in Rust: the inverse of `push_varint`.
-    fn decode(bytes: &[u8]) -> Vec<i64> {
-        let mut out = Vec::new();
-        let (mut z, mut shift) = (0u64, 0);
-        for &b in bytes {
-            z |= u64::from(b & 0x7f) << shift;
-            shift += 7;
-            if b & 0x80 == 0 {
-                out.push((z >> 1) as i64 ^ -((z & 1) as i64));
-                (z, shift) = (0, 0);
-            }
-        }
-        out
-    }
+    use read_varints as decode;
 
     #[test]
     fn varints_round_trip_and_small_values_take_one_byte() {

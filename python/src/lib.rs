@@ -150,6 +150,14 @@ impl World {
         Ok(Self { text, name, scenario })
     }
 
+    /// As `parse`, for text the package wrote (from a dict, or with values
+    /// set): its lines are no one's, so errors name the key only.
+    fn parse_generated(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
+        let scenario = world::parse(&text, &name, Overrides::default())
+            .map_err(|e| world_error(py, &CoreWorldError { line: 0, column: 0, ..e }))?;
+        Ok(Self { text, name, scenario })
+    }
+
     fn with_overrides(&self, py: Python<'_>, seed: Option<u64>, duration: Option<f64>) -> PyResult<Scenario> {
         if seed.is_none() && duration.is_none() {
             return Ok(self.scenario.clone());
@@ -195,12 +203,7 @@ impl World {
         guarded(|| {
             let value = py_to_toml(d.as_any(), "")?;
             let text = toml::to_string(&value).map_err(|e| PyValueError::new_err(format!("not a world: {e}")))?;
-            // The text is generated: no line to point at.
-            Self::parse(py, text, "<dict>".to_owned()).inspect_err(|e| {
-                let v = e.value(py);
-                let _ = v.setattr("line", 0);
-                let _ = v.setattr("column", 0);
-            })
+            Self::parse_generated(py, text, "<dict>".to_owned())
         })
     }
 
@@ -220,12 +223,7 @@ impl World {
                 })?;
             }
             let text = toml::to_string(&table).map_err(|e| PyValueError::new_err(e.to_string()))?;
-            Self::parse(py, text, self.name.clone()).inspect_err(|e| {
-                // The text is generated: no line to point at.
-                let v = e.value(py);
-                let _ = v.setattr("line", 0);
-                let _ = v.setattr("column", 0);
-            })
+            Self::parse_generated(py, text, self.name.clone())
         })
     }
 

@@ -289,7 +289,10 @@ def test_array_like_commands(plant):
 def _lone_agent_world():
     """hexagon.toml with one agent: nothing to run into, so nothing but the
     limits bounds its motion."""
-    import tomllib
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python < 3.11
+        import tomli as tomllib
 
     with open(world_path("hexagon.toml"), "rb") as f:
         d = tomllib.load(f)

@@ -7,7 +7,11 @@ from __future__ import annotations
 import os
 import re
 import sys
-import tomllib
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11: the same parser, from PyPI
+    import tomli as tomllib
 
 import pytest
 
@@ -154,6 +158,8 @@ def test_from_dict_error_has_key_and_no_position():
     assert (err.line, err.column) == (0, 0)
     assert err.path == "<dict>"
     assert "expected a number > 0" in str(err)
+    # The message cites no line of the TOML the package generated.
+    assert str(err).startswith("<dict>: `agent.mass`: "), str(err)
 
 
 def test_from_dict_unknown_key():
@@ -227,6 +233,7 @@ def test_with_values_invalid_raises_world_error():
     with pytest.raises(vigil.WorldError) as e:
         w.with_values({"agent.radius": -1.0})
     assert e.value.key == "agent.radius"
+    assert not re.search(r":\d+:\d+:", str(e.value)), str(e.value)
     with pytest.raises(vigil.WorldError) as e:
         w.with_values({"world.durration": 3.0})
     assert e.value.key == "world.durration"

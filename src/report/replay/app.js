@@ -10,7 +10,7 @@
   const COLOURS = {
     seen: "rgba(44,160,44,0.35)", unseen: "rgba(150,150,150,0.16)", target: "#111", targetPath: "#999",
     estimate: "#d6307a", vl1: "#1f77b4", vl2: "#ff7f0e", slot: "#555", filter: "#e6550d", infeasible: "#b00020",
-    contact: "#d62728", failed: "#9e9e9e", event: "#8a2be2", obstacle: "#c9c9c9",
+    contact: "#d62728", failed: "#c4c4c4", event: "#8a2be2", obstacle: "#c9c9c9",
   };
   const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16];
   const TRAIL_S = 12; // seconds of trail behind each agent
@@ -136,7 +136,11 @@
   const ctx = view.getContext("2d");
   const strip = document.getElementById("strip");
   const sctx = strip.getContext("2d");
-  const state = { time: 0, playing: false, speed: 1, lastTs: null, dirty: true, selected: -1, hover: -1, follow: false };
+  const state = {
+    time: 0, playing: false, speed: 1, lastTs: null, dirty: true, selected: -1, hover: -1,
+    follow: false, followOffset: [0, 0],
+    userCamera: false, // the user has moved the camera: a resize no longer reframes
+  };
   const cam = { scale: 10, ox: 0, oy: 0 }; // screen = (ox + s·x, oy − s·y), CSS pixels
   const stats = { rafs: 0, draws: 0, drawMs: 0, fpsWindow: [], parts: {} }; // parts: ms per stage of the last draw
   // The strip without its cursor, drawn once per size.
@@ -344,12 +348,15 @@
       ctx.strokeStyle = PALETTE[Math.floor(k / TRAIL_BUCKETS)];
       ctx.stroke(paths[k]);
     }
+    // A failed agent's trail: dashed grey (palette grey is a live agent's).
+    ctx.setLineDash([px(4), px(3)]);
     greyPaths.forEach((p, b) => {
       if (!p) return;
-      ctx.globalAlpha = 0.75 * (1 - b / TRAIL_BUCKETS);
-      ctx.strokeStyle = COLOURS.failed;
+      ctx.globalAlpha = 0.9 * (1 - b / TRAIL_BUCKETS);
+      ctx.strokeStyle = "#999";
       ctx.stroke(p);
     });
+    ctx.setLineDash([]);
     ctx.globalAlpha = 1;
   }
   function sector(path, x, y, headingDeg) {
@@ -447,7 +454,7 @@
     ctx.strokeStyle = "#222";
     ctx.lineWidth = Math.min(px(1.5), 0.5 * r);
     ctx.stroke(noses);
-    ctx.strokeStyle = "#fff";
+    ctx.strokeStyle = "#333";
     ctx.stroke(crosses);
   }
   function drawFilter(agents) {
@@ -558,10 +565,11 @@
     const [f] = blendAt(t);
     const agents = currentAgents(t);
     if (state.follow) {
-      // The view's centre on the mean of the live agents.
-      let sx = 0, sy = 0, n = 0;
-      for (const a of agents) if (!a.failed) { sx += a.x; sy += a.y; n++; }
-      if (n > 0) { cam.ox = w / 2 - cam.scale * (sx / n); cam.oy = h / 2 + cam.scale * (sy / n); }
+      // VL1, the formation's origin, held where the user put it (the view's
+      // centre plus an offset that drags and wheel zooms move).
+      const p = pointAt(vl1, t);
+      cam.ox = w / 2 + state.followOffset[0] - cam.scale * p.x;
+      cam.oy = h / 2 + state.followOffset[1] + cam.scale * p.y;
     }
     worldTransform();
     const lap = (key, t1) => { const now = performance.now(); stats.parts[key] = now - t1; return now; };
@@ -836,7 +844,7 @@
   let drag = null;
   view.addEventListener("pointerdown", (e) => {
     view.focus();
-    drag = { x: e.clientX, y: e.clientY, ox: cam.ox, oy: cam.oy, moved: false };
+    drag = { x: e.clientX, y: e.clientY, ox: cam.ox, oy: cam.oy, offset: [...state.followOffset], moved: false };
     view.setPointerCapture(e.pointerId);
   });
   view.addEventListener("pointermove", (e) => {
@@ -845,10 +853,15 @@
       const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
       if (!drag.moved && Math.abs(dx) + Math.abs(dy) > 3) {
         drag.moved = true;
+        state.userCamera = true;
         view.classList.add("dragging");
-        if (state.follow) { setFollow(false); drag.ox = cam.ox; drag.oy = cam.oy; }
       }
-      if (drag.moved) { cam.ox = drag.ox + dx; cam.oy = drag.oy + dy; state.dirty = true; }
+      if (drag.moved) {
+        // Following, a drag moves where VL1 is held; otherwise the camera.
+        if (state.follow) state.followOffset = [drag.offset[0] + dx, drag.offset[1] + dy];
+        else { cam.ox = drag.ox + dx; cam.oy = drag.oy + dy; }
+        state.dirty = true;
+      }
       return;
     }
     const hover = agentUnder(e.clientX - r.left, e.clientY - r.top);
@@ -873,6 +886,12 @@
     cam.scale = Math.min(Math.max(cam.scale * k, 1e-4), 1e5);
     cam.ox = sx - cam.scale * wx;
     cam.oy = sy + cam.scale * wy;
+    state.userCamera = true;
+    if (state.follow) {
+      // Keep the point under the cursor still: VL1's new place is the offset.
+      const p = pointAt(vl1, state.time);
+      state.followOffset = [cam.ox + cam.scale * p.x - view.clientWidth / 2, cam.oy - cam.scale * p.y - view.clientHeight / 2];
+    }
     state.dirty = true;
   }, { passive: false });
   function stripSeek(e) {
@@ -899,13 +918,20 @@
   el("to-end").addEventListener("click", () => { pause(); seekFrame(F - 1); });
   el("step-back").addEventListener("click", () => { pause(); seekFrame(frameBefore(1)); });
   el("step-forward").addEventListener("click", () => { pause(); seekFrame(frameAt(state.time) + 1); });
-  el("fit").addEventListener("click", fit);
+  // The whole run in view (follow off).
+  function fitRun() {
+    setFollow(false);
+    fit();
+    state.userCamera = true;
+  }
+  el("fit").addEventListener("click", fitRun);
   function setFollow(on) {
     state.follow = !!on;
+    state.followOffset = [0, 0];
     el("follow").checked = state.follow;
     state.dirty = true;
   }
-  el("follow").addEventListener("change", (e) => setFollow(e.target.checked));
+  el("follow").addEventListener("change", (e) => { setFollow(e.target.checked); state.userCamera = true; });
   el("speed").addEventListener("change", (e) => setSpeed(+e.target.value));
   document.addEventListener("keydown", (e) => {
     if (e.target instanceof HTMLSelectElement || e.ctrlKey || e.metaKey || e.altKey) return;
@@ -918,14 +944,26 @@
       case "End": pause(); seekFrame(F - 1); break;
       case "+": case "=": setSpeed(SPEEDS[Math.min(SPEEDS.indexOf(state.speed) + 1, SPEEDS.length - 1)]); break;
       case "-": setSpeed(SPEEDS[Math.max(SPEEDS.indexOf(state.speed) - 1, 0)]); break;
-      case "f": setFollow(false); fit(); break;
-      case "c": setFollow(!state.follow); break;
+      case "f": fitRun(); break;
+      case "c": setFollow(!state.follow); state.userCamera = true; break;
       case "h": for (const id of ["layers", "legend"]) el(id).hidden = !el(id).hidden; break;
       case "Escape": state.selected = -1; state.dirty = true; break;
       default: return;
     }
     e.preventDefault();
   });
+
+  // The first framing: the whole run; or, for a formation small against its
+  // run (a long path, no obstacles to see), the formation followed at its
+  // own size. "fit" (f) shows the whole run.
+  function initialView() {
+    fit();
+    const runSpan = Math.max(BOUNDS.maxX - BOUNDS.minX, BOUNDS.maxY - BOUNDS.minY);
+    if (FORMATION_SPAN > 0 && OBSTACLES.length === 0 && runSpan > 2.5 * FORMATION_SPAN) {
+      cam.scale = (0.85 * Math.min(view.clientWidth, view.clientHeight)) / FORMATION_SPAN;
+      setFollow(true);
+    }
+  }
 
   // ---- page furniture ---------------------------------------------------
   function setup() {
@@ -974,7 +1012,8 @@
     if (sensor) keys.push(["footprint holding the target", COLOURS.seen], ["footprint without it", "rgba(150,150,150,0.35)"]);
     if (target) keys.push(["target", COLOURS.target]);
     if (estimate) keys.push(["estimate, 2\u03c3 ellipse", COLOURS.estimate]);
-    keys.push(["VL1", COLOURS.vl1], ["VL2", COLOURS.vl2], ["contact", COLOURS.contact]);
+    keys.push(["VL1", COLOURS.vl1], ["VL2", COLOURS.vl2]);
+    if (CONTACTS.length) keys.push(["contact", COLOURS.contact]);
     if (DATA.filter) keys.push(["filter changed the command", COLOURS.filter], ["no feasible command", COLOURS.infeasible]);
     if (layers.failed !== undefined) keys.push(["failed agent", COLOURS.failed]);
     for (const [label, colour] of keys) {
@@ -999,15 +1038,13 @@
     select.value = "1";
     el("scrub").max = String(duration);
     renderStrip();
-    fit();
-    // A formation small against its run (a long path) opens followed and
-    // zoomed to its own size; "fit" (f) shows the whole run.
-    const runSpan = Math.max(BOUNDS.maxX - BOUNDS.minX, BOUNDS.maxY - BOUNDS.minY);
-    if (FORMATION_SPAN > 0 && runSpan > 3 * FORMATION_SPAN) {
-      cam.scale = 0.85 * Math.min(view.clientWidth, view.clientHeight) / FORMATION_SPAN;
-      setFollow(true);
-    }
-    new ResizeObserver(() => { renderStrip(); state.dirty = true; }).observe(document.getElementById("stage"));
+    updateReadouts(0, 0, currentAgents(0)); // the controls take their final size before the view is framed
+    initialView();
+    new ResizeObserver(() => {
+      renderStrip();
+      if (!state.userCamera) initialView();
+      state.dirty = true;
+    }).observe(document.getElementById("stage"));
     requestAnimationFrame(loop);
   }
   setup();
@@ -1027,7 +1064,15 @@
       const w = stats.fpsWindow;
       return w.length > 1 ? ((w.length - 1) * 1000) / (w[w.length - 1] - w[0]) : 0;
     },
-    play, pause, setSpeed, fit, setFollow,
+    play, pause, setSpeed, setFollow,
+    fit: fitRun,
+    get following() { return state.follow; },
+    // Pauses at exactly t (s), between frames if so.
+    setTime(t) { pause(); setTime(t); draw(); },
+    // The view's extent, absolute metres: [x0, y0, x1, y1].
+    viewBox() { const b = visibleBox(0); return [b[0] + ORIGIN.x, b[1] + ORIGIN.y, b[2] + ORIGIN.x, b[3] + ORIGIN.y]; },
+    // The whole run's extent, absolute metres.
+    runBox: [BOUNDS.minX + ORIGIN.x, BOUNDS.minY + ORIGIN.y, BOUNDS.maxX + ORIGIN.x, BOUNDS.maxY + ORIGIN.y],
     // Jumps to the frame nearest t (s) and pauses there.
     seek(t) { pause(); seekFrame(nearestFrame(t)); draw(); },
     seekFrame(f) { pause(); seekFrame(f); draw(); },

@@ -5,6 +5,11 @@
 //! (checked then against a build of that commit). A change that alters
 //! these outputs on purpose updates the hashes and says why in the
 //! CHANGELOG.
+//!
+//! Since trajectory.csv writes tiny and huge magnitudes in exponent form
+//! (`report::csv::Num`), its numbers are printed back in the plain form
+//! they had at e4e13bd before hashing: the hashes still pin every value,
+//! bit for bit, to that commit's.
 
 use std::process::Command;
 
@@ -30,6 +35,25 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
+/// The CSV with every number after `t` and `agent` printed in Rust's plain
+/// shortest form (`{}`), as trajectory.csv was written at e4e13bd.
+fn as_before(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() * 2);
+    for (n, line) in text.lines().enumerate() {
+        for (k, cell) in line.split(',').enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            match cell.parse::<f64>() {
+                Ok(v) if n > 0 && k > 1 => out.push_str(&format!("{v}")),
+                _ => out.push_str(cell),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
 #[test]
 fn worlds_without_the_new_tables_give_the_outputs_they_gave_before() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -43,7 +67,7 @@ fn worlds_without_the_new_tables_give_the_outputs_they_gave_before() {
             .unwrap();
         // Over 20 s some worlds' [expect] cannot hold (exit 1); the outputs are written either way.
         assert!(status.code() == Some(0) || status.code() == Some(1), "{world} on {plant}: {status}");
-        let got = fnv1a(&std::fs::read(out.join("trajectory.csv")).unwrap());
+        let got = fnv1a(as_before(&std::fs::read_to_string(out.join("trajectory.csv")).unwrap()).as_bytes());
         assert_eq!(got, hash, "{world} on {plant}: trajectory.csv changed (hash {got:#018x})");
     }
     let _ = std::fs::remove_dir_all(&out);

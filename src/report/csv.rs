@@ -13,7 +13,10 @@
 //! agent's command alone that step, 1 where it changed it, 2 where no
 //! command met every barrier (the braking fallback); empty in the target's
 //! and the estimate's rows. Numbers are written in Rust's
-//! shortest round-trip form, so equal runs give equal bytes.
+//! shortest round-trip form, so equal runs give equal bytes; magnitudes
+//! below 1e-6 (but 0) and from 1e16 up in exponent form ([`Num`]), so no
+//! cell runs to hundreds of digits (a coasting agent's last speeds reach
+//! 1e-279).
 
 use std::io::Write;
 use std::path::Path;
@@ -83,6 +86,23 @@ impl TrajectoryCsv {
     }
 }
 
+/// A number as trajectory.csv writes it: shortest round-trip digits, in
+/// exponent form when its magnitude is below 1e-6 (but not 0) or at least
+/// 1e16, plain otherwise. Either form reads back to the same f64.
+#[derive(Debug, Clone, Copy)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v != 0.0 && v.is_finite() && !(1e-6..1e16).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
 /// `t` (s) to 12 significant digits, trailing zeros dropped: k·dt without
 /// the noise of its binary product (0.9, not 0.8999999999999999), exact for
 /// any step written with up to 12 digits.
@@ -105,14 +125,14 @@ impl Observer for TrajectoryCsv {
             let _ = write!(
                 self.line,
                 "{t},{i},{},{},{},{},{},{},{},{},{sees}{}",
-                v.x[i],
-                v.y[i],
-                v.heading.angle(i).to_degrees(),
-                v.speed[i],
-                v.turn_rate[i].to_degrees(),
-                v.accel[i],
-                v.distance_error[i],
-                v.angle_error[i].to_degrees(),
+                Num(v.x[i]),
+                Num(v.y[i]),
+                Num(v.heading.angle(i).to_degrees()),
+                Num(v.speed[i]),
+                Num(v.turn_rate[i].to_degrees()),
+                Num(v.accel[i]),
+                Num(v.distance_error[i]),
+                Num(v.angle_error[i].to_degrees()),
                 self.tracking_cell,
             );
             if !self.filtered_cell.is_empty() {
@@ -130,11 +150,12 @@ impl Observer for TrajectoryCsv {
             let turn_rate = target.turn_rate();
             let _ = writeln!(
                 self.line,
-                "{t},target,{},{},{},{speed},{},0,,,{}{}",
-                target.position.x,
-                target.position.y,
-                crate::geometry::wrap_angle(target.heading).to_degrees(),
-                turn_rate.to_degrees(),
+                "{t},target,{},{},{},{},{},0,,,{}{}",
+                Num(target.position.x),
+                Num(target.position.y),
+                Num(crate::geometry::wrap_angle(target.heading).to_degrees()),
+                Num(speed),
+                Num(turn_rate.to_degrees()),
                 self.tracking_cell,
                 self.filtered_cell,
             );
@@ -148,12 +169,12 @@ impl Observer for TrajectoryCsv {
             let _ = writeln!(
                 self.line,
                 "{t},estimate,{},{},{},{},{},0,,,,{}{}",
-                p.position.x,
-                p.position.y,
-                crate::geometry::wrap_angle(p.heading).to_degrees(),
-                estimate.speed,
-                estimate.turn_rate.to_degrees(),
-                estimate.position_sigma(),
+                Num(p.position.x),
+                Num(p.position.y),
+                Num(crate::geometry::wrap_angle(p.heading).to_degrees()),
+                Num(estimate.speed),
+                Num(estimate.turn_rate.to_degrees()),
+                Num(estimate.position_sigma()),
                 self.filtered_cell,
             );
             self.file
@@ -167,6 +188,20 @@ impl Observer for TrajectoryCsv {
 #[cfg(test)]
 mod tests {
     use super::time_text;
+
+    #[test]
+    fn numbers_read_back_exactly_and_stay_short() {
+        use super::Num;
+        for v in [0.0, -0.0, 1.5, -2.25e-7, 6.857882189660159e-115, 5e-324, 1e-6, 9.99e-7, 1e16, 123456.789, -1e300] {
+            let text = Num(v).to_string();
+            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{v} as {text}");
+            assert!(text.len() <= 24, "{v} as {text}");
+        }
+        assert_eq!(Num(0.25).to_string(), "0.25");
+        assert_eq!(Num(1e-6).to_string(), "0.000001");
+        assert_eq!(Num(-2.5e-7).to_string(), "-2.5e-7");
+        assert_eq!(Num(-0.0).to_string(), "-0");
+    }
 
     #[test]
     fn times_print_as_their_step_multiples() {

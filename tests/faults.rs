@@ -358,3 +358,20 @@ fn events_in_one_step_respace_once_and_a_blind_agent_keeps_its_slot() {
         assert!((gap - std::f64::consts::TAU / 5.0).abs() < 1e-9, "gap {gap}");
     }
 }
+
+/// With every agent failed there is no formation: `converged_at_s` is null
+/// (before, it read the time of the failures: no live agent was out of
+/// tolerance, vacuously).
+#[test]
+fn a_team_that_has_all_failed_has_not_formed() {
+    let mut text = world_text("hexagon.toml");
+    text = text.split("[expect]").next().unwrap().to_owned();
+    for agent in 0..6 {
+        text.push_str(&format!("\n[[event]]\nat = 0.5\nkind = \"agent_fail\"\nagent = {agent}\n"));
+    }
+    let s = scenario(&text);
+    for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+        let summary = run(&s, plant, &mut vigil::sim::run::NoObserver, &mut |_| true).unwrap();
+        assert_eq!(summary.converged_at_s, None, "{plant:?}");
+    }
+}

@@ -405,6 +405,8 @@ impl MetricsRecorder {
         }
         self.reversed = reversed;
         self.agent_steps += active_agents;
+        // With no live agent there is no formation to have formed.
+        let all_within = all_within && active_agents > 0;
         self.converged_since = match (all_within, self.converged_since) {
             (true, None) => Some(view.time),
             (true, since) => since,

@@ -37,7 +37,7 @@ fn document(dir: &Path) -> Value {
     serde_json::from_str(&page[from..to]).unwrap()
 }
 
-/// A base64 stream's zigzag LEB128 varints, as `varints` in app.js.
+/// A base64 stream's zigzag LEB128 varints, as `varints` in app/data.js.
 fn varints(stream: &Value) -> Vec<i64> {
     let bytes = base64::engine::general_purpose::STANDARD.decode(stream.as_str().unwrap()).unwrap();
     vigil::report::replay::encode::read_varints(&bytes)

@@ -4,7 +4,7 @@
 //! streams), and each difference written as a zigzag LEB128 varint: 0, −1,
 //! 1, −2, … become 0, 1, 2, 3, … in 7-bit groups, low group first, the high
 //! bit set on every byte but the last. The page decodes them with the same
-//! rule (`decode` in `app.js`); a test here decodes what was encoded.
+//! rule (`varints` in `app/data.js`); a test here decodes what was encoded.
 
 /// Appends `value` as a zigzag LEB128 varint.
 pub fn push_varint(bytes: &mut Vec<u8>, value: i64) {
@@ -17,7 +17,7 @@ pub fn push_varint(bytes: &mut Vec<u8>, value: i64) {
 }
 
 /// The inverse of [`push_varint`] over a whole stream: the page's
-/// decoding rule (`varints` in `app.js`), in Rust, for tests and tools.
+/// decoding rule (`varints` in `app/data.js`), in Rust, for tests and tools.
 #[must_use]
 pub fn read_varints(bytes: &[u8]) -> Vec<i64> {
     let mut out = Vec::new();

@@ -8,8 +8,9 @@
 //!   and its 2σ ellipse, VL1 and VL2, and the contacts as they start.
 //! - [`encode`] turns them into delta-coded zigzag varint streams.
 //! - [`page`] embeds the streams (base64, in one JSON document) in the
-//!   viewer: `page.html`, `app.css` and `app.js` beside this file, a canvas
-//!   app with a timeline, the coverage strip, layers and hover details.
+//!   viewer: `page.html`, `app.css` and the script parts in `app/` (data,
+//!   view, draw, readouts, strip, controls, setup), a canvas app with a
+//!   timeline, the coverage strip, layers and hover details.
 //!
 //! Size: every recorded frame is kept while frames × agents ≤
 //! [`recorder::MAX_AGENT_FRAMES`]; above it every k-th (the page says so).

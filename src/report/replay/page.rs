@@ -1,5 +1,5 @@
-//! `replay.html`: the viewer (`page.html`, `app.css`, `app.js`, all in
-//! this folder) with the run's [`ReplayData`] embedded as one JSON document
+//! `replay.html`: the viewer (`page.html`, `app.css` and the script parts
+//! in `app/`, all in this folder) with the run's [`ReplayData`] embedded as one JSON document
 //! whose streams are base64 text. Nothing is fetched: the page opens from
 //! disk with no network.
 
@@ -16,7 +16,21 @@ use crate::world::Obstacle;
 
 const PAGE: &str = include_str!("page.html");
 const STYLE: &str = include_str!("app.css");
-const APP: &str = include_str!("app.js");
+/// The viewer's script: the parts in `app/`, in this order, inside one
+/// function scope (each reads what the ones before it define).
+const APP: &str = concat!(
+    "// Vigil replay: plays one run back from the JSON document of the page's\n",
+    "// \"vigil-data\" script element (no network). window.vigil exposes the state.\n",
+    "\"use strict\";\n(function () {\n",
+    include_str!("app/data.js"),
+    include_str!("app/view.js"),
+    include_str!("app/draw.js"),
+    include_str!("app/readouts.js"),
+    include_str!("app/strip.js"),
+    include_str!("app/controls.js"),
+    include_str!("app/setup.js"),
+    "})();\n",
+);
 
 fn b64(bytes: &[u8]) -> Value {
     Value::String(STANDARD.encode(bytes))
@@ -163,7 +177,7 @@ mod tests {
     #[test]
     fn the_viewer_holds_nothing_that_changes_how_its_elements_end() {
         for banned in ["</script", "<!--", "<script", "</style"] {
-            assert!(!APP.to_lowercase().contains(banned), "app.js holds {banned}");
+            assert!(!APP.to_lowercase().contains(banned), "the script holds {banned}");
             assert!(!STYLE.to_lowercase().contains(banned), "app.css holds {banned}");
         }
     }

@@ -878,10 +878,29 @@ fn sweep<'py>(
         quiet: true,
         strict: false,
     };
-    // Not the CLI's signal handlers: they would outlive the call in this
-    // interpreter. A flag of our own, never raised: Ctrl-C acts after it.
+    // Not the CLI's signal handlers (they would outlive the call in this
+    // interpreter): the sweep runs on a worker while this thread, holding
+    // the GIL only for that, checks Python's signals every 50 ms and raises
+    // the sweep's stop flag on Ctrl-C. Runs in flight end at their next
+    // check, the journal keeps what finished, and KeyboardInterrupt follows.
     let stop = std::sync::atomic::AtomicUsize::new(0);
-    let result = py.allow_threads(|| guarded_plain(|| vigil::cli::sweep::sweep_until(&args, &stop)));
+    let (result, interrupted) = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| guarded_plain(|| vigil::cli::sweep::sweep_until(&args, &stop)));
+        let mut interrupted = None;
+        while !worker.is_finished() {
+            py.allow_threads(|| std::thread::sleep(std::time::Duration::from_millis(50)));
+            if interrupted.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                interrupted = Some(e);
+                stop.store(2, std::sync::atomic::Ordering::Relaxed); // SIGINT's number, as the CLI records it
+            }
+        }
+        (worker.join().unwrap_or_else(|_| Err("internal error (a bug in vigil)".to_owned())), interrupted)
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
     py.check_signals()?;
     match result {
         Ok(Ok(_)) => {}

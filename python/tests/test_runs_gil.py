@@ -292,3 +292,45 @@ def test_sigterm_still_ends_the_interpreter_after_a_sweep(tmp_path):
         if child.poll() is None:
             child.kill()
             child.wait()
+
+
+SWEEP_CTRL_C_SCRIPT = r"""
+import os, signal, sys, threading, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
+import vigil
+
+timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+t0 = time.perf_counter()
+timer.start()
+try:
+    vigil.sweep(sys.argv[1], out=sys.argv[2], jobs=1)  # minutes uninterrupted
+except KeyboardInterrupt:
+    print("sweep interrupted", round(time.perf_counter() - t0, 3), flush=True)
+else:
+    print("sweep not-interrupted", round(time.perf_counter() - t0, 3), flush=True)
+# Ctrl-C is still Python's afterwards.
+try:
+    threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    time.sleep(5)
+    print("sleep not-interrupted 5", flush=True)
+except KeyboardInterrupt:
+    print("sleep interrupted 0.2", flush=True)
+print("alive", flush=True)
+"""
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGINT"), reason="no SIGINT")
+def test_ctrl_c_interrupts_a_sweep(tmp_path):
+    """vigil.sweep raises KeyboardInterrupt soon after Ctrl-C (the runs in
+    flight stop at their next check), and leaves Ctrl-C working."""
+    study = tmp_path / "long.toml"
+    study.write_text(
+        f'base = "{world_path("swarm-1000.toml")}"\nseeds = 4\n'
+        '[[axis]]\nkey = "world.duration"\nvalues = [600.0]\n'
+    )
+    p = subprocess.run(
+        [sys.executable, "-c", SWEEP_CTRL_C_SCRIPT, str(study), str(tmp_path / "out")],
+        capture_output=True, text=True, cwd=tmp_path, timeout=180,
+    )
+    lines = p.stdout.splitlines()
+    _assert_interrupted(p, lines, "Ctrl-C during vigil.sweep")

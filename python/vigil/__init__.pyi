@@ -157,4 +157,6 @@ def sweep(study: str, out: Optional[str] = None, jobs: Optional[int] = None) -> 
     """``vigil sweep STUDY --out OUT``: runs.csv as a dict of NumPy arrays
     (float64 for numbers, str for text; a pandas DataFrame when pandas is
     installed). Without ``out`` the files go to a temporary folder. The
-    sweep runs without the GIL; Ctrl-C takes effect when it returns."""
+    sweep runs without the GIL; Ctrl-C stops it within a run's next check
+    (its journal keeps the finished runs: ``vigil sweep --resume`` goes on)
+    and raises KeyboardInterrupt."""

@@ -519,8 +519,9 @@ test("swarm-1000 plays at 30 frames per second or more", async () => {
   assert.ok(fps >= 30, `${fps} fps`);
 });
 
-test("1,000 agents with footprints play at 24 frames per second or more", async () => {
-  // Measured 36–44 on the 2-core VM; the bound catches a regression, not a goal.
-  const fps = await bestFps("swarm-sensors", 24);
-  assert.ok(fps >= 24, `${fps} fps`);
+test("1,000 agents with footprints play at 20 frames per second or more", async () => {
+  // Measured 31–44 on the 2-core VM (the low end on a fresh CI clone); the
+  // bound catches a regression (drawing twice as slow), not a goal.
+  const fps = await bestFps("swarm-sensors", 20);
+  assert.ok(fps >= 20, `${fps} fps`);
 });

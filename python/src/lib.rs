@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
-use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -123,8 +123,13 @@ fn py_to_toml_at(value: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<
             items.iter().map(|v| py_to_toml_at(v, key, depth + 1)).collect::<PyResult<_>>()?,
         ));
     }
+    if value.hasattr("tolist")? && value.hasattr("dtype")? {
+        // NumPy arrays and scalars as the Python values they hold (a
+        // np.bool_ a bool, not the number 1.0; an array a list).
+        return py_to_toml_at(&value.call_method0("tolist")?, key, depth + 1);
+    }
     if let Ok(f) = value.call_method0("__float__").and_then(|f| f.extract::<f64>()) {
-        // NumPy scalars and other numbers.
+        // Other numbers.
         if value.call_method0("__index__").is_ok() {
             return Ok(toml::Value::Integer(value.call_method0("__index__")?.extract()?));
         }
@@ -755,7 +760,10 @@ impl Simulation {
             })
         })?;
         let flat: Vec<f64> = commands.iter().flat_map(|c| [c.turn_rate, c.accel]).collect();
-        flat.into_pyarray(py).reshape([commands.len(), 2])
+        // An (N, 2) array that owns its buffer (not a view of a flat one).
+        let array = numpy::ndarray::Array2::from_shape_vec((commands.len(), 2), flat)
+            .map_err(|e| run_error(format!("internal error (a bug in vigil): {e}")))?;
+        Ok(array.into_pyarray(py))
     }
 
     /// One step of dt: the law (None), or an (N, 2) array of (ω, u) through the same limits, safety filter

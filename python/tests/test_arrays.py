@@ -164,6 +164,7 @@ def test_law_commands_dtype_shape_ownership(plant):
     assert isinstance(c1, np.ndarray)
     assert c1.dtype == np.float64 and c1.shape == (1000, 2), (c1.dtype, c1.shape)
     assert_owns(c1, "law_commands()")
+    assert not isinstance(c1.base, np.ndarray), "law_commands() is a reshaped view of a flat array"
     assert c1 is not c2 and not np.shares_memory(c1, c2)
     assert np.array_equal(c1, c2), "law_commands() changed without a step"
     assert np.all(np.isfinite(c1))

@@ -269,3 +269,15 @@ def test_warnings_are_the_cli_warnings(cli, name):
 def test_warning_for_odd_dt():
     w = vigil.World.load(world_path("hexagon.toml")).with_values({"world.dt": 0.2})
     assert any("dt" in s for s in w.warnings()), w.warnings()
+
+
+def test_numpy_values_are_the_python_values_they_hold():
+    np = pytest.importorskip("numpy")
+    w = vigil.World.load(world_path("hexagon.toml"))
+    arrays = w.with_values({"world.seed": np.int64(9), "formation.b1": np.array(2.5),
+                            "formation.path.velocity": np.array([1.0, 0.5])})
+    plain = w.with_values({"world.seed": 9, "formation.b1": 2.5, "formation.path.velocity": [1.0, 0.5]})
+    assert arrays.to_toml() == plain.to_toml()
+    # A NumPy bool is a bool, refused where a number goes (it used to pass as 1.0).
+    with pytest.raises(vigil.WorldError, match="boolean"):
+        w.with_values({"agent.radius": np.bool_(True)})

@@ -94,11 +94,12 @@ pub fn plan(world: Option<&Path>, flags: &PlanFlags, json: bool) -> Result<ExitC
 /// The plan, as `vigil plan --json` prints it, for a resolved world
 /// (`scenario`) or for the flags given.
 pub fn plan_json(scenario: Option<&world::Scenario>, flags: &PlanFlags) -> Result<serde_json::Value, CliError> {
+    let given = flags.given();
     let (request, scenario) = match scenario {
-        Some(_) if !flags.given().is_empty() => {
+        Some(_) if !given.is_empty() => {
             return Err(CliError::Input(format!(
                 "plan sizes a world's ring or one from the values given, not both (given with a world: {})",
-                flags.given().join(", ")
+                given.join(", ")
             )));
         }
         Some(s) => {

@@ -106,11 +106,7 @@ impl FigureRecorder {
 impl Observer for FigureRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         let d = &mut self.data;
-        // The leaders the law used: around the estimate when tracking.
-        let leaders = match &v.estimate {
-            Some(e) => self.leaders.around(e.point, v.time),
-            None => self.leaders.at(v.time),
-        };
+        let leaders = v.leaders_used(&self.leaders);
         let keep_point = self.seen.is_multiple_of(self.stride);
         self.seen += 1;
         if keep_point {

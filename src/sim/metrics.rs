@@ -91,6 +91,18 @@ pub struct StepView<'a> {
     pub deadlocks_started: u64,
 }
 
+impl StepView<'_> {
+    /// The leaders the law used at this step: `leaders` around the team's
+    /// estimate of the target when tracking, on their own path otherwise.
+    #[must_use]
+    pub fn leaders_used(&self, leaders: &crate::formation::Leaders) -> crate::formation::LeaderState {
+        match &self.estimate {
+            Some(e) => leaders.around(e.point, self.time),
+            None => leaders.at(self.time),
+        }
+    }
+}
+
 /// The agents' headings θ in the form the plant keeps them.
 #[derive(Debug, Clone, Copy)]
 pub enum Headings<'a> {

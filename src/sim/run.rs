@@ -242,6 +242,15 @@ pub fn step_count(s: &Scenario) -> u64 {
     (s.duration / s.dt).round().max(1.0) as u64
 }
 
+/// Views an [`Observer`] is given over a complete run: t = 0, every
+/// `record_every`-th step, and the last step when it is not one of them
+/// (the rule `Fanout` applies).
+#[must_use]
+pub fn observed_views(s: &Scenario) -> u64 {
+    let (steps, every) = (step_count(s), s.record_every.max(1) as u64);
+    1 + steps / every + u64::from(!steps.is_multiple_of(every))
+}
+
 /// Runs `scenario` on `kind`, reporting progress in [0, 1] to `progress`
 /// every [`PROGRESS_EVERY`] steps (and at the end); the run stops with
 /// [`RunError::Stopped`] when it returns false.

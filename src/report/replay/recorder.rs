@@ -150,17 +150,10 @@ pub struct ReplayRecorder {
     candidates: Vec<(bool, f64, usize)>,
 }
 
-/// Recorded views of a complete run: t = 0, every `record_every`-th step,
-/// and the last step when it is not one of them.
-fn view_count(s: &Scenario) -> usize {
-    let steps = crate::sim::run::step_count(s) as usize;
-    1 + steps / s.record_every + usize::from(!steps.is_multiple_of(s.record_every))
-}
-
 impl ReplayRecorder {
     #[must_use]
     pub fn new(s: &Scenario) -> Self {
-        let views = view_count(s);
+        let views = crate::sim::run::observed_views(s) as usize;
         // Joined agents count too.
         let agents = s.slots.len()
             + s.events.iter().filter(|e| matches!(e.kind, crate::world::EventKind::AgentJoin { .. })).count();
@@ -304,11 +297,7 @@ impl Observer for ReplayRecorder {
             ellipse.minor.push(quantise(minor, POSITION_QUANTUM));
             ellipse.angle.push(quantise(angle.to_degrees(), ANGLE_QUANTUM_DEG));
         }
-        // The leaders the law used: around the estimate when tracking.
-        let leaders = match &v.estimate {
-            Some(e) => self.leaders.around(e.point, v.time),
-            None => self.leaders.at(v.time),
-        };
+        let leaders = v.leaders_used(&self.leaders);
         for (streams, p) in d.leaders.iter_mut().zip([leaders.first.position, leaders.second.position]) {
             streams.x.push(quantise(p.x, POSITION_QUANTUM));
             streams.y.push(quantise(p.y, POSITION_QUANTUM));

@@ -72,7 +72,7 @@
     ctx.stroke(targetPath);
     ctx.setLineDash([]);
   }
-  function drawTrails(t, f) {
+  function drawTrails(t, f, agents) {
     const paths = [];
     for (let k = 0; k < PALETTE.length * TRAIL_BUCKETS; k++) paths.push(null);
     let first = f;
@@ -87,7 +87,7 @@
       const failed = (A.status[k0] & 8) !== 0;
       if (!layers.failed && failed) continue;
       if (!inBox(box, A.x[k0], A.y[k0])) continue;
-      const now = agentAt(i, t);
+      const now = agents[i];
       let px0 = now.x, py0 = now.y, bucket = -1, path = null;
       for (let g = f; g >= first; g -= stride) {
         if (i >= count[g]) break;
@@ -305,9 +305,9 @@
   }
 
   function currentAgents(t) {
-    const [f] = blendAt(t);
+    const blend = blendAt(t), f = blend[0];
     const out = new Array(count[f]);
-    for (let i = 0; i < count[f]; i++) out[i] = agentAt(i, t);
+    for (let i = 0; i < count[f]; i++) out[i] = agentAt(i, t, blend);
     return out;
   }
 
@@ -340,7 +340,7 @@
     if (layers.obstacles) drawObstacles();
     if (target && layers.target) drawTargetPath();
     t1 = lap("setup", t0);
-    if (layers.trails) drawTrails(t, f);
+    if (layers.trails) drawTrails(t, f, agents);
     t1 = lap("trails", t1);
     if (sensor && layers.footprints) drawFootprints(agents);
     t1 = lap("footprints", t1);

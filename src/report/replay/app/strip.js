@@ -14,6 +14,11 @@
     const w = strip.clientWidth - STRIP_LABEL - 10;
     return STRIP_LABEL + (duration > 0 ? (t / duration) * w : 0);
   }
+  // The frames [fa, fb) of column c of `cols` (at least one).
+  function columnFrames(c, cols) {
+    const fa = frameAt((c / cols) * duration);
+    return [fa, Math.max(fa + 1, frameAt(((c + 1) / cols) * duration))];
+  }
   function renderStrip() {
     const dpr = window.devicePixelRatio || 1;
     const w = strip.clientWidth;
@@ -31,7 +36,7 @@
     if (hasCoverage) {
       const agentsShown = stripRows - 1;
       for (let c = 0; c < cols; c++) {
-        const fa = frameAt((c / cols) * duration), fb = Math.max(fa + 1, frameAt(((c + 1) / cols) * duration));
+        const [fa, fb] = columnFrames(c, cols);
         let gap = false;
         for (let row = 0; row < agentsShown; row++) {
           let seen = false, present = false, failed = true;
@@ -67,7 +72,7 @@
       const worst = new Float64Array(cols);
       let peak = 0;
       for (let c = 0; c < cols; c++) {
-        const fa = frameAt((c / cols) * duration), fb = Math.max(fa + 1, frameAt(((c + 1) / cols) * duration));
+        const [fa, fb] = columnFrames(c, cols);
         for (let g = fa; g < fb && g < F; g++) for (let i = 0; i < count[g]; i++) {
           const k = offset[g] + i;
           if (!(A.status[k] & 8)) worst[c] = Math.max(worst[c], Math.abs(A.eDist[k]));
@@ -91,7 +96,7 @@
     if (DATA.filter) {
       // Any agent's command changed by the filter (orange), or none feasible (dark red).
       for (let c = 0; c < cols; c++) {
-        const fa = frameAt((c / cols) * duration), fb = Math.max(fa + 1, frameAt(((c + 1) / cols) * duration));
+        const [fa, fb] = columnFrames(c, cols);
         let code = 0;
         for (let g = fa; g < fb && g < F; g++) for (let i = 0; i < count[g]; i++) code = Math.max(code, (A.status[offset[g] + i] >> 1) & 3);
         if (code) { sctx.fillStyle = code === 2 ? COLOURS.infeasible : COLOURS.filter; sctx.fillRect(STRIP_LABEL + c, y1 - FILTER_ROW, 1, FILTER_ROW - 1); }

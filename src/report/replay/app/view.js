@@ -60,8 +60,9 @@
     return a + d * w;
   }
   // Agent i at time t: interpolated between frames while time is between them.
-  function agentAt(i, t) {
-    const [f, w] = blendAt(t);
+  // (`blend`, blendAt(t), may be given when the caller has it.)
+  function agentAt(i, t, blend = blendAt(t)) {
+    const [f, w] = blend;
     if (i >= count[f]) return null;
     const k = offset[f] + i;
     const out = {

@@ -2,6 +2,7 @@
 //!
 //! | module | holds |
 //! | --- | --- |
+//! | [`pipeline`] | the one control pipeline both plants run: events → sensing → law → period and latency → safety → limits → actuators |
 //! | [`kinematic`] | eq. (1) integrated exactly (RK4), the ground truth |
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
@@ -12,13 +13,18 @@
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`safety`] | the safety filter between the controller and the actuators, with `[safety]` |
 //! | [`ring`] | the live ring under events: failures, blind sensors, joins, respacing |
+//! | [`coast`] | a failed agent's command: braking by rolling resistance |
+//! | [`constants`] | physical constants the plants and the ring share |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
+pub mod coast;
+pub mod constants;
 pub mod drive;
 pub mod kinematic;
 pub mod metrics;
 pub mod noise;
 pub mod physics;
+pub mod pipeline;
 pub mod rate_loop;
 pub mod ring;
 pub mod run;

@@ -10,31 +10,13 @@
 //! layouts respace the same way, in α, each at its own d. A blind agent
 //! (sensor failed) keeps its slot. A failed agent leaves the formation:
 //! its actuators stop and it coasts, braking by rolling resistance
-//! ([`FAILED_ROLLING_RESISTANCE`]). With `hold` the survivors keep their
+//! ([`coast`](crate::sim::coast)). With `hold` the survivors keep their
 //! slots and a newcomer takes the middle of the widest gap.
 
 use crate::formation::respace::{AngleRamp, even_layout, widest_gap_middle};
 use crate::formation::{LeaderState, Slot};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::world::{Event, EventKind, FailurePolicy};
-
-/// Rolling resistance of a failed agent, as a share of its weight: an
-/// unpowered robot on rubber wheels on a hard floor (0.01–0.03; carpet is
-/// more). It brakes at 0.03·g ≈ 0.29 m/s², so from 1.4 m/s it stops in
-/// about 5 s, within 3.4 m.
-pub const FAILED_ROLLING_RESISTANCE: f64 = 0.03;
-
-/// A failed agent's command: no turn, braking by rolling resistance to rest.
-#[must_use]
-pub fn coast(speed: f64, dt: f64) -> crate::formation::Command {
-    let brake = (FAILED_ROLLING_RESISTANCE * crate::sim::physics::GRAVITY).min(speed.abs() / dt);
-    crate::formation::Command {
-        turn_rate: 0.0,
-        accel: -brake * speed.signum(),
-        case: crate::formation::LawCase::Regular,
-        saturation: crate::formation::Saturation::NONE,
-    }
-}
 
 /// The live ring: slots over time, who is alive and who can see.
 #[derive(Debug, Clone)]

@@ -39,8 +39,8 @@ use crate::geometry::Vec2;
 use crate::safety::deadlock::{Watch, detour};
 use crate::safety::obstacle::nearest;
 use crate::safety::{Agent, Bounds, Decision, Neighbours, Other, Settings, Verdict, Workspace, capability, decide};
+use crate::sim::coast::coast;
 use crate::sim::physics::proximity::Proximity;
-use crate::sim::ring::coast;
 use crate::world::Obstacle;
 
 /// m: the neighbour list reaches this far beyond the horizon.

@@ -1,9 +1,24 @@
-//! Building a [`PhysicsPlant`]: the scenario's bodies, in one consuming builder.
+//! Building a [`PhysicsPlant`]: the scenario's bodies, in one consuming
+//! builder, checked, then assembled into a Rapier world and the pipeline.
 
 use super::PhysicsPlant;
-use super::no_slip::NoSlip;
+use super::actuation::Actuation;
+use super::bodies::{Agents, Spawn, Target};
+use super::contacts::ContactCounter;
+use super::convert::vector;
+use super::no_slip::{NoSlip, yaw_grip};
+use super::proximity::Proximity;
 use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use crate::sim::drive::DriveTrain;
+use crate::sim::noise::NoiseStreams;
+use crate::sim::pipeline::Pipeline;
+use crate::sim::ring::LiveRing;
+use crate::sim::safety::SafetyLayer;
+use crate::sim::sensing::TargetSensing;
+use crate::sim::timing::CommandDelay;
+use crate::surveillance::FootprintTest;
 use crate::surveillance::{Sensor, SensorError};
+use rapier2d_f64::prelude::*;
 use std::fmt;
 
 /// Every agent's body and actuator bounds (the world file's `[agent]`).
@@ -307,6 +322,120 @@ impl PhysicsPlantBuilder {
         let speed_max = if this.limits.speed_max.is_finite() { this.limits.speed_max } else { 0.0 };
         let target = this.target.as_ref().map_or(0.0, |(path, _)| path.speed_bound());
         this.soft_ccd_speed = 2.0 * speed_max.max(fastest_agent).max(target);
-        Ok(PhysicsPlant::from_builder(this))
+        Ok(assemble(this))
     }
+}
+
+/// The plant of builder `b`, checked: its bodies in a new Rapier world, the
+/// pipeline's stages, and the first observation (so the first step's
+/// effort is ready).
+fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
+    let mut world = PhysicsWorld { gravity: Vector::ZERO, ..PhysicsWorld::default() };
+    world.integration_parameters.dt = b.dt;
+    world.integration_parameters.num_solver_iterations = b.substeps;
+    let (friction, restitution) = (b.body.contact_friction, b.body.restitution);
+    let bumper = |c: ColliderBuilder| c.friction(friction).restitution(restitution);
+    for o in &b.obstacles {
+        let (body, collider) = match *o {
+            Obstacle::Box { center, half_extents, angle } => (
+                RigidBodyBuilder::fixed().translation(vector(center)).rotation(angle),
+                ColliderBuilder::cuboid(half_extents.x, half_extents.y),
+            ),
+            Obstacle::Circle { center, radius } => {
+                (RigidBodyBuilder::fixed().translation(vector(center)), ColliderBuilder::ball(radius))
+            }
+        };
+        world.insert(body, bumper(collider));
+    }
+    let target = b.target.map(|(path, radius)| {
+        let start = path.at(0.0);
+        let body = RigidBodyBuilder::kinematic_position_based()
+            .translation(vector(start.position))
+            .rotation(start.heading)
+            .can_sleep(false);
+        let handle = if radius > 0.0 {
+            let body = body.soft_ccd_prediction(b.soft_ccd_speed * b.dt);
+            world.insert(body, bumper(ColliderBuilder::ball(radius))).0
+        } else {
+            world.insert_body(body)
+        };
+        Target { path, handle, radius }
+    });
+    let safety = b.safety.map(|s| {
+        SafetyLayer::new(
+            s,
+            b.body.radius,
+            b.body.turn_accel_max,
+            b.obstacles.clone(),
+            target.as_ref().map(|t| t.radius),
+        )
+    });
+    let mut agents = Agents::default();
+    let (mut mass, mut inertia) = (b.body.mass, 0.5 * b.body.mass * b.body.radius * b.body.radius);
+    let spawn = Spawn { body: b.body, ccd: b.ccd, soft_ccd: if b.ccd { b.soft_ccd_speed * b.dt } else { 0.0 } };
+    for &(slot, state) in &b.agents {
+        (mass, inertia) = spawn.insert(&mut world, &mut agents, slot, state);
+    }
+    let sensing = b.tracking.zip(target.as_ref()).map(|((spec, seed), t)| {
+        let mut sensing = TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed);
+        sensing.reserve_for(b.agents.len());
+        sensing
+    });
+    let mut plant = PhysicsPlant {
+        world,
+        events: ContactCounter::default(),
+        pipeline: Pipeline {
+            leaders: b.leaders.clone(),
+            law: b.law,
+            limits: b.limits,
+            delay: CommandDelay::new(b.timing, b.agents.len()),
+            noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
+            sensing,
+            leader_now: b.leaders.at(0.0),
+            ring: LiveRing::new(
+                &b.agents.iter().map(|a| a.0).collect::<Vec<_>>(),
+                b.events.clone(),
+                b.on_failure,
+                b.respace_rate,
+            ),
+            safety,
+        },
+        actuation: Actuation {
+            train: DriveTrain {
+                kind: b.body.drive,
+                accel_max: b.limits.accel_max,
+                turn_accel_max: b.body.turn_accel_max,
+                yaw_grip: yaw_grip(b.no_slip, mass, inertia, DriveTrain::yaw_lever(b.body.drive, b.body.radius)),
+                speed_max: b.limits.speed_max,
+                gyration_sq: inertia / mass,
+            },
+            no_slip: b.no_slip,
+            mass,
+            dt: b.dt,
+            substep: b.dt / b.substeps as f64,
+            substep_split: if b.substeps > 1 {
+                let k = b.substeps as f64;
+                (-1.0 / (k - 1.0), k / (k - 1.0))
+            } else {
+                (0.0, 1.0)
+            },
+            rolling_weights: if b.substeps > 1 { (0.5, 0.5) } else { (0.0, 1.0) },
+            ccd_margin: b.ccd.then_some(b.soft_ccd_speed * b.dt),
+        },
+        body: b.body,
+        sensor: b.sensor.as_ref().map(FootprintTest::new),
+        target,
+        dt: b.dt,
+        steps: 0,
+        time: 0.0,
+        mass,
+        inertia,
+        agents,
+        proximity: Proximity::new(),
+        contacts_started: 0,
+        contacts_total: 0,
+        spawn,
+    };
+    plant.observe(false);
+    plant
 }

@@ -46,8 +46,7 @@
 
 use crate::geometry::Vec2;
 
-/// Standard gravity, m/s², for the grip bound μ·m·g.
-pub const GRAVITY: f64 = 9.81;
+pub use crate::sim::constants::GRAVITY;
 
 pub use crate::world::NoSlip;
 

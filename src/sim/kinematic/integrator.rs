@@ -1,0 +1,193 @@
+//! The kinematic plant's side of the [pipeline](crate::sim::pipeline): its
+//! agents as flat arrays (structure of arrays), what the law and the
+//! safety filter read of them, and its actuators, which integrate eq. (1)
+//! over the step as each command is made (the drive train, then RK4 with
+//! the two middle stages equal: Simpson's rule on the exact θ(t), v(t)).
+
+use crate::formation::agent::HeadingVectorState;
+use crate::formation::{AgentState, Command, Path, PointState, Slot};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::sim::drive::{ActuatorSaturation, DriveTrain};
+use crate::sim::noise::Errors;
+use crate::sim::pipeline::{AgentView, Plant};
+use crate::sim::ring::LiveRing;
+use crate::sim::safety::Surroundings;
+use crate::sim::sensing::TargetSensing;
+use crate::sim::timing::IDLE;
+
+/// Every agent's state, by agent index.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Agents {
+    pub slots: Vec<Slot>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub heading: Vec<f64>,
+    pub speed: Vec<f64>,
+    /// ω, rad/s, at the end of the last step.
+    pub turn_rate: Vec<f64>,
+    /// The commands applied over the last step, u as the drive delivered it.
+    pub commands: Vec<Command>,
+    pub actuator: Vec<ActuatorSaturation>,
+}
+
+impl Agents {
+    /// Adds an agent holding `slot`, starting at `state`, idle.
+    pub fn push(&mut self, slot: Slot, state: AgentState) {
+        self.slots.push(slot);
+        self.x.push(state.x);
+        self.y.push(state.y);
+        self.heading.push(state.heading);
+        self.speed.push(state.speed);
+        self.turn_rate.push(0.0);
+        self.actuator.push(ActuatorSaturation::default());
+        self.commands.push(IDLE);
+    }
+}
+
+impl AgentView for Agents {
+    fn agent_count(&self) -> usize {
+        self.slots.len()
+    }
+
+    fn fixed_slot(&self, i: usize) -> Slot {
+        self.slots[i]
+    }
+
+    #[inline]
+    fn law_state(&self, i: usize) -> HeadingVectorState {
+        (&AgentState::new(self.x[i], self.y[i], self.heading[i], self.speed[i])).into()
+    }
+
+    fn believed_state(&self, i: usize, e: &Errors) -> HeadingVectorState {
+        let believed =
+            AgentState::new(self.x[i] + e.x, self.y[i] + e.y, self.heading[i] + e.heading, self.speed[i] + e.speed);
+        (&believed).into()
+    }
+
+    #[inline]
+    fn speed(&self, i: usize) -> f64 {
+        self.speed[i]
+    }
+}
+
+/// Everyone's state at the step's start, as the safety filter reads it.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Snapshot {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    velocity: Vec<Vec2>,
+    speed: Vec<f64>,
+    /// (sin θ, cos θ)
+    trig: Vec<(f64, f64)>,
+    turn_rate: Vec<f64>,
+}
+
+impl Snapshot {
+    /// Copies `agents`' state now (no allocation once it has grown).
+    pub fn take(&mut self, agents: &Agents) {
+        self.x.clear();
+        self.x.extend_from_slice(&agents.x);
+        self.y.clear();
+        self.y.extend_from_slice(&agents.y);
+        self.speed.clear();
+        self.speed.extend_from_slice(&agents.speed);
+        self.trig.clear();
+        self.trig.extend(agents.heading.iter().map(|th| th.sin_cos()));
+        self.turn_rate.clear();
+        self.turn_rate.extend_from_slice(&agents.turn_rate);
+        self.velocity.clear();
+        self.velocity
+            .extend(self.trig.iter().zip(agents.speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
+    }
+}
+
+/// The plant's side of the pipeline over one step of `dt`.
+pub(super) struct Integrator<'a> {
+    pub agents: &'a mut Agents,
+    pub train: DriveTrain,
+    /// s
+    pub dt: f64,
+    /// The agents that see the target, by pose (reused each step).
+    pub seen: &'a mut Vec<(Vec2, (f64, f64))>,
+    pub safety_state: &'a Snapshot,
+    pub safety_target: Option<&'a Path>,
+}
+
+impl Plant for Integrator<'_> {
+    type Agents = Agents;
+    const KEEPS_ERRORS: bool = false;
+
+    #[inline]
+    fn agents(&self) -> &Agents {
+        self.agents
+    }
+
+    fn set_slot(&mut self, i: usize, slot: Slot) {
+        self.agents.slots[i] = slot;
+    }
+
+    fn join(&mut self, pose: AgentState) {
+        self.agents.push(Slot::new(0.0, 0.0), pose);
+    }
+
+    fn detect(&mut self, sensing: &mut TargetSensing, ring: &LiveRing, step: u64, time: f64) -> Option<PointState> {
+        let a = &*self.agents;
+        let target = sensing.target_position(time);
+        let seen = &mut *self.seen;
+        seen.clear();
+        for i in 0..a.x.len() {
+            let (p, trig) = (Vec2::new(a.x[i], a.y[i]), a.heading[i].sin_cos());
+            if (i >= ring.len() || ring.can_see(i)) && sensing.sees(p, trig, target) {
+                seen.push((p, trig));
+            }
+        }
+        Some(sensing.sense(step, target, seen.iter().copied()))
+    }
+
+    fn target(&self, time: f64) -> Option<PointState> {
+        self.safety_target.map(|p| p.at(time))
+    }
+
+    fn surroundings<'s>(&'s self, alive: Option<&'s [bool]>, target: Option<PointState>) -> Surroundings<'s> {
+        let s = self.safety_state;
+        Surroundings {
+            x: &s.x,
+            y: &s.y,
+            velocity: &s.velocity,
+            speed: &s.speed,
+            heading: &s.trig,
+            turn_rate: &s.turn_rate,
+            alive,
+            target,
+        }
+    }
+
+    /// The drive train, then RK4 of eq. (1) over the step.
+    #[inline]
+    fn actuate(&mut self, i: usize, command: &Command) {
+        let (dt, half) = (self.dt, 0.5 * self.dt);
+        let a = &mut *self.agents;
+        let (heading, speed) = (a.heading[i], a.speed[i]);
+        let drive = self.train.step(command, speed, a.turn_rate[i], dt);
+        a.commands[i] = Command { accel: drive.accel, ..*command };
+        a.actuator[i] = drive.saturation;
+        let u = drive.accel;
+        // Δθ over the first half-step and the whole step.
+        let turn = drive.turn;
+        let first = turn.half_angle;
+        a.turn_rate[i] = turn.rate;
+        // Headings at the start, middle and end of the step.
+        let (s0, c0) = heading.sin_cos();
+        let (sh, ch) = first.sin_cos();
+        let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+        let second = turn.angle - first;
+        let (sh, ch) = if second == first { (sh, ch) } else { second.sin_cos() };
+        let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
+        let (v0, v1, v2) = (speed, speed + u * half, speed + u * dt);
+        // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
+        a.x[i] += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
+        a.y[i] += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
+        a.heading[i] = wrap_angle(heading + turn.angle);
+        a.speed[i] = v2;
+    }
+}

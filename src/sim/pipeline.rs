@@ -1,0 +1,296 @@
+//! The one control pipeline both plants run (DESIGN.md's order). Each
+//! plant supplies only its plumbing, through [`Plant`]: reading its agents
+//! back after the motion, and the actuators that carry a command out (the
+//! RK4 of eq. (1), or forces on Rapier bodies). Everything between is here:
+//!
+//! ```text
+//!  state at t ─► observe:  1. events due at t (failures, blind sensors, joins; the ring relays)
+//!                          2. the plant reads its agents back (physics: bodies, slip, footprints)
+//!                          3. sensing → the team's estimate → the leaders at t (eq. 2)
+//!             ─► control:  4. the law (eq. 5) on what each agent reads of itself (truth + noise)
+//!                          5. the controller's period and latency (commands held and delayed)
+//!                          6. the safety filter (`[safety]`), then the limits again
+//!                          7. the limits: the speed window and the controls' bounds
+//!                          8. the plant's actuators, over the step to t + dt
+//!             ─► the plant moves to t + dt; the run loop records the state
+//! ```
+//!
+//! The two plants cut this cycle at different points, with the same result:
+//!
+//! - the **kinematic** plant's `step(dt)` is *control → motion → observe*:
+//!   the step's length is an argument, so its commands are made when it
+//!   is known;
+//! - the **physics** plant's `step()` is *motion → observe → control*: it
+//!   plans the next step's effort as soon as it has read its bodies back,
+//!   so one law evaluation gives both the command and the formation error
+//!   (eq. 3) the metrics record for the state just reached. Nothing touches
+//!   the bodies between the end of one step and the start of the next, so
+//!   planning then is the same computation as planning at the next start.
+//!
+//! Commands from outside the law ([`Pipeline::control`]'s `open_loop`)
+//! replace the law's at stage 5 and pass through 6–8 like the law's.
+//! Stage 4 still runs at the controller's ticks (the noise streams and the
+//! commands in flight advance as in a closed-loop run), unless the plant
+//! has already run it for this step (the physics plant, which planned
+//! ahead): then [`Stages::AfterLaw`] starts at stage 5.
+
+use super::coast::coast;
+use super::noise::{Errors, NoiseStreams};
+use super::ring::LiveRing;
+use super::safety::{SafetyLayer, Surroundings};
+use super::sensing::TargetSensing;
+use super::timing::CommandDelay;
+use crate::formation::agent::HeadingVectorState;
+use crate::formation::{
+    AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
+};
+use crate::geometry::Vec2;
+use crate::world::EventKind;
+
+/// What the law reads of a plant's agents.
+pub(crate) trait AgentView {
+    /// Number of agents.
+    fn agent_count(&self) -> usize;
+
+    /// Agent `i`'s slot as built (or as it joined).
+    fn fixed_slot(&self, i: usize) -> Slot;
+
+    /// Agent `i`'s true state as the law reads it.
+    fn law_state(&self, i: usize) -> HeadingVectorState;
+
+    /// Agent `i`'s state as it believes it, off by `errors`.
+    fn believed_state(&self, i: usize, errors: &Errors) -> HeadingVectorState;
+
+    /// Agent `i`'s true speed v, m/s.
+    fn speed(&self, i: usize) -> f64;
+}
+
+/// What a plant supplies to the pipeline: its agents, its read-back and
+/// detections, what the safety filter reads, and its actuators.
+pub(crate) trait Plant {
+    type Agents: AgentView;
+
+    /// Whether the plant keeps each agent's formation error (eq. 3) from
+    /// the law's evaluation (stage 4), for the metrics.
+    const KEEPS_ERRORS: bool;
+
+    fn agents(&self) -> &Self::Agents;
+
+    /// Sets agent `i`'s slot, once it has joined.
+    fn set_slot(&mut self, i: usize, slot: Slot);
+
+    /// Adds an agent at `pose`, its slot to be set.
+    fn join(&mut self, pose: AgentState);
+
+    /// Stage 2: reads every agent back after the motion (nothing to do for
+    /// a plant whose state is its integrator's).
+    fn read_back(&mut self, _ring: &LiveRing) {}
+
+    /// Stage 3: the detections of the target taken now, fused; returns the
+    /// team's estimate of the target (None: no target to detect).
+    fn detect(&mut self, sensing: &mut TargetSensing, ring: &LiveRing, step: u64, time: f64) -> Option<PointState>;
+
+    /// The target's state at `time` (s), for the safety filter.
+    fn target(&self, time: f64) -> Option<PointState>;
+
+    /// Everyone's state as the safety filter reads it: `alive` agents, the `target`.
+    fn surroundings<'a>(&'a self, alive: Option<&'a [bool]>, target: Option<PointState>) -> Surroundings<'a>;
+
+    /// Keeps agent `i`'s formation error (‖r̃‖ − dᵢ, m; e_θ, rad), when
+    /// [`KEEPS_ERRORS`](Self::KEEPS_ERRORS).
+    fn keep_error(&mut self, _i: usize, _distance: f64, _angle: f64) {}
+
+    /// Stage 8: carries agent `i`'s `command` out over the step.
+    fn actuate(&mut self, i: usize, command: &Command);
+}
+
+/// Where the plant is in the cycle: the step just reached and its time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Clock {
+    /// Steps taken.
+    pub step: u64,
+    /// s
+    pub time: f64,
+    /// The step about to be taken (control) or just taken (observe), s.
+    pub dt: f64,
+}
+
+/// Which of [`control`](Pipeline::control)'s stages run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stages {
+    /// 4–8: the law, then everything after it.
+    FromLaw,
+    /// 5–8, for commands given from outside after the law already ran
+    /// for this step.
+    AfterLaw,
+}
+
+/// The state the stages carry from step to step: the law and its leaders,
+/// the controller's clock, noise, sensing, the ring under events, and the
+/// safety filter.
+#[derive(Debug, Clone)]
+pub(crate) struct Pipeline {
+    pub leaders: Leaders,
+    pub law: Law,
+    pub limits: Limits,
+    /// The law's commands between its ticks and the actuators.
+    pub delay: CommandDelay,
+    /// What each law reads of its agent, besides the truth.
+    pub noise: NoiseStreams,
+    /// Detections and the team's estimate, with `[tracking]`.
+    pub sensing: Option<TargetSensing>,
+    /// The leaders the law reads now: on their path, or around the estimate.
+    pub leader_now: LeaderState,
+    /// Who is alive and can see, and each slot over time, under `[[event]]`s.
+    pub ring: LiveRing,
+    /// The safety filter, with `[safety]`.
+    pub safety: Option<SafetyLayer>,
+}
+
+impl Pipeline {
+    /// Stages 1–3 at the state just reached: events, the plant's
+    /// read-back, sensing and the leaders.
+    pub fn observe<P: Plant>(&mut self, plant: &mut P, clock: Clock) {
+        self.apply_events(plant, clock);
+        plant.read_back(&self.ring);
+        let estimate = self.sensing.as_mut().and_then(|s| plant.detect(s, &self.ring, clock.step, clock.time));
+        self.leader_now = match estimate {
+            Some(estimate) => self.leaders.around(estimate, clock.time),
+            None => self.leaders.at(clock.time),
+        };
+    }
+
+    /// Stage 1: the `[[event]]`s due now. A failed agent's actuators stop
+    /// (it coasts from the next command), a joiner appears in the plant,
+    /// the ring relays.
+    fn apply_events<P: Plant>(&mut self, plant: &mut P, Clock { time, dt, .. }: Clock) {
+        while let Some(event) = self.ring.due(time, dt) {
+            let leaders = self.leader_now;
+            let joiner = match event.kind {
+                EventKind::AgentJoin { pose } => {
+                    plant.join(pose);
+                    self.delay.add_agent();
+                    self.noise.add_agent();
+                    Some(Vec2::new(pose.x, pose.y))
+                }
+                _ => None,
+            };
+            self.ring.apply(&event, time, &leaders, joiner);
+            if joiner.is_some() {
+                let i = plant.agents().agent_count() - 1;
+                plant.set_slot(i, self.ring.slot(i, time));
+            }
+        }
+        self.ring.settle(time);
+    }
+
+    /// Stages 4–8 for every agent, at the state now, for the step of
+    /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
+    pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
+        let Clock { step, time, dt } = clock;
+        let Self { law, limits, delay, noise, leader_now: leaders, ring, safety, .. } = self;
+        let run_law = stages == Stages::FromLaw;
+        let timing = delay.timing();
+        let tick = run_law && timing.is_tick(step);
+        let hold = timing.period_steps as f64 * dt;
+        let late_or_noisy = timing.latency_steps > 0 || !noise.is_none();
+        if run_law {
+            delay.release(step);
+        }
+        let still = ring.is_still();
+        let alive = (!still).then_some(ring.alive_mask());
+        let target = if safety.is_some() { plant.target(time) } else { None };
+        if let Some(safety) = safety.as_mut() {
+            safety.prepare(&plant.surroundings(alive, target), limits, dt);
+        }
+        for i in 0..plant.agents().agent_count() {
+            if !still && !ring.alive(i) {
+                // Failed: no law, no filter; it rolls to a stop.
+                if let Some(safety) = safety.as_mut() {
+                    safety.skip(i);
+                }
+                if P::KEEPS_ERRORS && run_law {
+                    plant.keep_error(i, 0.0, 0.0);
+                }
+                plant.actuate(i, &coast(plant.agents().speed(i), dt));
+                continue;
+            }
+            let speed = plant.agents().speed(i);
+            // 4. The law: the true state's command only at a tick without
+            // noise; otherwise the true state's error (for the metrics)
+            // and, at a tick, the command for what the agent believes.
+            if run_law {
+                let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
+                let offered = if tick && noise.is_none() {
+                    let (wanted, error) = law.evaluate(&slot, &plant.agents().law_state(i), leaders);
+                    if P::KEEPS_ERRORS {
+                        keep_error(plant, i, &slot, error);
+                    }
+                    Some(limits.saturate(wanted, speed, hold))
+                } else {
+                    if P::KEEPS_ERRORS {
+                        keep_error(plant, i, &slot, law.error(&slot, &plant.agents().law_state(i), leaders));
+                    }
+                    tick.then(|| {
+                        let believed = plant.agents().believed_state(i, &noise.draw(i));
+                        limits.saturate(law.evaluate(&slot, &believed, leaders).0, believed.speed, hold)
+                    })
+                };
+                // 5. The controller's period and latency.
+                if let Some(command) = offered {
+                    delay.offer(step, i, command);
+                }
+            }
+            // A late or noisy command is brought back into the speed window
+            // as it acts, on the true speed. (Without either, the command
+            // saturated over its hold already keeps it: left as is.)
+            let mut command = match open_loop {
+                Some(controls) => limits.saturate(from_controls(controls[i]), speed, dt),
+                None if late_or_noisy => limits.saturate(*delay.acting(i), speed, dt),
+                None => *delay.acting(i),
+            };
+            // 6–7. The safety filter, then the limits on what it gives.
+            if let Some(safety) = safety.as_mut() {
+                let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target));
+                command = limits.saturate(filtered, speed, dt);
+            }
+            // 8. The actuators.
+            plant.actuate(i, &command);
+        }
+        if tick {
+            delay.close_tick();
+        }
+    }
+
+    /// The paper's law (eq. 5) for every agent now, before the limits, as
+    /// the next [`control`](Self::control) would evaluate it; a failed
+    /// agent's coasting command over `dt` (s).
+    pub fn law_commands<A: AgentView>(&self, agents: &A, time: f64, dt: f64) -> Vec<Controls> {
+        let still = self.ring.is_still();
+        (0..agents.agent_count())
+            .map(|i| {
+                let c = if still || self.ring.alive(i) {
+                    let slot = if still { agents.fixed_slot(i) } else { self.ring.slot(i, time) };
+                    self.law.evaluate(&slot, &agents.law_state(i), &self.leader_now).0
+                } else {
+                    coast(agents.speed(i), dt)
+                };
+                Controls { turn_rate: c.turn_rate, accel: c.accel }
+            })
+            .collect()
+    }
+}
+
+/// Keeps the law's formation error for agent `i`: exactly on VL1 (no
+/// error defined) the slot's whole distance and half a turn.
+fn keep_error<P: Plant>(plant: &mut P, i: usize, slot: &Slot, error: Option<crate::formation::FormationError>) {
+    match error {
+        Some(e) => plant.keep_error(i, e.distance, e.angle),
+        None => plant.keep_error(i, -slot.distance, std::f64::consts::PI),
+    }
+}
+
+/// A command given from outside, as the limits take it.
+fn from_controls(c: Controls) -> Command {
+    Command { turn_rate: c.turn_rate, accel: c.accel, case: LawCase::Regular, saturation: Saturation::NONE }
+}

@@ -14,6 +14,7 @@
 //! Keys, units and defaults are listed in the README's "World format".
 
 pub mod error;
+mod limits;
 mod ring;
 pub mod scenario;
 pub mod schema;

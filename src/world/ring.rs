@@ -6,8 +6,8 @@ use std::f64::consts::TAU;
 use toml::Spanned;
 
 use super::error::{Source, WorldError};
+use super::limits::MAX_AGENTS;
 use super::scenario::{AgentSpec, RingChoice, TargetSpec};
-use super::validate::MAX_AGENTS;
 use crate::geometry::wrap_angle;
 use crate::surveillance::plan::BadAgentRule;
 use crate::surveillance::{AgentRule, RingSpec, SpeedLimits, ring_slots};

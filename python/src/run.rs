@@ -1,0 +1,157 @@
+//! `vigil.run` and its result `vigil.Run`: a world run on a plant as
+//! `vigil run` runs it, without the GIL, keeping the CLI's outputs in
+//! memory (the trajectory in a temporary folder that lives as long as the
+//! `Run`) until `Run.write` puts them into a folder as `vigil run --out`
+//! does.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+
+use vigil::report::RUN_OUTPUTS;
+use vigil::report::atomic::{OutputDir, prepare};
+use vigil::report::csv::{Columns, TrajectoryCsv};
+use vigil::report::figure::render;
+use vigil::report::replay;
+use vigil::report::summary::{check_expectations, metrics_json, summary_json};
+use vigil::sim::RunError as CoreRunError;
+use vigil::sim::run::run as run_scenario;
+
+use crate::convert::plant_kind;
+use crate::errors::{guarded, run_error};
+use crate::recorder::Recorder;
+use crate::signals::progress_check;
+use crate::world::World;
+
+/// The result of `vigil.run`.
+#[pyclass(module = "vigil._vigil", frozen)]
+pub(crate) struct Run {
+    summary_text: String,
+    svg: String,
+    replay: String,
+    /// The trajectory's file, in a folder that lives as long as the run.
+    csv: Option<(tempfile::TempDir, PathBuf)>,
+    trajectory: Py<PyAny>,
+}
+
+#[pymethods]
+impl Run {
+    /// summary.json's keys and values exactly.
+    #[getter]
+    /// The metrics so far (summary.json's metric keys).
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.call_method1("loads", (self.summary_text.clone(),))
+    }
+
+    /// trajectory.csv's columns as NumPy arrays (None without `trajectory=True`).
+    #[getter]
+    fn trajectory(&self, py: Python<'_>) -> Py<PyAny> {
+        self.trajectory.clone_ref(py)
+    }
+
+    /// plot.svg's text.
+    fn figure_svg(&self) -> String {
+        self.svg.clone()
+    }
+
+    /// replay.html's text: the self-contained page that plays the run back.
+    fn replay_html(&self) -> String {
+        self.replay.clone()
+    }
+
+    /// Writes the CLI's files (trajectory.csv, plot.svg, replay.html,
+    /// summary.json) into `dir`, as `vigil run --out` does: the folder
+    /// locked while writing, every file checked replaceable first, each
+    /// sealed before any is renamed into place, summary.json last.
+    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        let Some((_, csv)) = &self.csv else {
+            return Err(run_error("write: this run kept no trajectory (run with trajectory=True)"));
+        };
+        py.allow_threads(|| -> Result<(), String> {
+            let cannot = |e: &dyn std::fmt::Display| format!("cannot write the outputs to {}: {e}", dir.display());
+            let locked = OutputDir::lock(&dir).map_err(|e| cannot(&e))?;
+            locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| cannot(&e))?;
+            let bytes = std::fs::read(csv).map_err(|e| e.to_string())?;
+            let mut sealed = Vec::new();
+            for name in RUN_OUTPUTS {
+                let contents: &[u8] = match name {
+                    "trajectory.csv" => &bytes,
+                    "plot.svg" => self.svg.as_bytes(),
+                    "replay.html" => self.replay.as_bytes(),
+                    _ => self.summary_text.as_bytes(),
+                };
+                let path = locked.path().join(name);
+                sealed.push(prepare(&path, contents).map_err(|e| format!("cannot write {}: {e}", path.display()))?);
+            }
+            for file in sealed {
+                let path = file.path().to_owned();
+                file.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            }
+            Ok(())
+        })
+        .map_err(run_error)
+    }
+
+    fn __repr__(&self) -> String {
+        "Run(…)".to_owned()
+    }
+}
+
+/// Runs a world on a plant ("physics" or "kinematic"), as `vigil run`, without the GIL.
+#[pyfunction]
+#[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None))]
+pub(crate) fn run(
+    py: Python<'_>,
+    world: &World,
+    plant: &str,
+    seed: Option<u64>,
+    duration: Option<f64>,
+    trajectory: bool,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Run> {
+    let kind = plant_kind(plant)?;
+    let scenario = world.with_overrides(py, seed, duration)?;
+    guarded(|| {
+        let columns = Columns::of(&scenario);
+        let csv = if trajectory {
+            let dir = tempfile::Builder::new().prefix("vigil-run").tempdir().map_err(|e| run_error(e.to_string()))?;
+            let path = dir.path().join("trajectory.csv");
+            let writer = TrajectoryCsv::create(&path, columns).map_err(|e| run_error(e.to_string()))?;
+            Some((dir, path, writer))
+        } else {
+            None
+        };
+        let (csv_dir, writer) = match csv {
+            Some((dir, path, writer)) => (Some((dir, path)), Some(writer)),
+            None => (None, None),
+        };
+        let mut recorder = Recorder::new(&scenario, writer, trajectory, columns);
+        let mut interrupted: Option<PyErr> = None;
+        let result = py.allow_threads(|| {
+            let mut tick = |f: f64| progress_check(&progress, f, &mut interrupted);
+            run_scenario(&scenario, kind, &mut recorder, &mut tick)
+        });
+        if let Some(e) = interrupted {
+            return Err(e);
+        }
+        py.check_signals()?;
+        let summary = match result {
+            Ok(s) => s,
+            Err(CoreRunError::Stopped { time }) => {
+                return Err(run_error(format!("{}: stopped by the progress callback at t = {time:.3} s", world.name)));
+            }
+            Err(e) => return Err(run_error(format!("{}: the run failed: {e}", world.name))),
+        };
+        let checked = check_expectations(&summary, &scenario.expect);
+        let document = summary_json(&summary, &scenario, kind, &checked);
+        let summary_text = serde_json::to_string_pretty(&document).map_err(|e| run_error(e.to_string()))? + "\n";
+        if let Some(w) = recorder.csv.take() {
+            let sealed = w.finish().map_err(|e| run_error(e.to_string()))?;
+            sealed.commit().map_err(|e| run_error(e.to_string()))?;
+        }
+        let svg = render(&recorder.figure.finish());
+        let replay = replay::render(&recorder.replay.finish(), kind.name(), &metrics_json(&summary));
+        let trajectory_obj = recorder.rows.into_trajectory(py, columns)?;
+        Ok(Run { summary_text, svg, replay, csv: csv_dir, trajectory: trajectory_obj })
+    })
+}

@@ -49,10 +49,3 @@ impl From<&AgentState> for HeadingVectorState {
         Self { position: z.position(), speed: z.speed, sin_cos: z.heading.sin_cos() }
     }
 }
-
-/// The controls of eq. (1): turn rate ω (rad/s) and forward acceleration u (m/s²).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Controls {
-    pub turn_rate: f64,
-    pub accel: f64,
-}

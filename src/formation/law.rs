@@ -59,9 +59,9 @@
 //! command as it acts.
 
 use super::agent::{AgentState, HeadingVectorState};
+use super::command::{Command, LawCase, Saturation};
 use super::error::{FormationError, Relative};
 use super::leaders::LeaderState;
-use super::limits::Saturation;
 use super::slot::Slot;
 use crate::geometry::{Vec2, perp};
 
@@ -82,31 +82,6 @@ impl Default for Gains {
     fn default() -> Self {
         Self { lambda_distance: 1.0, lambda_angle: 1.0, gamma_distance: 2.0, gamma_angle: 2.0 }
     }
-}
-
-/// Which branch of the law produced a command.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum LawCase {
-    /// Eq. (5) exactly.
-    Regular,
-    /// Speed below the floor: turn rate regularised, forward drive kept.
-    LowSpeed,
-    /// Within the clearance of VL1: Cartesian tracking of the slot point.
-    /// Takes precedence over `LowSpeed`.
-    NearLeader,
-}
-
-/// One agent's controls from the law, with how they were obtained.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Command {
-    /// ω, rad/s.
-    pub turn_rate: f64,
-    /// u, m/s².
-    pub accel: f64,
-    pub case: LawCase,
-    /// The limits this command was clamped to, if any (see
-    /// [`Limits::saturate`](super::Limits::saturate)).
-    pub saturation: Saturation,
 }
 
 /// The feedback-linearization law of eq. (5) with its regularisation.

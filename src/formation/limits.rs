@@ -1,46 +1,6 @@
 //! Saturation of a command to an agent's actuator and speed limits.
 
-use super::law::Command;
-
-/// Which bounds a saturated command hit (a set of flags).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub struct Saturation(u8);
-
-impl Saturation {
-    pub const NONE: Self = Self(0);
-    /// |ω| was clamped to ω_max.
-    pub const TURN_RATE: Self = Self(1);
-    /// |u| was clamped to u_max.
-    pub const ACCEL: Self = Self(2);
-    /// u was raised so the speed stays at or above V_min.
-    pub const SPEED_MIN: Self = Self(4);
-    /// u was lowered so the speed stays at or below V_max.
-    pub const SPEED_MAX: Self = Self(8);
-
-    #[must_use]
-    pub fn contains(self, other: Self) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// True when any bound was hit.
-    #[must_use]
-    pub fn any(self) -> bool {
-        self.0 != 0
-    }
-}
-
-impl std::ops::BitOr for Saturation {
-    type Output = Self;
-    fn bitor(self, rhs: Self) -> Self {
-        Self(self.0 | rhs.0)
-    }
-}
-
-impl std::ops::BitOrAssign for Saturation {
-    fn bitor_assign(&mut self, rhs: Self) {
-        self.0 |= rhs.0;
-    }
-}
+use super::command::{Command, Saturation};
 
 /// An agent's limits: |ω| ≤ ω_max, |u| ≤ u_max, V_min ≤ v ≤ V_max.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,7 +60,7 @@ impl Limits {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formation::law::LawCase;
+    use crate::formation::command::LawCase;
 
     fn cmd(turn_rate: f64, accel: f64) -> Command {
         Command { turn_rate, accel, case: LawCase::Regular, saturation: Saturation::NONE }

@@ -25,6 +25,7 @@
 //! and the law makes each obey ë + (λ+γ)ė + λγe = 0.
 
 pub mod agent;
+pub mod command;
 pub mod error;
 pub mod law;
 pub mod leaders;
@@ -33,10 +34,11 @@ pub mod path;
 pub mod respace;
 pub mod slot;
 
-pub use agent::{AgentState, Controls};
+pub use agent::AgentState;
+pub use command::{Command, Controls, LawCase, Saturation};
 pub use error::{ErrorTerms, FormationError, error_terms, formation_error, slot_error_terms};
-pub use law::{Command, Gains, Law, LawCase};
+pub use law::{Gains, Law};
 pub use leaders::{LeaderState, Leaders};
-pub use limits::{Limits, Saturation};
+pub use limits::Limits;
 pub use path::{Maneuver, Path, PointState, UnicycleTrack};
 pub use slot::Slot;

@@ -56,6 +56,7 @@
 //! | [`feasible`] | regions I and II of eq. (10) |
 //! | [`visibility`] | the exact set of κ where the target is seen |
 //! | [`arcs`] | arcs on the circle and the gaps they leave |
+//! | [`layout`] | the ring's layout families (full and half circle) and ⌈x⌉ for counts |
 //! | [`paper`] | naive, N_I* and N_II* (eqs. 14–16) |
 //! | [`envelope`] | the (V_t, φ̇d) set a ring must handle |
 //! | [`sizing`] | the exact minimal ring and its minimality witnesses |
@@ -66,6 +67,7 @@ pub mod arcs;
 pub mod envelope;
 pub mod fault;
 pub mod feasible;
+pub mod layout;
 pub mod paper;
 pub mod plan;
 pub mod sensor;

@@ -28,19 +28,9 @@
 //! - The text's "β ≤ γ/2" means |β| ≤ γ/2.
 
 use super::feasible::{Case, SpeedLimits};
+use super::layout::{Family, ceil_count};
 use super::sensor::Aperture;
-use super::sizing::Family;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
-
-/// Ratios within this of an integer round down: S is closed, so an exact
-/// fit (e.g. 2π/N = γ) already covers.
-const CEIL_TOL: f64 = 1e-9;
-
-/// ⌈x⌉ with [`CEIL_TOL`] slack, at least 1; `None` when not finite or huge.
-pub(crate) fn ceil_count(x: f64) -> Option<usize> {
-    let n = (x - CEIL_TOL).ceil().max(1.0);
-    (n.is_finite() && n <= 1e9).then_some(n as usize)
-}
 
 /// Naive count ⌈2π/γ⌉: right only when φ̇ = 0 (then β = κ + π/2).
 #[must_use]

@@ -27,7 +27,7 @@
 use super::arcs::{Gap, widest_gap};
 use super::envelope::{Envelope, EnvelopeError, Resolved};
 use super::feasible::{Case, SpeedLimits};
-use super::paper::ceil_count;
+use super::layout::ceil_count;
 use super::sensor::Aperture;
 use super::separation::RingMotion;
 use super::visibility::{Visible, visible_set};
@@ -36,60 +36,14 @@ use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::fmt;
 
+/// The layouts searched, also at their old path.
+pub use super::layout::Family;
+
 /// No ring needs more agents than this; a search beyond it is an error.
 pub const MAX_AGENTS: usize = 10_000;
 
 /// Points sampled along the envelope when no monotonicity argument applies.
 const ENVELOPE_SAMPLES: usize = 512;
-
-/// A family of ring layouts, one per N (up to rotation).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Family {
-    /// N agents 2π/N apart (eq. 14, and the naive rule).
-    FullCircle,
-    /// N agents π/N apart on a half circle (eq. 16).
-    HalfCircle,
-}
-
-impl Family {
-    /// Both families, the full circle first (preferred on ties).
-    pub const ALL: [Family; 2] = [Family::FullCircle, Family::HalfCircle];
-
-    /// α_{i+1} − α_i for N agents, rad.
-    #[must_use]
-    pub fn spacing(self, n: usize) -> f64 {
-        match self {
-            Family::FullCircle => TAU / n as f64,
-            Family::HalfCircle => PI / n as f64,
-        }
-    }
-
-    /// The spacing in degrees, 360/N or 180/N (exact for whole divisors).
-    #[must_use]
-    pub fn spacing_deg(self, n: usize) -> f64 {
-        match self {
-            Family::FullCircle => 360.0 / n as f64,
-            Family::HalfCircle => 180.0 / n as f64,
-        }
-    }
-
-    /// The offsets αᵢ − α₁, i = 1..N, rad.
-    #[must_use]
-    pub fn offsets(self, n: usize) -> Vec<f64> {
-        let h = self.spacing(n);
-        (0..n).map(|i| h * i as f64).collect()
-    }
-}
-
-impl fmt::Display for Family {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Family::FullCircle => "full circle",
-            Family::HalfCircle => "half circle",
-        })
-    }
-}
 
 /// How much of the envelope the result was proven on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

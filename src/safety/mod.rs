@@ -6,7 +6,7 @@
 //! | module | holds |
 //! | --- | --- |
 //! | [`barrier`] | exponential control barrier constraints on surface distances, affine in (ω, u) |
-//! | [`obstacle`] | a circle's or a box's nearest point as a barrier's other side |
+//! | [`obstacle`] | the filter's obstacle [`Shape`](obstacle::Shape), a circle or a box, and its nearest point as a barrier's other side |
 //! | [`deadlock`] | agents held still face to face: detected, counted, broken by a detour to the right |
 //! | [`filter`] | one agent's filter: the norm, the limits' box, pruning, the braking fallback |
 //! | [`qp`] | the command nearest the law's that meets linear constraints: exact, in closed form for two variables |

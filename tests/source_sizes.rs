@@ -30,17 +30,17 @@
 //!   `formation/mod.rs` itself: importing through a parent is using the
 //!   parent.
 //! - A parent's `pub use` of its own descendants' items is wiring, not use:
-//!   it is counted only where the parent's own code names the item
-//!   (otherwise every child that imports through its parent would close a
-//!   circle with it).
+//!   it is counted only where the parent's own code names the item (a
+//!   `pub use child::*`, never). Otherwise every child that imports through
+//!   its parent would close a circle with it.
+//! - `use` lines in `#[cfg(test)]` blocks count as the file's, like any.
 //!
-//! A parent's `pub use child::*` is wiring too.
-//!
-//! What it does not see: names brought in by a glob (`use a::*`) and used
-//! later are counted once, at the glob, as using the module; macros'
-//! expansions; `#[path]` attributes; paths that start at a name imported
-//! from another module (`use super::ring;` then `ring::layout` is counted
-//! at the `use`); circles through three or more files.
+//! What it does not see: which names a glob (`use a::*`) brings in (it
+//! counts as using `a`'s file, once); macros' expansions; `#[path]`
+//! attributes; a path that starts at a name imported from elsewhere
+//! (`use super::ring;` then `ring::layout`: the `use` is counted); a
+//! parent's code that names a re-exported item only through a path the
+//! check does not resolve; circles through three or more files.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -175,7 +175,7 @@ fn code_only(text: &str) -> String {
         } else if c == '\'' && (next == Some('\\') || chars.get(i + 2) == Some(&'\'')) {
             // A character literal ('x', '\n', '\u{7f}'), not a lifetime.
             out.push_str("' '");
-            i += if next == Some('\\') { 2 } else { 1 };
+            i += if next == Some('\\') { 3 } else { 2 };
             while i < chars.len() && chars[i] != '\'' {
                 i += 1;
             }
@@ -321,8 +321,8 @@ fn references(code: &str, file_module: &[String], children: &BTreeSet<String>) -
     // Words named outside `use` declarations: what the file's code uses.
     let mut named = BTreeSet::new();
     // Inline `mod name {`: the name and the brace depth inside it.
-    let mut inline: Vec<(String, usize)> = Vec::new();
-    let mut depth = 0;
+    let mut inline: Vec<(String, i64)> = Vec::new();
+    let mut depth: i64 = 0;
     let mut i = 0;
     while i < tokens.len() {
         let module: Vec<String> =
@@ -380,6 +380,8 @@ fn references(code: &str, file_module: &[String], children: &BTreeSet<String>) -
         }
         i += 1;
     }
+    // Balanced braces show that comments and literals were read right.
+    assert!(depth == 0 && inline.is_empty(), "module {file_module:?}: braces unbalanced as read; fix code_only");
     (found, named)
 }
 
@@ -476,7 +478,7 @@ fn no_two_files_use_each_other() {
 fn the_circle_check_reads_paths_as_rust_does() {
     let code = code_only(
         "use crate::x::{a::B, c::{self, D as E}};\n// use crate::comment::X;\nlet s = \"crate::string::Y\";\n\
-         pub use super::sibling::*;\nmod tests { use super::*; }\nlet c = '{'; crate::inline::f(r#\"}\"#);\n",
+         pub use super::sibling::*;\nmod tests { use super::*; }\nlet c = '{'; let q = '\\''; crate::inline::f(r#\"}\"#);\n",
     );
     let module = vec!["m".to_string()];
     let (found, _) = references(&code, &module, &BTreeSet::new());

@@ -14,6 +14,7 @@
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
+//! | [`fs`] | file-system helpers below every layer that writes (syncing a folder) |
 //! | [`study`] | studies: points, parallel runs, the journal, shards |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
@@ -22,6 +23,7 @@
 
 pub mod cli;
 pub mod formation;
+pub mod fs;
 pub mod geometry;
 pub mod report;
 pub mod rng;

@@ -13,6 +13,7 @@ use super::run::{io_error, output_dir_error, watch_signals};
 use crate::report::atomic::{OutputDir, prepare};
 use crate::report::study::{aggregate_csv, fingerprint, runs_csv, study_document, timing_csv};
 use crate::report::study_figure::{agent_marks, render};
+use crate::report::study_run::StudyRunOutputs;
 use crate::study::journal::{self, Header, JournalError};
 use crate::study::runner::{Execution, Stop, execute, shard_indices};
 use crate::study::{self, Journal, RunRecord, Status, Study};
@@ -203,8 +204,15 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
                 bar.inc(1);
             }
         };
-        let execution =
-            Execution { study: &study, jobs, journal: &journal, out: &dir, strict: args.strict, stop: &stop };
+        let execution = Execution {
+            study: &study,
+            jobs,
+            journal: &journal,
+            out: &dir,
+            strict: args.strict,
+            stop: &stop,
+            outputs: &StudyRunOutputs,
+        };
         let outcome = execute(&execution, &todo, &done);
         watcher_done.store(true, Ordering::Relaxed);
         outcome

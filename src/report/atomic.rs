@@ -18,6 +18,10 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// Syncing a folder is a file-system helper that the study's journal uses
+/// too: it lives in [`crate::fs`], below both.
+pub use crate::fs::sync_folder;
+
 /// The suffix of every temporary file.
 pub const TEMP_SUFFIX: &str = ".vigil-tmp";
 /// The lock file in an output folder.
@@ -96,22 +100,6 @@ impl Write for AtomicFile {
 
     fn flush(&mut self) -> io::Result<()> {
         self.writer.flush()
-    }
-}
-
-/// Syncs the folder holding `path` (its entries: a rename, a new file).
-/// Where a folder cannot be opened for syncing, as on some file systems,
-/// that is not an error: the data is synced already.
-pub fn sync_folder(path: &Path) -> io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    match File::open(dir) {
-        Ok(folder) => {
-            folder.sync_all().or_else(|e| if e.kind() == io::ErrorKind::InvalidInput { Ok(()) } else { Err(e) })
-        }
-        Err(_) => Ok(()),
     }
 }
 

@@ -14,4 +14,5 @@ pub mod replay;
 pub mod scenario;
 pub mod study;
 pub mod study_figure;
+pub mod study_run;
 pub mod summary;

@@ -25,6 +25,11 @@
 //! y = "coverage_settled"               # a summary metric
 //! group = "formation.spin_deg_s"       # another axis, one line per value [none]
 //! ```
+//!
+//! [`resolve`] checks it into a [`Study`], and checks the first point's
+//! world through [`points`](super::points). The study's types live in
+//! `resolved.rs`, below this file and `points.rs` alike (`points` reads a
+//! `Study`, so neither file may own it); they are re-exported here.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -32,6 +37,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
+pub use super::resolved::{Axis, Figure, Sample, Study};
 use crate::rng::Rng;
 use crate::sim::PlantKind;
 use crate::world::Source;
@@ -87,90 +93,6 @@ struct FigureSection {
     x: Spanned<String>,
     y: Spanned<String>,
     group: Option<Spanned<String>>,
-}
-
-/// One varied world key and its values, in order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
-    /// Dotted world key, e.g. `formation.agents`.
-    pub key: String,
-    pub values: Vec<toml::Value>,
-}
-
-/// Monte Carlo sampling: `count` points, each key uniform in its interval.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Sample {
-    pub count: usize,
-    pub seed: u64,
-    /// (key, low, high), in key order.
-    pub uniform: Vec<(String, f64, f64)>,
-}
-
-/// One figure: a metric's median against an axis, one line per group.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Figure {
-    pub x: String,
-    pub y: String,
-    pub group: Option<String>,
-}
-
-/// A study, resolved: the base world's text and every point's values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Study {
-    /// The study file, as named on the command line.
-    pub file: String,
-    /// The study file's text.
-    pub text: String,
-    /// The base world's path, resolved against the study file's folder.
-    pub base_path: PathBuf,
-    /// The base world as the study file names it (what outputs and run
-    /// errors show, so they do not depend on the folder the sweep ran from).
-    pub base_name: String,
-    /// The base world as written.
-    pub base_text: String,
-    pub plant: PlantKind,
-    /// Runs per point.
-    pub seeds: u64,
-    /// The base world's seed: point runs use it + 0 … seeds − 1.
-    pub base_seed: u64,
-    pub axes: Vec<Axis>,
-    pub sample: Option<Sample>,
-    pub figures: Vec<Figure>,
-    /// One trajectory.csv per run under DIR/runs/.
-    pub keep_trajectory: bool,
-    /// Every point: (key, value) for each axis, then each sampled key.
-    pub points: Vec<Vec<(String, toml::Value)>>,
-}
-
-impl Study {
-    /// Number of runs: points × seeds.
-    #[must_use]
-    pub fn runs(&self) -> usize {
-        self.points.len() * self.seeds as usize
-    }
-
-    /// The varied keys, in column order: the axes', then the sampled ones.
-    #[must_use]
-    pub fn keys(&self) -> Vec<String> {
-        let mut keys: Vec<String> = self.axes.iter().map(|a| a.key.clone()).collect();
-        if let Some(s) = &self.sample {
-            keys.extend(s.uniform.iter().map(|(k, _, _)| k.clone()));
-        }
-        keys
-    }
-
-    /// The study file's name without its folder.
-    #[must_use]
-    pub fn file_name(&self) -> String {
-        Path::new(&self.file).file_name().map_or_else(|| self.file.clone(), |n| n.to_string_lossy().into_owned())
-    }
-
-    /// Run `index`'s point and seed.
-    #[must_use]
-    pub fn run_at(&self, index: usize) -> (usize, u64) {
-        let seeds = self.seeds as usize;
-        (index / seeds, self.base_seed + (index % seeds) as u64)
-    }
 }
 
 /// Reads and resolves a study file.

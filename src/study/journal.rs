@@ -189,7 +189,7 @@ impl Journal {
             file.seek(SeekFrom::Start(length))?;
         }
         file.sync_all()?;
-        crate::report::atomic::sync_folder(&path)?;
+        crate::fs::sync_folder(&path)?;
         // Resumed runs are unique by index; keep the first of any repeat.
         kept.sort_by_key(|r| r.index);
         kept.dedup_by_key(|r| r.index);

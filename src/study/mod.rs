@@ -4,9 +4,11 @@
 //!
 //! | module | holds |
 //! | --- | --- |
-//! | [`file`] | the study file: base, plant, seeds, axes, Monte Carlo sampling, figures |
+//! | [`mod@file`] | the study file: base, plant, seeds, axes, Monte Carlo sampling, figures |
+//! | [`resolved`] | the study the file resolves to: every point's values, the seeds, the figures |
 //! | [`points`] | a run's world: the base with its point's values and its seed |
 //! | [`runner`] | running runs on a thread pool, shards |
+//! | [`outputs`] | what a run writes through `report` (its trajectory, its metrics), as traits study owns |
 //! | [`journal`] | finished runs made durable as they end, for `--resume` and `merge` |
 //! | [`aggregate`] | per-point statistics of every metric |
 //!
@@ -17,8 +19,12 @@
 pub mod aggregate;
 pub mod file;
 pub mod journal;
+pub mod outputs;
 pub mod points;
+pub mod resolved;
 pub mod runner;
 
-pub use file::{Axis, Figure, Sample, Study, load, parse};
+pub use file::{load, parse};
 pub use journal::{Journal, JournalError, RunRecord, Status};
+pub use outputs::{RunOutputs, TrajectoryFile};
+pub use resolved::{Axis, Figure, Sample, Study};

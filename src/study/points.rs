@@ -3,7 +3,7 @@
 //!
 //! The base's `[expect]` is dropped: a study measures, it does not judge.
 
-use super::file::Study;
+use super::resolved::Study;
 use crate::world::{Overrides, Scenario, WorldError};
 
 /// Sets `value` at the dotted `key` of `table`, making tables on the way;

@@ -4,6 +4,10 @@
 //! writer thread, while the workers go on) as it ends. Runs
 //! are independent and each is deterministic, so the records do not depend
 //! on the number of threads or their order.
+//!
+//! A run's trajectory and its metrics are written by the layer above
+//! (`report`), reached through [`RunOutputs`]
+//! in [`Execution::outputs`]: see `outputs.rs` for why.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -12,16 +16,11 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::file::Study;
 use super::journal::{Journal, RunRecord, Status};
+use super::outputs::RunOutputs;
 use super::points;
-use crate::report::csv::{Columns, TrajectoryCsv};
-use crate::report::summary::metrics_json;
+use super::resolved::Study;
 use crate::sim::run::{NoObserver, RunError, run};
-
-/// Summary keys left out of a study's tables: they measure the machine,
-/// not the run, and would make equal studies differ.
-pub use crate::report::summary::TIMING_KEYS;
 
 /// The run indices of shard `k` of `n`: those ≡ k (mod n). Interleaved
 /// rather than in blocks, so that each shard gets every part of the grid
@@ -52,7 +51,13 @@ pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
 }
 
 /// One run, or None if it was stopped.
-fn run_one(study: &Study, index: usize, keep: Option<&Path>, stop: &AtomicBool) -> Result<Option<RunRecord>, String> {
+fn run_one(
+    study: &Study,
+    outputs: &dyn RunOutputs,
+    index: usize,
+    keep: Option<&Path>,
+    stop: &AtomicBool,
+) -> Result<Option<RunRecord>, String> {
     let started = Instant::now();
     let record = |status, error, metrics, sim_s| RunRecord {
         index,
@@ -68,27 +73,22 @@ fn run_one(study: &Study, index: usize, keep: Option<&Path>, stop: &AtomicBool) 
     };
     let sim = Instant::now();
     let mut keep_going = |_: f64| !stop.load(Ordering::Relaxed);
-    let (result, csv) = match keep {
+    let (result, trajectory) = match keep {
         Some(dir) => {
             let path = trajectory_path(dir, index);
-            let mut csv = TrajectoryCsv::create(&path, Columns::of(&scenario))
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-            (run(&scenario, study.plant, &mut csv, &mut keep_going), Some((csv, path)))
+            let mut trajectory =
+                outputs.trajectory(&scenario, &path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            (run(&scenario, study.plant, &mut *trajectory, &mut keep_going), Some((trajectory, path)))
         }
         None => (run(&scenario, study.plant, &mut NoObserver, &mut keep_going), None),
     };
     let sim_s = sim.elapsed().as_secs_f64();
     match result {
         Ok(summary) => {
-            if let Some((csv, path)) = csv {
-                let sealed = csv.finish().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-                sealed.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            if let Some((trajectory, path)) = trajectory {
+                trajectory.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             }
-            let mut metrics = metrics_json(&summary);
-            for key in TIMING_KEYS {
-                metrics.remove(key);
-            }
-            Ok(Some(record(Status::Ok, None, Some(metrics), sim_s)))
+            Ok(Some(record(Status::Ok, None, Some(outputs.metrics(&summary)), sim_s)))
         }
         Err(RunError::Stopped { .. }) => Ok(None),
         Err(e) => Ok(Some(record(Status::Failed, Some(e.to_string()), None, sim_s))),
@@ -107,12 +107,14 @@ pub struct Execution<'a> {
     pub strict: bool,
     /// Raised to stop: runs in flight end at their next check, none starts.
     pub stop: &'a AtomicBool,
+    /// Writes each run's trajectory and gives its metrics.
+    pub outputs: &'a dyn RunOutputs,
 }
 
 /// Runs `todo`, appending each record to the journal before `done` is
 /// told of it; returns the new records, by index.
 pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + Sync)) -> Result<Vec<RunRecord>, Stop> {
-    let Execution { study, jobs, journal, out, strict, stop } = *e;
+    let Execution { study, jobs, journal, out, strict, stop, outputs } = *e;
     let keep = study.keep_trajectory.then_some(out);
     if let Some(dir) = keep {
         std::fs::create_dir_all(dir.join("runs"))
@@ -159,23 +161,24 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
                     return;
                 }
                 // A run that panics is a failed run, not the end of the sweep.
-                let outcome =
-                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_one(study, index, keep, stop)))
-                        .unwrap_or_else(|panic| {
-                            let why = panic
-                                .downcast_ref::<&str>()
-                                .map(|s| (*s).to_owned())
-                                .or_else(|| panic.downcast_ref::<String>().cloned())
-                                .unwrap_or_else(|| "unknown".into());
-                            Ok(Some(RunRecord {
-                                index,
-                                status: Status::Failed,
-                                error: Some(format!("the run panicked: {why}")),
-                                metrics: None,
-                                wall_s: 0.0,
-                                sim_s: 0.0,
-                            }))
-                        });
+                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    run_one(study, outputs, index, keep, stop)
+                }))
+                .unwrap_or_else(|panic| {
+                    let why = panic
+                        .downcast_ref::<&str>()
+                        .map(|s| (*s).to_owned())
+                        .or_else(|| panic.downcast_ref::<String>().cloned())
+                        .unwrap_or_else(|| "unknown".into());
+                    Ok(Some(RunRecord {
+                        index,
+                        status: Status::Failed,
+                        error: Some(format!("the run panicked: {why}")),
+                        metrics: None,
+                        wall_s: 0.0,
+                        sim_s: 0.0,
+                    }))
+                });
                 match outcome {
                     Ok(Some(record)) => {
                         if strict && record.status != Status::Ok {

@@ -7,7 +7,7 @@
 //! itself (one `atan2`) is computed only where it is read.
 
 use super::actuation::{Effort, rotated_trig};
-use super::builder::AgentBody;
+use super::agent_body::AgentBody;
 use super::convert::vector;
 use crate::formation::agent::HeadingVectorState;
 use crate::formation::{AgentState, Path, PointState, Slot};

@@ -3,6 +3,7 @@
 
 use super::PhysicsPlant;
 use super::actuation::Actuation;
+pub use super::agent_body::AgentBody;
 use super::bodies::{Agents, Spawn, Target};
 use super::contacts::ContactCounter;
 use super::convert::vector;
@@ -21,46 +22,12 @@ use crate::surveillance::{Sensor, SensorError};
 use rapier2d_f64::prelude::*;
 use std::fmt;
 
-/// Every agent's body and actuator bounds (the world file's `[agent]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AgentBody {
-    /// Ball collider radius, m.
-    pub radius: f64,
-    /// kg; the force limit is mass · `Limits::accel_max`.
-    pub mass: f64,
-    /// α_max, rad/s²; the torque limit is I · α_max, I from the collider.
-    pub turn_accel_max: f64,
-    /// Surfaces closer than this (m) make a near pair.
-    pub safety_distance: f64,
-    /// Coulomb friction of the bumper against other agents, obstacles and
-    /// the target (Rapier combines two colliders' by their mean).
-    pub contact_friction: f64,
-    /// Restitution of the bumper, 0 (dead) to 1 (elastic).
-    pub restitution: f64,
-    /// The paper's unicycle, or a differential drive.
-    pub drive: DriveKind,
-}
-
-impl Default for AgentBody {
-    fn default() -> Self {
-        Self {
-            radius: 0.25,
-            mass: 1.0,
-            turn_accel_max: 3600f64.to_radians(),
-            safety_distance: 0.3,
-            contact_friction: AgentSpec::BUMPER_FRICTION,
-            restitution: AgentSpec::BUMPER_RESTITUTION,
-            drive: DriveKind::Unicycle,
-        }
-    }
-}
-
 use crate::safety::Settings;
 use crate::sim::noise::SelfNoise;
 use crate::sim::timing::ControlTiming;
 use crate::tracking::TrackingSpec;
 pub use crate::world::Obstacle;
-use crate::world::{AgentSpec, DriveKind, Event, FailurePolicy};
+use crate::world::{DriveKind, Event, FailurePolicy};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]
@@ -323,6 +290,13 @@ impl PhysicsPlantBuilder {
         let target = this.target.as_ref().map_or(0.0, |(path, _)| path.speed_bound());
         this.soft_ccd_speed = 2.0 * speed_max.max(fastest_agent).max(target);
         Ok(assemble(this))
+    }
+}
+
+impl PhysicsPlant {
+    /// Starts a scenario with the leaders, the law and the agents' limits.
+    pub fn builder(leaders: Leaders, law: Law, limits: Limits) -> PhysicsPlantBuilder {
+        PhysicsPlantBuilder::new(leaders, law, limits)
     }
 }
 

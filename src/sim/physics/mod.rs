@@ -11,6 +11,7 @@
 //! | file | holds |
 //! | --- | --- |
 //! | [`builder`] | the scenario's bodies, in one consuming builder; building the plant |
+//! | `agent_body` | every agent's body and actuator bounds (`[agent]`) |
 //! | [`bodies`] | every agent's state as flat arrays, spawning a body, the target's body |
 //! | [`stages`] | the plant's side of the pipeline: read-back, detections, actuators |
 //! | [`read_back`] | a body's state after the step: pose, slip, ground speed, footprint; ideal grip under contacts |
@@ -80,6 +81,7 @@
 
 mod accessors;
 mod actuation;
+mod agent_body;
 mod bodies;
 pub mod builder;
 mod contacts;
@@ -91,13 +93,14 @@ mod read_back;
 mod stages;
 
 pub use crate::sim::drive::{ActuatorSaturation, Drive, DriveKind, DriveTrain};
-pub use builder::{AgentBody, BuildError, Obstacle, PhysicsPlantBuilder};
+pub use agent_body::AgentBody;
+pub use builder::{BuildError, Obstacle, PhysicsPlantBuilder};
 pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip, TyreImpulse, tyre_impulse, yaw_grip};
 pub use proximity::Proximity;
 
 use super::metrics::{Headings, StepSink, StepView};
-use crate::formation::{Controls, Law, Leaders, Limits};
+use crate::formation::Controls;
 use crate::sim::pipeline::{Clock, Pipeline, Stages};
 use crate::sim::safety::SafetyLayer;
 use crate::sim::sensing::TargetSensing;
@@ -133,11 +136,6 @@ pub struct PhysicsPlant {
 }
 
 impl PhysicsPlant {
-    /// Starts a scenario with the leaders, the law and the agents' limits.
-    pub fn builder(leaders: Leaders, law: Law, limits: Limits) -> PhysicsPlantBuilder {
-        PhysicsPlantBuilder::new(leaders, law, limits)
-    }
-
     /// Advances one step of `dt` under the formation law (see the module docs).
     pub fn step(&mut self) {
         self.advance(None);

@@ -104,6 +104,7 @@ impl CommandDelay {
 
     /// Agent `i`'s command computed at tick `step`: acting now without
     /// latency, else queued for step + latency.
+    #[inline]
     pub fn offer(&mut self, step: u64, i: usize, command: Command) {
         if self.timing.latency_steps == 0 {
             self.current[i] = command;
@@ -123,6 +124,7 @@ impl CommandDelay {
 
     /// Agent `i`'s command acting from this step.
     #[must_use]
+    #[inline]
     pub fn acting(&self, i: usize) -> &Command {
         &self.current[i]
     }

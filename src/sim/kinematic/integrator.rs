@@ -1,8 +1,12 @@
 //! The kinematic plant's side of the [pipeline](crate::sim::pipeline): its
-//! agents as flat arrays (structure of arrays), what the law and the
-//! safety filter read of them, and its actuators, which integrate eq. (1)
-//! over the step as each command is made (the drive train, then RK4 with
-//! the two middle stages equal: Simpson's rule on the exact θ(t), v(t)).
+//! agents as flat arrays, what the law and the safety filter read of them,
+//! and its actuators: the pipeline hands each agent's command over, and
+//! [`integrate`] then advances every agent over the step in one pass (the
+//! drive train, then RK4 with the two middle stages equal: Simpson's rule
+//! on the exact θ(t), v(t)). No agent's law reads another's state, and the
+//! safety filter reads the [`Snapshot`] of the step's start, so moving the
+//! agents after all commands are made changes nothing; the pass runs over
+//! slices with no bounds checks.
 
 use crate::formation::agent::HeadingVectorState;
 use crate::formation::{AgentState, Command, Path, PointState, Slot};
@@ -19,13 +23,13 @@ use crate::sim::timing::IDLE;
 #[derive(Debug, Clone, Default)]
 pub(super) struct Agents {
     pub slots: Vec<Slot>,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub heading: Vec<f64>,
-    pub speed: Vec<f64>,
+    /// z = (x, y, θ, v), eq. (1).
+    pub state: Vec<AgentState>,
     /// ω, rad/s, at the end of the last step.
     pub turn_rate: Vec<f64>,
-    /// The commands applied over the last step, u as the drive delivered it.
+    /// The commands applied over the last step, u as the drive delivered
+    /// it (between the pipeline's control and [`integrate`]: the commands
+    /// about to act).
     pub commands: Vec<Command>,
     pub actuator: Vec<ActuatorSaturation>,
 }
@@ -34,10 +38,7 @@ impl Agents {
     /// Adds an agent holding `slot`, starting at `state`, idle.
     pub fn push(&mut self, slot: Slot, state: AgentState) {
         self.slots.push(slot);
-        self.x.push(state.x);
-        self.y.push(state.y);
-        self.heading.push(state.heading);
-        self.speed.push(state.speed);
+        self.state.push(state);
         self.turn_rate.push(0.0);
         self.actuator.push(ActuatorSaturation::default());
         self.commands.push(IDLE);
@@ -55,18 +56,17 @@ impl AgentView for Agents {
 
     #[inline]
     fn law_state(&self, i: usize) -> HeadingVectorState {
-        (&AgentState::new(self.x[i], self.y[i], self.heading[i], self.speed[i])).into()
+        (&self.state[i]).into()
     }
 
     fn believed_state(&self, i: usize, e: &Errors) -> HeadingVectorState {
-        let believed =
-            AgentState::new(self.x[i] + e.x, self.y[i] + e.y, self.heading[i] + e.heading, self.speed[i] + e.speed);
-        (&believed).into()
+        let z = &self.state[i];
+        (&AgentState::new(z.x + e.x, z.y + e.y, z.heading + e.heading, z.speed + e.speed)).into()
     }
 
     #[inline]
     fn speed(&self, i: usize) -> f64 {
-        self.speed[i]
+        self.state[i].speed
     }
 }
 
@@ -85,28 +85,25 @@ pub(super) struct Snapshot {
 impl Snapshot {
     /// Copies `agents`' state now (no allocation once it has grown).
     pub fn take(&mut self, agents: &Agents) {
+        let z = &agents.state;
         self.x.clear();
-        self.x.extend_from_slice(&agents.x);
+        self.x.extend(z.iter().map(|z| z.x));
         self.y.clear();
-        self.y.extend_from_slice(&agents.y);
+        self.y.extend(z.iter().map(|z| z.y));
         self.speed.clear();
-        self.speed.extend_from_slice(&agents.speed);
+        self.speed.extend(z.iter().map(|z| z.speed));
         self.trig.clear();
-        self.trig.extend(agents.heading.iter().map(|th| th.sin_cos()));
+        self.trig.extend(z.iter().map(|z| z.heading.sin_cos()));
         self.turn_rate.clear();
         self.turn_rate.extend_from_slice(&agents.turn_rate);
         self.velocity.clear();
-        self.velocity
-            .extend(self.trig.iter().zip(agents.speed.iter()).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
+        self.velocity.extend(self.trig.iter().zip(&self.speed).map(|(&(sin, cos), &v)| Vec2::new(v * cos, v * sin)));
     }
 }
 
 /// The plant's side of the pipeline over one step of `dt`.
 pub(super) struct Integrator<'a> {
     pub agents: &'a mut Agents,
-    pub train: DriveTrain,
-    /// s
-    pub dt: f64,
     /// The agents that see the target, by pose (reused each step).
     pub seen: &'a mut Vec<(Vec2, (f64, f64))>,
     pub safety_state: &'a Snapshot,
@@ -131,12 +128,11 @@ impl Plant for Integrator<'_> {
     }
 
     fn detect(&mut self, sensing: &mut TargetSensing, ring: &LiveRing, step: u64, time: f64) -> Option<PointState> {
-        let a = &*self.agents;
         let target = sensing.target_position(time);
         let seen = &mut *self.seen;
         seen.clear();
-        for i in 0..a.x.len() {
-            let (p, trig) = (Vec2::new(a.x[i], a.y[i]), a.heading[i].sin_cos());
+        for (i, z) in self.agents.state.iter().enumerate() {
+            let (p, trig) = (z.position(), z.heading.sin_cos());
             if (i >= ring.len() || ring.can_see(i)) && sensing.sees(p, trig, target) {
                 seen.push((p, trig));
             }
@@ -162,20 +158,28 @@ impl Plant for Integrator<'_> {
         }
     }
 
-    /// The drive train, then RK4 of eq. (1) over the step.
+    /// Hands agent `i`'s command to [`integrate`].
     #[inline]
     fn actuate(&mut self, i: usize, command: &Command) {
-        let (dt, half) = (self.dt, 0.5 * self.dt);
-        let a = &mut *self.agents;
-        let (heading, speed) = (a.heading[i], a.speed[i]);
-        let drive = self.train.step(command, speed, a.turn_rate[i], dt);
-        a.commands[i] = Command { accel: drive.accel, ..*command };
-        a.actuator[i] = drive.saturation;
+        self.agents.commands[i] = *command;
+    }
+}
+
+/// Stage 8 for every agent at once: the drive train on the command handed
+/// over, then RK4 of eq. (1) over the step of `dt` (s).
+pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
+    let half = 0.5 * dt;
+    let Agents { state, turn_rate, commands, actuator, .. } = agents;
+    for (((z, rate), command), saturation) in state.iter_mut().zip(turn_rate).zip(commands).zip(actuator) {
+        let (heading, speed) = (z.heading, z.speed);
+        let drive = train.step(command, speed, *rate, dt);
+        *command = Command { accel: drive.accel, ..*command };
+        *saturation = drive.saturation;
         let u = drive.accel;
         // Δθ over the first half-step and the whole step.
         let turn = drive.turn;
         let first = turn.half_angle;
-        a.turn_rate[i] = turn.rate;
+        *rate = turn.rate;
         // Headings at the start, middle and end of the step.
         let (s0, c0) = heading.sin_cos();
         let (sh, ch) = first.sin_cos();
@@ -185,9 +189,9 @@ impl Plant for Integrator<'_> {
         let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
         let (v0, v1, v2) = (speed, speed + u * half, speed + u * dt);
         // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
-        a.x[i] += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
-        a.y[i] += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
-        a.heading[i] = wrap_angle(heading + turn.angle);
-        a.speed[i] = v2;
+        z.x += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
+        z.y += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
+        z.heading = wrap_angle(heading + turn.angle);
+        z.speed = v2;
     }
 }

@@ -24,9 +24,10 @@
 //!
 //! The plant is plumbing for the [pipeline](crate::sim::pipeline): its
 //! `step(dt)` runs the pipeline's control stages (law → period and latency
-//! → safety → limits) for the step's commands, with this plant's
-//! actuators ([`integrator`]: the drive train and the RK4 above), then the
-//! observing stages at the new time (events → sensing → the leaders).
+//! → safety → limits) for the step's commands, then this plant's actuators
+//! ([`integrator`]: the drive train and the RK4 above, for every agent in
+//! one pass), then the observing stages at the new time (events → sensing
+//! → the leaders).
 
 mod integrator;
 
@@ -43,7 +44,7 @@ use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
 use crate::world::{Event, FailurePolicy, Obstacle};
-use integrator::{Agents, Integrator, Snapshot};
+use integrator::{Agents, Integrator, Snapshot, integrate};
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug, Clone)]
@@ -178,16 +179,14 @@ impl KinematicPlant {
     /// leaders for the law.
     fn observe(&mut self) {
         let clock = Clock { step: self.steps, time: self.time, dt: self.event_dt };
-        let (pipeline, mut plant) = self.integrator(self.event_dt);
+        let (pipeline, mut plant) = self.integrator();
         pipeline.observe(&mut plant, clock);
     }
 
-    /// The pipeline, and the plant's side of it for a step of `dt` (s).
-    fn integrator(&mut self, dt: f64) -> (&mut Pipeline, Integrator<'_>) {
+    /// The pipeline, and the plant's side of it.
+    fn integrator(&mut self) -> (&mut Pipeline, Integrator<'_>) {
         let plant = Integrator {
             agents: &mut self.agents,
-            train: self.train,
-            dt,
             seen: &mut self.seen,
             safety_state: &self.safety_state,
             safety_target: self.safety_target.as_ref(),
@@ -256,8 +255,7 @@ impl KinematicPlant {
     /// Agent `i`'s state now.
     #[must_use]
     pub fn agent(&self, i: usize) -> AgentState {
-        let a = &self.agents;
-        AgentState::new(a.x[i], a.y[i], a.heading[i], a.speed[i])
+        self.agents.state[i]
     }
 
     /// The slots, by agent index.
@@ -337,8 +335,9 @@ impl KinematicPlant {
             self.safety_state.take(&self.agents);
         }
         let clock = Clock { step: self.steps, time: self.time, dt };
-        let (pipeline, mut plant) = self.integrator(dt);
+        let (pipeline, mut plant) = self.integrator();
         pipeline.control(&mut plant, clock, Stages::FromLaw, open_loop);
+        integrate(&mut self.agents, self.train, dt);
         // Compensated (Kahan) sum: t stays within an ulp of Σ dt.
         let y = dt - self.time_carry;
         let t = self.time + y;

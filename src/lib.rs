@@ -10,16 +10,21 @@
 //! | [`small_angle`] | sin, cos, tan and atan of a step's small turn angles, by series |
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
-//! | [`safety`] | the safety filter's per-agent problem and its exact solver (the filter itself is not wired yet) |
+//! | [`safety`] | the safety filter: barrier constraints, the per-agent problem and its exact solver, deadlocks; its own obstacle shapes |
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
-//! | [`sim`] | the kinematic and Rapier plants, the drive train they share, the step loop, metrics |
+//! | [`sim`] | the one control pipeline both plants run, the kinematic and Rapier plants (plumbing: read-back and actuation), the drive train they share, the step loop, metrics |
 //! | [`fs`] | file-system helpers below every layer that writes (syncing a folder) |
 //! | [`study`] | studies: points, parallel runs, the journal, shards |
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!
-//! `formation`, `surveillance` and `tracking` are pure math: no engine types, no I/O.
+//! `formation`, `surveillance`, `tracking` and `safety` are pure math: no
+//! engine types, no I/O, and no import from `world` (they take their own
+//! types). The house rules (DESIGN.md): one idea per file, a file past
+//! ~500 lines says why in its first lines (`// size: …`), no two files
+//! import each other, no arrow up a layer; `tests/source_sizes.rs` checks
+//! the sizes and the circles.
 
 pub mod cli;
 pub mod formation;

@@ -12,7 +12,8 @@
 //! # Circles
 //!
 //! No two files under `src/` (the library; `main.rs` is the binary's own
-//! crate) refer to each other. What the check sees:
+//! crate), nor two under `python/src/` (the Python module's crate), refer
+//! to each other. What the check sees:
 //!
 //! - Each file is the module its path names: `a/b.rs` and `a/b/mod.rs` are
 //!   `a::b`, `lib.rs` the crate. Inline `mod name { … }` blocks belong to
@@ -415,13 +416,25 @@ fn absolute(reference: &Reference, modules: &BTreeSet<Vec<String>>) -> Option<Ve
 
 #[test]
 fn no_two_files_use_each_other() {
-    let src = root().join("src");
+    let mut circles = circles_in(&root().join("src"), Some("main.rs"));
+    circles.push_str(&circles_in(&root().join("python/src"), None));
+    assert!(
+        circles.is_empty(),
+        "files that use each other (each with the first line that uses the other):\n{circles}\
+         move what both need to the lower file or to a small file of its own"
+    );
+}
+
+/// The circles between two files of the crate rooted at `src` (its
+/// `lib.rs`), leaving out the file `skip` (a binary's own crate), one line
+/// each.
+fn circles_in(src: &Path, skip: Option<&str>) -> String {
     // Each library file and the module it is.
-    let files: BTreeMap<Vec<String>, PathBuf> = rust_files(&src)
+    let files: BTreeMap<Vec<String>, PathBuf> = rust_files(src)
         .into_iter()
-        .filter(|path| path != &src.join("main.rs"))
+        .filter(|path| skip.is_none_or(|skip| path != &src.join(skip)))
         .map(|path| {
-            let rel = path.strip_prefix(&src).unwrap().with_extension("");
+            let rel = path.strip_prefix(src).unwrap().with_extension("");
             let mut module: Vec<String> = rel.iter().map(|s| s.to_string_lossy().into_owned()).collect();
             if matches!(module.last().map(String::as_str), Some("mod" | "lib")) {
                 module.pop();
@@ -467,11 +480,7 @@ fn no_two_files_use_each_other() {
             }
         }
     }
-    assert!(
-        circles.is_empty(),
-        "files that use each other (each with the first line that uses the other):\n{circles}\
-         move what both need to the lower file or to a small file of its own"
-    );
+    circles
 }
 
 #[test]

@@ -22,10 +22,15 @@
 //! 1. |ω_c| ≤ 2·V_max/w (a wheel at V_max, the other at −V_max);
 //! 2. the rate loop ramps at α ≤ min(α_max, yaw grip, u_max·w/(2k²)), k² = I/m,
 //!    the most both wheels' opposed forces give;
-//! 3. while it ramps, the wheels' forces left over bound u:
-//!    |u| ≤ u_max − 2k²·α/w;
-//! 4. the speed at the step's end is held to |v₁| ≤ V_max − |ω₁|·w/2, the
-//!    outer wheel at V_max.
+//! 3. the wheels' forces left over by the step's turn bound u:
+//!    |u| ≤ u_max − 2k²·|Δω|/(w·dt), charging the torque the step uses
+//!    (its mean yaw acceleration), not the ramp's ceiling α: a step that
+//!    changes ω by a little costs the drive a little;
+//! 4. the outer wheel within V_max all through the step: |v| ≤ V_max −
+//!    |ω₁|·w/2 from the instant t* the turn ω₁ is reached (at the step's
+//!    end if it is still ramping). v(t) is linear and |ω(t)| ramps then
+//!    holds, so |v(t)| + |ω(t)|·w/2 is convex on [0, t*] and on [t*, dt]:
+//!    holding it at 0, t* and dt holds it throughout.
 //!
 //! If braking cannot make room for the turn, the ramp is slowed (by
 //! bisection) until it can. From a state already outside the envelope (a
@@ -152,13 +157,21 @@ impl DriveTrain {
         let allowed = |s: f64| {
             let rate_loop = RateLoop { accel_max: s * alpha };
             let turn = rate_loop.step(turn_rate, turn_command, dt);
-            let force = if turn.rate == turn_rate {
-                self.accel_max
-            } else {
-                (self.accel_max - self.gyration_sq * s * alpha / half).max(0.0)
-            };
+            // The wheels' opposed forces give the step's mean yaw
+            // acceleration Δω/dt: what is left drives.
+            let force = (self.accel_max - self.gyration_sq * (turn.rate - turn_rate).abs() / (dt * half)).max(0.0);
             let room = (self.speed_max - turn.rate.abs() * half).max(0.0);
-            let (low, high) = (((-room - speed) / dt).max(-force), ((room - speed) / dt).min(force));
+            let (mut low, mut high) = (((-room - speed) / dt).max(-force), ((room - speed) / dt).min(force));
+            if !turn.limited && turn.rate != turn_rate {
+                // The turn is reached at t* < dt and held: the speed must
+                // be within the room by then, not only at the step's end.
+                let reached = (turn.rate - turn_rate).abs() / rate_loop.accel_max;
+                if reached > 0.0 {
+                    (low, high) = (low.max((-room - speed) / reached), high.min((room - speed) / reached));
+                } else if speed.abs() > room {
+                    (low, high) = (force, -force);
+                }
+            }
             (rate_loop, turn, force, low, high)
         };
         let (mut rate_loop, mut turn, mut force, mut low, mut high) = allowed(1.0);

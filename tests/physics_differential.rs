@@ -1,0 +1,73 @@
+//! A differential drive shares its wheels' force between driving and
+//! turning, and is charged only the torque a step uses: the Fig. 2 hexagon
+//! on tracks of 0.3 and 0.6 m converges on both plants within 1.25× the
+//! unicycle's time, and no wheel ever rolls faster than V_max (read back
+//! from positions and headings at every step, as trajectory.csv has them).
+
+use std::path::Path;
+use vigil::sim::run::{Observer, PlantKind, run};
+use vigil::sim::{StepView, Summary};
+
+/// Every recorded step's poses: (t, x, y, θ) per agent.
+#[derive(Default)]
+struct Poses(Vec<(f64, Vec<(f64, f64, f64)>)>);
+
+impl Observer for Poses {
+    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+        let poses = (0..view.x.len()).map(|i| (view.x[i], view.y[i], view.heading.angle(i))).collect();
+        self.0.push((view.time, poses));
+        Ok(())
+    }
+}
+
+/// The hexagon on `plant`, on a differential drive of `track` (m) or the
+/// paper's unicycle, recorded at every step.
+fn hexagon(track: Option<f64>, plant: PlantKind) -> (Summary, Poses, f64) {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/hexagon.toml")).unwrap();
+    let text = match track {
+        Some(w) => text.replace(
+            "no_slip = \"ideal\"",
+            &format!("no_slip = \"ideal\"\ndrive = {{ differential = {{ track = {w} }} }}"),
+        ),
+        None => text,
+    };
+    let mut scenario = vigil::world::parse(&text, "hexagon.toml", Default::default()).unwrap();
+    scenario.record_every = 1;
+    let mut poses = Poses::default();
+    let summary = run(&scenario, plant, &mut poses, &mut |_| true).unwrap();
+    (summary, poses, scenario.agent.limits.speed_max)
+}
+
+#[test]
+fn differential_hexagons_converge_within_a_quarter_more_than_the_unicycles_time() {
+    for plant in [PlantKind::Kinematic, PlantKind::Physics] {
+        let unicycle = hexagon(None, plant).0.converged_at_s.expect("the unicycle hexagon converges");
+        for track in [0.3, 0.6] {
+            let (summary, poses, speed_max) = hexagon(Some(track), plant);
+            let converged = summary.converged_at_s.unwrap_or(f64::INFINITY);
+            println!(
+                "{} plant, track {track} m: converged at {converged:.2} s ({:.3}× the unicycle's {unicycle:.2} s)",
+                plant.name(),
+                converged / unicycle
+            );
+            assert!(converged <= 1.25 * unicycle, "track {track}: converged at {converged} s, unicycle {unicycle} s");
+            // Wheel speeds from the motion: the chord's speed and the turn
+            // over each step (a chord is never longer than the arc, so this
+            // bounds nothing the plant did not do).
+            let (mut worst, mut at) = (0.0_f64, (0.0, 0));
+            for w in poses.0.windows(2) {
+                let ((t0, before), (t1, after)) = (&w[0], &w[1]);
+                let dt = t1 - t0;
+                for (i, (a, b)) in before.iter().zip(after).enumerate() {
+                    let speed = (b.0 - a.0).hypot(b.1 - a.1) / dt;
+                    let turn = vigil::geometry::wrap_angle(b.2 - a.2).abs() / dt;
+                    if speed + turn * track / 2.0 > worst {
+                        (worst, at) = (speed + turn * track / 2.0, (*t1, i));
+                    }
+                }
+            }
+            println!("  outer wheel up to {worst:.4} m/s (V_max {speed_max}) at t = {:.2} s, agent {}", at.0, at.1);
+            assert!(worst <= speed_max * (1.0 + 1e-6), "track {track}: a wheel at {worst} m/s");
+        }
+    }
+}

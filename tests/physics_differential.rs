@@ -8,9 +8,12 @@ use std::path::Path;
 use vigil::sim::run::{Observer, PlantKind, run};
 use vigil::sim::{StepView, Summary};
 
-/// Every recorded step's poses: (t, x, y, θ) per agent.
+/// One agent's pose: x, y (m), θ (rad).
+type Pose = (f64, f64, f64);
+
+/// Every recorded step's time (s) and poses, by agent.
 #[derive(Default)]
-struct Poses(Vec<(f64, Vec<(f64, f64, f64)>)>);
+struct Poses(Vec<(f64, Vec<Pose>)>);
 
 impl Observer for Poses {
     fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {

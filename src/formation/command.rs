@@ -24,6 +24,9 @@ pub enum LawCase {
     /// Within the clearance of VL1: Cartesian tracking of the slot point.
     /// Takes precedence over `LowSpeed`.
     NearLeader,
+    /// No law: the agent has failed and its motors are off; it coasts
+    /// (`sim::coast`), its drive train acting as tyres only.
+    Unpowered,
 }
 
 /// One agent's controls from the law, with how they were obtained.

@@ -38,7 +38,7 @@
 //! command at the full ramp when that lowers |ω|, and the drive brakes.
 
 use super::rate_loop::{RateLoop, RateStep};
-use crate::formation::Command;
+use crate::formation::{Command, LawCase};
 
 pub use crate::world::DriveKind;
 
@@ -56,6 +56,9 @@ pub struct DriveTrain {
     pub speed_max: f64,
     /// k² = I/m, m².
     pub gyration_sq: f64,
+    /// How fast an unpowered agent's turn rate decays, rad/s²: its tyres'
+    /// rolling resistance about its centre ([`coast_turn_decel`](crate::sim::coast::coast_turn_decel)).
+    pub coast_turn_decel: f64,
 }
 
 /// Which of the drive train's own bounds a step hit.
@@ -100,6 +103,8 @@ impl DriveTrain {
         yaw_grip: f64::INFINITY,
         speed_max: f64::INFINITY,
         gyration_sq: 1.0,
+        // No inertia in eq. (1): an agent's ω is its command, 0 without one.
+        coast_turn_decel: f64::INFINITY,
     };
 
     /// The effective lever of the tyres' yaw torque about the centre, m: the
@@ -118,9 +123,25 @@ impl DriveTrain {
     #[must_use]
     #[inline]
     pub fn step(&self, command: &Command, speed: f64, turn_rate: f64, dt: f64) -> Drive {
+        if command.case == LawCase::Unpowered {
+            return self.unpowered(command, turn_rate, dt);
+        }
         match self.kind {
             DriveKind::Unicycle => self.unicycle(command, turn_rate, dt),
             DriveKind::Differential { track } => self.differential(track, command, speed, turn_rate, dt),
+        }
+    }
+
+    /// Motors off (a failed agent): the command's rolling-resistance
+    /// braking as it is, and ω decaying to 0 at the tyres' coast rate.
+    fn unpowered(&self, command: &Command, turn_rate: f64, dt: f64) -> Drive {
+        let rate_loop = RateLoop { accel_max: self.coast_turn_decel };
+        Drive {
+            accel: command.accel,
+            turn: rate_loop.step(turn_rate, 0.0, dt),
+            saturation: ActuatorSaturation::default(),
+            yaw_grip_limited: false,
+            turn_accel: rate_loop.accel_max,
         }
     }
 
@@ -217,7 +238,7 @@ impl DriveTrain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formation::{LawCase, Saturation};
+    use crate::formation::Saturation;
 
     fn cmd(turn_rate: f64, accel: f64) -> Command {
         Command { turn_rate, accel, case: LawCase::Regular, saturation: Saturation::NONE }
@@ -230,6 +251,7 @@ mod tests {
         yaw_grip: f64::INFINITY,
         speed_max: 2.0,
         gyration_sq: 0.03125,
+        coast_turn_decel: 2.0,
     };
 
     #[test]

@@ -10,6 +10,7 @@
 use std::fmt;
 
 use super::KinematicPlant;
+use super::coast::coast_turn_decel;
 use super::drive::DriveTrain;
 use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 use super::noise::SelfNoise;
@@ -188,6 +189,7 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         speed_max: a.limits.speed_max,
         // A solid disc, as the physics plant's ball collider.
         gyration_sq: 0.5 * a.radius * a.radius,
+        coast_turn_decel: coast_turn_decel(DriveTrain::yaw_lever(a.drive, a.radius), 0.5 * a.radius * a.radius),
     };
     let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits)
         .drive_train(train)

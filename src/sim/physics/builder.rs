@@ -10,6 +10,7 @@ use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
 use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
 use crate::sim::noise::NoiseStreams;
 use crate::sim::pipeline::Pipeline;
@@ -382,6 +383,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
                 yaw_grip: yaw_grip(b.no_slip, mass, inertia, DriveTrain::yaw_lever(b.body.drive, b.body.radius)),
                 speed_max: b.limits.speed_max,
                 gyration_sq: inertia / mass,
+                coast_turn_decel: coast_turn_decel(DriveTrain::yaw_lever(b.body.drive, b.body.radius), inertia / mass),
             },
             no_slip: b.no_slip,
             mass,

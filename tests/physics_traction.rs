@@ -119,9 +119,10 @@ fn yaw_beyond_grip_is_not_applied() {
     println!("yaw grip μ·m·g·r/I = {:.1}°/s² (motor {:.0}°/s²)", yaw_grip.to_degrees(), 3600.0);
 }
 
-/// The target drives through an agent at rest from its side: an ideal
-/// agent is not moved sideways (the target overlaps it instead); one with
-/// μ = 0.8 slides, and its slip is what its positions show.
+/// The target drives at an agent at rest from its side: an ideal agent is
+/// not moved sideways, it rolls out of the target's way along its heading
+/// and is never overlapped by more than a centimetre; one with μ = 0.8
+/// slides; in both, the slip is what the positions show.
 #[test]
 fn ideal_grip_holds_against_the_target() {
     let pushed = |no_slip: NoSlip| {
@@ -158,6 +159,7 @@ fn ideal_grip_holds_against_the_target() {
     );
     assert!(contacts >= 1);
     assert!(ideal < 1e-3, "the ideal agent slid {ideal} m");
+    assert!(ideal_overlap > -0.01, "the target overlapped the ideal agent by {} m", -ideal_overlap);
     assert!(friction > 0.5, "the μ = 0.8 agent slid only {friction} m");
 }
 

@@ -10,12 +10,18 @@
 //! solver sees an agent as free sideways. In ideal mode the lateral velocity
 //! is removed after every step, and:
 //!
-//! - **pushed by an obstacle or the target only**, bodies that do not give,
-//!   the agent is held to its rolling path: the part of the step's
-//!   displacement across the mid-step heading beyond rolling is taken back.
-//!   It is pushed only along its heading (it rolls, or stalls against a
-//!   wall), and the target, which cannot give either, overlaps it instead
-//!   (`min_separation` shows how deep);
+//! - **against an obstacle or the target only**, bodies that do not give,
+//!   the agent is held to its rolling path and clear of them: the part of
+//!   the step's displacement across the mid-step heading beyond rolling is
+//!   taken back, and any overlap that leaves (beyond 1 mm, the contact
+//!   solver's own) is undone by rolling along the heading, forward or back
+//!   ([`hold_clear`]): it stalls against a wall or rolls out of the
+//!   target's way, and its speed into the surface is cut to the surface's.
+//!   Only where rolling cannot clear it (its heading within about 6° of
+//!   the surface, or a roll faster than `speed_max`) is it pushed across
+//!   its heading, and `max_slip` shows it. Measured (`tests/physics_walls.rs`):
+//!   into a wall at 0°–89° from its normal, dt 0.01–0.1, up to 12 m/s, at
+//!   most 1.0 mm of overlap and the centre never inside;
 //! - **touching another agent**, the engine's resolution of the contact
 //!   stands, sideways part included, so two agents never pass through each
 //!   other; `max_slip` shows the push. (An infinitely gripping pair would
@@ -33,6 +39,8 @@ use super::no_slip::NoSlip;
 use crate::geometry::Vec2;
 use crate::sim::ring::LiveRing;
 use crate::surveillance::FootprintTest;
+use rapier2d_f64::parry::query;
+use rapier2d_f64::parry::shape::Ball;
 use rapier2d_f64::prelude::*;
 
 /// m: an ideal agent's sideways displacement in a step above this is a
@@ -57,12 +65,13 @@ pub(super) fn read_back(
     let PhysicsWorld { bodies, narrow_phase, colliders, .. } = world;
     let (w0, w1) = actuation.rolling_weights;
     for i in 0..a.handle.len() {
-        let body = &mut bodies[a.handle[i]];
+        let body = &bodies[a.handle[i]];
         let rot = *body.rotation();
         let (sin, cos) = (rot.sin(), rot.cos());
         let mut velocity = vec2(body.linvel());
-        let speed = velocity.x * cos + velocity.y * sin;
+        let mut speed = velocity.x * cos + velocity.y * sin;
         let mut p = vec2(body.translation());
+        let angvel = body.angvel();
         let mut turn_rate = a.turn_rate[i];
         if stepped {
             // Slip: the step's displacement beyond what rolling at its
@@ -74,21 +83,43 @@ pub(super) fn read_back(
             let mid = h0 + h1;
             let mid = if mid.norm_squared() > 1e-12 { mid.normalize() } else { h1 };
             let normal = Vec2::new(-mid.y, mid.x);
-            let mut moved = p - Vec2::new(a.x[i], a.y[i]);
+            let start = Vec2::new(a.x[i], a.y[i]);
+            let mut moved = p - start;
             let rolling = dt * (w0 * a.speed[i] * h0 + w1 * speed * h1);
             let mut lateral = (moved - rolling).dot(&normal);
             if ideal {
-                // Infinite grip: take back the sideways part of a step in
-                // which only obstacles or the target pushed the body (see
-                // the module docs), and the lateral velocity (set on the
-                // body with the next step's effort). Without a contact
-                // the part is round-off (~1e-14 m), left alone so the body
-                // is not marked moved.
-                if lateral.abs() > IDEAL_LATERAL_TOLERANCE && !touches_agent(narrow_phase, colliders, a.collider[i]) {
-                    p -= lateral * normal;
-                    moved -= lateral * normal;
-                    lateral = 0.0;
-                    body.set_translation(vector(p), false);
+                // Infinite grip: after a step in which only obstacles or
+                // the target pushed the body (see the module docs), take
+                // back its sideways part and hold it clear of what it
+                // touches by rolling; the lateral velocity goes with the
+                // next step's effort. Without a contact the step is rolling
+                // to round-off (~1e-14 m), left alone so the body is not
+                // marked moved.
+                if !touches_agent(narrow_phase, colliders, a.collider[i]) {
+                    let before = p;
+                    if lateral.abs() > IDEAL_LATERAL_TOLERANCE {
+                        p -= lateral * normal;
+                    }
+                    let roll_max = actuation.train.speed_max;
+                    hold_clear(
+                        narrow_phase,
+                        colliders,
+                        bodies,
+                        a.collider[i],
+                        &mut p,
+                        (h1, roll_max * dt),
+                        &mut speed,
+                        roll_max,
+                    );
+                    if p != before {
+                        moved = p - start;
+                        let rolling = dt * (w0 * a.speed[i] * h0 + w1 * speed * h1);
+                        lateral = (moved - rolling).dot(&normal);
+                        if lateral.abs() <= IDEAL_LATERAL_TOLERANCE {
+                            lateral = 0.0;
+                        }
+                        bodies[a.handle[i]].set_translation(vector(p), false);
+                    }
                 }
                 velocity = Vec2::new(speed * cos, speed * sin);
             }
@@ -96,7 +127,7 @@ pub(super) fn read_back(
             a.ground_speed[i] = moved.norm() / dt;
             // The rate loop's ω, plus what contacts added to the body's.
             let e = &a.applied;
-            turn_rate = e.turn_rate[i] + (body_rate(body.angvel(), substep) - body_rate(e.engine_rate[i], substep));
+            turn_rate = e.turn_rate[i] + (body_rate(angvel, substep) - body_rate(e.engine_rate[i], substep));
         }
         a.x[i] = p.x;
         a.y[i] = p.y;
@@ -117,4 +148,75 @@ fn touches_agent(narrow_phase: &NarrowPhase, colliders: &ColliderSet, collider: 
         let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
         pair.has_any_active_contact() && colliders.get(other).is_some_and(|c| c.user_data == AGENT_COLLIDER)
     })
+}
+
+/// m: the overlap an ideal agent is left with against a fixed body, as
+/// the contact solver keeps one (a contact pushed out to nothing would
+/// come and go from step to step).
+const OVERLAP_KEPT: f64 = 1e-3;
+
+/// Below this |h·n| (the cosine between an ideal agent's heading and a
+/// surface's normal, about 84° off it) rolling cannot hold the agent clear:
+/// the surface pushes it across its heading instead.
+const GRAZING: f64 = 0.1;
+
+/// Holds an ideal agent at `p` (its `collider` a ball) clear of the fixed
+/// bodies and the target it touches. Each overlap of depth δ (beyond
+/// [`OVERLAP_KEPT`]) with escape direction n (out of the other body) is
+/// undone by rolling δ/(h·n) along its heading h (forward or back) when
+/// that is at most `roll_step` (m) and |h·n| ≥ [`GRAZING`]; otherwise the
+/// other body pushes it across its heading by δ (its slip shows it). Its
+/// `speed` into a surface it touches is cut to the surface's own, (v·h −
+/// V)·n ≥ 0, when that speed is within `speed_max` (m/s). Two passes, for
+/// a corner's two faces.
+#[allow(clippy::too_many_arguments)]
+fn hold_clear(
+    narrow_phase: &NarrowPhase,
+    colliders: &ColliderSet,
+    bodies: &RigidBodySet,
+    collider: ColliderHandle,
+    p: &mut Vec2,
+    (heading, roll_step): (Vec2, f64),
+    speed: &mut f64,
+    speed_max: f64,
+) {
+    let Some(radius) = colliders.get(collider).and_then(|c| c.shape().as_ball()).map(|b| b.radius) else {
+        return;
+    };
+    let ball = Ball::new(radius);
+    for _ in 0..2 {
+        let mut clear = true;
+        for pair in narrow_phase.contact_pairs_with(collider) {
+            let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
+            let Some(surface) = colliders.get(other) else { continue };
+            if surface.user_data == AGENT_COLLIDER {
+                continue;
+            }
+            let at = Pose::from_translation(vector(*p));
+            let Ok(Some(c)) = query::contact(&at, &ball, surface.position(), surface.shape(), 0.0) else { continue };
+            let escape = -vec2(c.normal1);
+            let along = heading.dot(&escape);
+            let rolls = along.abs() >= GRAZING;
+            if c.dist < -OVERLAP_KEPT {
+                clear = false;
+                let depth = -c.dist - OVERLAP_KEPT;
+                if rolls && depth <= roll_step * along.abs() {
+                    *p += (depth / along) * heading;
+                } else {
+                    *p += depth * escape;
+                }
+            }
+            if c.dist <= 0.0 && rolls {
+                let other_velocity =
+                    surface.parent().and_then(|h| bodies.get(h)).map_or(Vec2::zeros(), |b| vec2(b.linvel()));
+                let held = other_velocity.dot(&escape) / along;
+                if (*speed * heading - other_velocity).dot(&escape) < 0.0 && held.abs() <= speed_max {
+                    *speed = held;
+                }
+            }
+        }
+        if clear {
+            break;
+        }
+    }
 }

@@ -95,7 +95,10 @@ pub(super) fn read_back(
                 // next step's effort. Without a contact the step is rolling
                 // to round-off (~1e-14 m), left alone so the body is not
                 // marked moved.
-                if !touches_agent(narrow_phase, colliders, a.collider[i]) {
+                let collider = a.collider[i];
+                if (lateral.abs() > IDEAL_LATERAL_TOLERANCE || near_fixed(narrow_phase, colliders, collider))
+                    && !touches_agent(narrow_phase, colliders, collider)
+                {
                     let before = p;
                     if lateral.abs() > IDEAL_LATERAL_TOLERANCE {
                         p -= lateral * normal;
@@ -140,6 +143,16 @@ pub(super) fn read_back(
             _ => false,
         };
     }
+}
+
+/// Whether the engine lists `collider` near a body that is not an agent
+/// (an obstacle, the target): its broad phase found them within the
+/// contact margin.
+fn near_fixed(narrow_phase: &NarrowPhase, colliders: &ColliderSet, collider: ColliderHandle) -> bool {
+    narrow_phase.contact_pairs_with(collider).any(|pair| {
+        let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
+        colliders.get(other).is_some_and(|c| c.user_data != AGENT_COLLIDER)
+    })
 }
 
 /// Whether `collider` is in contact with another agent's collider.

@@ -29,7 +29,7 @@
 //!    that could be violated: a neighbour is passed over when its share of
 //!    R cannot exceed −|r̈| at the command (e·r̈ ≥ −|r̈| whatever e), from a
 //!    bound on R that needs only the squared distance and the relative
-//!    velocity ([`Neighbours::reach`]): R ≤ 2γ|ṙ_rel| − γ²h, as
+//!    velocity ([`Neighbours::entry`]): R ≤ 2γ|ṙ_rel| − γ²h, as
 //!    ḣ ≥ −|ṙ_rel| and the curvature term is never positive.
 //! 3. If the clamped command meets them all, it stands: [`Verdict::Unchanged`].
 //! 4. Otherwise the exact QP ([`qp::minimiser`](super::qp::minimiser)) over
@@ -231,7 +231,7 @@ pub trait Neighbours {
     fn entry(&self, k: usize) -> (f64, [f64; 5]);
     /// Bounds for the scan: every neighbour at centre distance ρ has
     /// |ṙ_rel| ≤ `.0` + `.1`·ρ (m/s, and 1/s), and no neighbour's
-    /// capability is below `.2` (m/s², as in [`state`](Self::state)).
+    /// capability is below `.2` (m/s², as in [`entry`](Self::entry)).
     fn bounds(&self) -> (f64, f64, f64);
     /// Centres farther than this (m) are beyond the horizon.
     fn horizon(&self) -> f64;

@@ -1,17 +1,21 @@
 //! The one control pipeline both plants run (DESIGN.md's order). Each
-//! plant supplies only its plumbing, through [`Plant`]: reading its agents
-//! back after the motion, and the actuators that carry a command out (the
-//! RK4 of eq. (1), or forces on Rapier bodies). Everything between is here:
+//! plant supplies its plumbing through `Plant`: its agents' state as the
+//! law and the safety filter read it, reading its agents back after the
+//! motion (with which of them see the target: footprints are the plant's),
+//! joiners' bodies, and the actuators that carry a command out (the RK4 of
+//! eq. (1), or forces on Rapier bodies). Everything between is here:
 //!
 //! ```text
 //!  state at t ─► observe:  1. events due at t (failures, blind sensors, joins; the ring relays)
 //!                          2. the plant reads its agents back (physics: bodies, slip, footprints)
-//!                          3. sensing → the team's estimate → the leaders at t (eq. 2)
-//!             ─► control:  4. the law (eq. 5) on what each agent reads of itself (truth + noise)
-//!                          5. the controller's period and latency (commands held and delayed)
-//!                          6. the safety filter (`[safety]`), then the limits again
-//!                          7. the limits: the speed window and the controls' bounds
-//!                          8. the plant's actuators, over the step to t + dt
+//!                          3. the detections fused → the team's estimate → the leaders at t (eq. 2)
+//!             ─► control:  4. the law (eq. 5) on what each agent reads of itself (truth + noise),
+//!                             clamped by the limits over the controller's hold
+//!                          5. the controller's period and latency (commands held and delayed);
+//!                             a late or noisy command clamped again, over the step, as it acts
+//!                          6. the safety filter (`[safety]`), and the limits on what it gives
+//!                          7. the plant's actuators, over the step to t + dt
+//!             ─► commit: the commands made act now (the filter's verdicts become the step's)
 //!             ─► the plant moves to t + dt; the run loop records the state
 //! ```
 //!
@@ -27,18 +31,19 @@
 //!   the bodies between the end of one step and the start of the next, so
 //!   planning then is the same computation as planning at the next start.
 //!
-//! Commands from outside the law ([`Pipeline::control`]'s `open_loop`)
-//! replace the law's at stage 5 and pass through 6–8 like the law's.
-//! Stage 4 still runs at the controller's ticks (the noise streams and the
-//! commands in flight advance as in a closed-loop run), unless the plant
-//! has already run it for this step (the physics plant, which planned
-//! ahead): then [`Stages::AfterLaw`] starts at stage 5.
+//! Commands from outside the law (`Pipeline::control`'s `open_loop`)
+//! replace the law's at stage 5, clamped by the limits over the step, and
+//! pass through 6–7 like the law's. Stage 4 still runs at the controller's
+//! ticks (the noise streams and the commands in flight advance as in a
+//! closed-loop run), unless the plant has already run it for this step
+//! (the physics plant, which planned ahead): then `Stages::AfterLaw`
+//! starts at stage 5.
 
 use super::coast::coast;
 use super::noise::{Errors, NoiseStreams};
 use super::ring::LiveRing;
 use super::safety::{SafetyLayer, Surroundings};
-use super::sensing::TargetSensing;
+use super::sensing::{EstimateView, TargetSensing};
 use super::timing::CommandDelay;
 use crate::formation::agent::HeadingVectorState;
 use crate::formation::{
@@ -100,7 +105,9 @@ pub(crate) trait Plant {
     /// [`KEEPS_ERRORS`](Self::KEEPS_ERRORS).
     fn keep_error(&mut self, _i: usize, _distance: f64, _angle: f64) {}
 
-    /// Stage 8: carries agent `i`'s `command` out over the step.
+    /// Stage 7: carries agent `i`'s `command` out over the step (at once,
+    /// or, for a plant that moves every agent in one pass, with the others
+    /// once the pass is over).
     fn actuate(&mut self, i: usize, command: &Command);
 }
 
@@ -111,16 +118,17 @@ pub(crate) struct Clock {
     pub step: u64,
     /// s
     pub time: f64,
-    /// The step about to be taken (control) or just taken (observe), s.
+    /// s: the step about to be taken (control); the step the events are
+    /// applied in (observe).
     pub dt: f64,
 }
 
 /// Which of [`control`](Pipeline::control)'s stages run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Stages {
-    /// 4–8: the law, then everything after it.
+    /// 4–7: the law, then everything after it.
     FromLaw,
-    /// 5–8, for commands given from outside after the law already ran
+    /// 5–7, for commands given from outside after the law already ran
     /// for this step.
     AfterLaw,
 }
@@ -184,7 +192,7 @@ impl Pipeline {
         self.ring.settle(time);
     }
 
-    /// Stages 4–8 for every agent, at the state now, for the step of
+    /// Stages 4–7 for every agent, at the state now, for the step of
     /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
@@ -224,12 +232,12 @@ impl Pipeline {
                 let offered = if tick && noise.is_none() {
                     let (wanted, error) = law.evaluate(&slot, &plant.agents().law_state(i), leaders);
                     if P::KEEPS_ERRORS {
-                        keep_error(plant, i, &slot, error);
+                        keep_law_error(plant, i, &slot, error);
                     }
                     Some(limits.saturate(wanted, speed, hold))
                 } else {
                     if P::KEEPS_ERRORS {
-                        keep_error(plant, i, &slot, law.error(&slot, &plant.agents().law_state(i), leaders));
+                        keep_law_error(plant, i, &slot, law.error(&slot, &plant.agents().law_state(i), leaders));
                     }
                     tick.then(|| {
                         let believed = plant.agents().believed_state(i, &noise.draw(i));
@@ -249,17 +257,42 @@ impl Pipeline {
                 None if late_or_noisy => limits.saturate(*delay.acting(i), speed, dt),
                 None => *delay.acting(i),
             };
-            // 6–7. The safety filter, then the limits on what it gives.
+            // 6. The safety filter, then the limits on what it gives.
             if let Some(safety) = safety.as_mut() {
                 let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target));
                 command = limits.saturate(filtered, speed, dt);
             }
-            // 8. The actuators.
+            // 7. The actuators.
             plant.actuate(i, &command);
         }
         if tick {
             delay.close_tick();
         }
+    }
+
+    /// The commands [`control`](Self::control) made act now: the safety
+    /// filter's verdicts on them become the step's, and its deadlock
+    /// watches see them.
+    pub fn commit(&mut self) {
+        if let Some(safety) = &mut self.safety {
+            safety.commit();
+        }
+    }
+
+    /// The team's estimate of the target now, with `[tracking]`.
+    pub fn estimate(&self) -> Option<EstimateView> {
+        self.sensing.as_ref().map(TargetSensing::view)
+    }
+
+    /// What the safety filter did to each agent's command in the last
+    /// committed step (0 left alone, 1 changed, 2 no feasible command).
+    pub fn safety_verdicts(&self) -> Option<&[u8]> {
+        self.safety.as_ref().map(SafetyLayer::verdicts)
+    }
+
+    /// Deadlocks the safety filter detected in the last committed step.
+    pub fn safety_deadlocks(&self) -> u64 {
+        self.safety.as_ref().map_or(0, SafetyLayer::deadlocks_started)
     }
 
     /// The paper's law (eq. 5) for every agent now, before the limits, as
@@ -283,7 +316,7 @@ impl Pipeline {
 
 /// Keeps the law's formation error for agent `i`: exactly on VL1 (no
 /// error defined) the slot's whole distance and half a turn.
-fn keep_error<P: Plant>(plant: &mut P, i: usize, slot: &Slot, error: Option<crate::formation::FormationError>) {
+fn keep_law_error<P: Plant>(plant: &mut P, i: usize, slot: &Slot, error: Option<crate::formation::FormationError>) {
     match error {
         Some(e) => plant.keep_error(i, e.distance, e.angle),
         None => plant.keep_error(i, -slot.distance, std::f64::consts::PI),

@@ -25,7 +25,7 @@
 //! is a floor under the distance now). A formation that travels and turns
 //! together keeps its list. Each
 //! step the filter reads an agent's neighbours nearest first, passes over
-//! the far ones with a bound ([`decide`](crate::safety::decide)'s step 2),
+//! the far ones with a bound ([`decide`]'s step 2),
 //! and stops at the first whose floor is beyond any threshold the bound
 //! could give. That threshold needs a bound on the relative speed of any
 //! neighbour: the team's velocities are fitted by a rigid motion (a

@@ -102,7 +102,7 @@ impl Snapshot {
 }
 
 /// The plant's side of the pipeline over one step of `dt`.
-pub(super) struct Integrator<'a> {
+pub(super) struct States<'a> {
     pub agents: &'a mut Agents,
     /// The agents that see the target, by pose (reused each step).
     pub seen: &'a mut Vec<(Vec2, (f64, f64))>,
@@ -110,7 +110,7 @@ pub(super) struct Integrator<'a> {
     pub safety_target: Option<&'a Path>,
 }
 
-impl Plant for Integrator<'_> {
+impl Plant for States<'_> {
     type Agents = Agents;
     const KEEPS_ERRORS: bool = false;
 
@@ -165,7 +165,7 @@ impl Plant for Integrator<'_> {
     }
 }
 
-/// Stage 8 for every agent at once: the drive train on the command handed
+/// Stage 7 for every agent at once: the drive train on the command handed
 /// over, then RK4 of eq. (1) over the step of `dt` (s).
 pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
     let half = 0.5 * dt;

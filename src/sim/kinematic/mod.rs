@@ -1,9 +1,9 @@
 //! The exact kinematic plant: the paper's model (eq. 1) integrated by RK4
 //! for any number of agents under the formation law.
 //!
-//! Each step evaluates every agent's law once, holds (ω, u) over the step,
-//! and advances all agents in one pass over flat arrays (structure of
-//! arrays). With controls held, θ and v are linear in time, so RK4's two
+//! Each step evaluates every agent's law once (the pipeline's pass), holds
+//! (ω, u) over the step, and advances all agents in a second pass over a
+//! flat array of their states z. With controls held, θ and v are linear in time, so RK4's two
 //! middle stages coincide and the position update is Simpson's rule on
 //! v(t)·(cos θ(t), sin θ(t)):
 //!
@@ -25,7 +25,7 @@
 //! The plant is plumbing for the [pipeline](crate::sim::pipeline): its
 //! `step(dt)` runs the pipeline's control stages (law → period and latency
 //! → safety → limits) for the step's commands, then this plant's actuators
-//! ([`integrator`]: the drive train and the RK4 above, for every agent in
+//! (`integrator.rs`: the drive train and the RK4 above, for every agent in
 //! one pass), then the observing stages at the new time (events → sensing
 //! → the leaders).
 
@@ -44,7 +44,7 @@ use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
 use crate::world::{Event, FailurePolicy, Obstacle};
-use integrator::{Agents, Integrator, Snapshot, integrate};
+use integrator::{Agents, Snapshot, States, integrate};
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug, Clone)]
@@ -110,13 +110,13 @@ impl KinematicPlant {
     /// (0 left alone, 1 changed, 2 no feasible command), with `[safety]`.
     #[must_use]
     pub fn safety_verdicts(&self) -> Option<&[u8]> {
-        self.pipeline.safety.as_ref().map(SafetyLayer::verdicts)
+        self.pipeline.safety_verdicts()
     }
 
     /// Deadlocks the safety filter detected in the last step.
     #[must_use]
     pub fn safety_deadlocks(&self) -> u64 {
-        self.pipeline.safety.as_ref().map_or(0, SafetyLayer::deadlocks_started)
+        self.pipeline.safety_deadlocks()
     }
 
     /// Bounds dω/dt at `accel_max` (rad/s², the same bound as the physics
@@ -179,13 +179,13 @@ impl KinematicPlant {
     /// leaders for the law.
     fn observe(&mut self) {
         let clock = Clock { step: self.steps, time: self.time, dt: self.event_dt };
-        let (pipeline, mut plant) = self.integrator();
+        let (pipeline, mut plant) = self.lend();
         pipeline.observe(&mut plant, clock);
     }
 
     /// The pipeline, and the plant's side of it.
-    fn integrator(&mut self) -> (&mut Pipeline, Integrator<'_>) {
-        let plant = Integrator {
+    fn lend(&mut self) -> (&mut Pipeline, States<'_>) {
+        let plant = States {
             agents: &mut self.agents,
             seen: &mut self.seen,
             safety_state: &self.safety_state,
@@ -217,7 +217,7 @@ impl KinematicPlant {
     /// The team's estimate of the target now, with tracking.
     #[must_use]
     pub fn estimate(&self) -> Option<EstimateView> {
-        self.pipeline.sensing.as_ref().map(TargetSensing::view)
+        self.pipeline.estimate()
     }
 
     /// Detections, the tracker and its estimate, with tracking.
@@ -301,7 +301,8 @@ impl KinematicPlant {
         &self.pipeline.leaders
     }
 
-    /// Advances every agent by `dt` (s): law, saturation, RK4, in one pass.
+    /// Advances every agent by `dt` (s): the pipeline's law, timing, safety
+    /// and limits, then the drive train and RK4 (see the module docs).
     pub fn step(&mut self, dt: f64) {
         self.advance(dt, None);
     }
@@ -323,8 +324,8 @@ impl KinematicPlant {
         self.pipeline.law_commands(&self.agents, self.time, self.event_dt)
     }
 
-    /// The pipeline's control stages for a step of `dt` with this plant's
-    /// actuators (the agents move as each command is made), then its
+    /// The pipeline's control stages for a step of `dt`, this plant's
+    /// actuators on every agent in one pass, the commit, then the
     /// observing stages at the new time.
     fn advance(&mut self, dt: f64, open_loop: Option<&[Controls]>) {
         debug_assert!(
@@ -335,7 +336,7 @@ impl KinematicPlant {
             self.safety_state.take(&self.agents);
         }
         let clock = Clock { step: self.steps, time: self.time, dt };
-        let (pipeline, mut plant) = self.integrator();
+        let (pipeline, mut plant) = self.lend();
         pipeline.control(&mut plant, clock, Stages::FromLaw, open_loop);
         integrate(&mut self.agents, self.train, dt);
         // Compensated (Kahan) sum: t stays within an ulp of Σ dt.
@@ -344,9 +345,7 @@ impl KinematicPlant {
         self.time_carry = (t - self.time) - y;
         self.time = t;
         self.last_dt = dt;
-        if let Some(safety) = &mut self.pipeline.safety {
-            safety.commit();
-        }
+        self.pipeline.commit();
         self.steps += 1;
         self.observe();
     }

@@ -75,7 +75,8 @@ impl PhysicsPlant {
     }
 
     /// The command applied to agent `i` over the last step, after
-    /// [`Limits::saturate`] (its `saturation` says which limits it hit).
+    /// [`Limits::saturate`](crate::formation::Limits::saturate) (its
+    /// `saturation` says which limits it hit).
     #[must_use]
     pub fn command(&self, i: usize) -> Command {
         self.agents.applied.command[i]
@@ -148,7 +149,7 @@ impl PhysicsPlant {
     /// The team's estimate of the target now, with `[tracking]`.
     #[must_use]
     pub fn estimate(&self) -> Option<EstimateView> {
-        self.pipeline.sensing.as_ref().map(TargetSensing::view)
+        self.pipeline.estimate()
     }
 
     /// Detections, the tracker and its estimate, with `[tracking]`.

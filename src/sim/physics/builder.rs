@@ -3,6 +3,7 @@
 
 use super::PhysicsPlant;
 use super::actuation::Actuation;
+// Also at its old path, `sim::physics::builder::AgentBody`.
 pub use super::agent_body::AgentBody;
 use super::bodies::{Agents, Spawn, Target};
 use super::contacts::ContactCounter;
@@ -10,25 +11,25 @@ use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
 use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use crate::safety::Settings;
 use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
 use crate::sim::noise::NoiseStreams;
+use crate::sim::noise::SelfNoise;
 use crate::sim::pipeline::Pipeline;
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::SafetyLayer;
 use crate::sim::sensing::TargetSensing;
 use crate::sim::timing::CommandDelay;
+use crate::sim::timing::ControlTiming;
 use crate::surveillance::FootprintTest;
 use crate::surveillance::{Sensor, SensorError};
+use crate::tracking::TrackingSpec;
+use crate::world::{DriveKind, Event, FailurePolicy};
 use rapier2d_f64::prelude::*;
 use std::fmt;
 
-use crate::safety::Settings;
-use crate::sim::noise::SelfNoise;
-use crate::sim::timing::ControlTiming;
-use crate::tracking::TrackingSpec;
 pub use crate::world::Obstacle;
-use crate::world::{DriveKind, Event, FailurePolicy};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq)]

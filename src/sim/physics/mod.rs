@@ -12,12 +12,12 @@
 //! | --- | --- |
 //! | [`builder`] | the scenario's bodies, in one consuming builder; building the plant |
 //! | `agent_body` | every agent's body and actuator bounds (`[agent]`) |
-//! | [`bodies`] | every agent's state as flat arrays, spawning a body, the target's body |
-//! | [`stages`] | the plant's side of the pipeline: read-back, detections, actuators |
-//! | [`read_back`] | a body's state after the step: pose, slip, ground speed, footprint; ideal grip under contacts |
-//! | [`actuation`] | a command turned into one step's force and turn rate on a body |
-//! | [`contacts`] | the contact counter over Rapier's events |
-//! | [`accessors`] | what the plant tells of itself between steps |
+//! | `bodies.rs` | every agent's state as flat arrays, spawning a body, the target's body |
+//! | `stages.rs` | the plant's side of the pipeline: read-back, detections, actuators |
+//! | `read_back.rs` | a body's state after the step: pose, slip, ground speed, footprint; ideal grip under contacts |
+//! | `actuation.rs` | a command turned into one step's force and turn rate on a body |
+//! | `contacts.rs` | the contact counter over Rapier's events |
+//! | `accessors.rs` | what the plant tells of itself between steps |
 //! | [`no_slip`], [`footprint`], [`proximity`] | the tyre, the sensor's footprint in parry, separations and near pairs |
 //!
 //! # One step, in order
@@ -25,16 +25,16 @@
 //! 1. **Target**: its next pose from the track, for the kinematic body.
 //! 2. **Engine**: `PhysicsPipeline::step` (K substeps; contacts solved with
 //!    the forces set for this step, see 4); collision events are counted as
-//!    they come ([`contacts`]).
+//!    they come (`contacts.rs`).
 //! 3. **Observe** (the pipeline's stages 1–3): the events due; every body
-//!    read back in one pass over flat arrays ([`read_back`]): its motion
+//!    read back in one pass over flat arrays (`read_back.rs`): its motion
 //!    over the step from its displacement, in ideal mode held to its
 //!    rolling path, its turn rate, its footprint against the target point;
 //!    then the detections and the leaders at the new t.
-//! 4. **Control** (stages 4–8), planning the *next* step: the law (eq. 5)
+//! 4. **Control** (stages 4–7), planning the *next* step: the law (eq. 5)
 //!    against the leaders at the new t, the controller's period and
 //!    latency, the safety filter, [`Limits::saturate`](crate::formation::Limits::saturate),
-//!    and the actuators ([`actuation`], [`drive`](crate::sim::drive)): the
+//!    and the actuators (`actuation.rs`, [`drive`](crate::sim::drive)): the
 //!    rate loop's Δθ, set as the body's turn rate over the step, and one
 //!    tyre force through the friction circle ([`no_slip`]). The law's
 //!    formation error (eq. 3) is kept for [`PhysicsPlant::record`]. The law
@@ -48,7 +48,7 @@
 //! the start of step k + 1 (nothing touches the bodies in between), so the
 //! order changes no result, only how often the bodies are visited.
 //! [`step_with_controls`](PhysicsPlant::step_with_controls) replaces the
-//! planned effort with its own before the engine steps (stages 5–8 again,
+//! planned effort with its own before the engine steps (stages 5–7 again,
 //! on the given commands).
 //!
 //! Nothing in the loop allocates once the plant is built (the contact
@@ -56,7 +56,7 @@
 //! then is reused). Results are deterministic: the same inputs give
 //! bit-identical trajectories.
 //!
-//! What "ideal" grip means under contacts is told in [`read_back`].
+//! What "ideal" grip means under contacts is told in `read_back.rs`.
 //!
 //! # Turning
 //!
@@ -102,8 +102,6 @@ pub use proximity::Proximity;
 use super::metrics::{Headings, StepSink, StepView};
 use crate::formation::Controls;
 use crate::sim::pipeline::{Clock, Pipeline, Stages};
-use crate::sim::safety::SafetyLayer;
-use crate::sim::sensing::TargetSensing;
 use crate::surveillance::FootprintTest;
 use actuation::Actuation;
 use bodies::{Agents, Spawn, Target};
@@ -176,16 +174,14 @@ impl PhysicsPlant {
         match open_loop {
             // The law's effort is on the bodies already (see `observe`).
             None => std::mem::swap(&mut self.agents.applied, &mut self.agents.planned),
-            // The given commands through the pipeline's stages 5–8.
+            // The given commands through the pipeline's stages 5–7.
             Some(controls) => {
                 let clock = self.clock();
                 let (pipeline, mut bodies) = self.bodies(false, false);
                 pipeline.control(&mut bodies, clock, Stages::AfterLaw, Some(controls));
             }
         }
-        if let Some(safety) = &mut self.pipeline.safety {
-            safety.commit();
-        }
+        self.pipeline.commit();
         // Target.
         let next_time = (self.steps + 1) as f64 * dt;
         if let Some(target) = &self.target {
@@ -241,12 +237,12 @@ impl PhysicsPlant {
             accel: &a.applied.accel,
             active: (!self.pipeline.ring.is_still()).then_some(self.pipeline.ring.alive_mask()),
             target,
-            estimate: self.pipeline.sensing.as_ref().map(TargetSensing::view),
+            estimate: self.pipeline.estimate(),
             min_separation: self.proximity.min_separation(),
             near_pairs: self.proximity.near_pairs(),
             contacts_started: self.contacts_started,
-            filtered: self.pipeline.safety.as_ref().map(SafetyLayer::verdicts),
-            deadlocks_started: self.pipeline.safety.as_ref().map_or(0, SafetyLayer::deadlocks_started),
+            filtered: self.pipeline.safety_verdicts(),
+            deadlocks_started: self.pipeline.safety_deadlocks(),
         });
     }
 }

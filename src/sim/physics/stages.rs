@@ -2,7 +2,7 @@
 //! bodies read back (stage 2, [`read_back`](super::read_back)), the
 //! detections of the agents whose footprints held the target (stage 3),
 //! what the safety filter reads, joiners' bodies, and the actuators (stage
-//! 8, [`actuation`](super::actuation)), which set the next step's effort on
+//! 7, [`actuation`](super::actuation)), which set the next step's effort on
 //! the bodies.
 
 use super::actuation::{Actuation, Motion};

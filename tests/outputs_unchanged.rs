@@ -24,7 +24,9 @@ const GOLDEN: [(&str, &str, u64); 14] = [
     ("ring-paper", "kinematic", 0x286d_f896_f187_9cca),
     ("ring-paper-real", "physics", 0xe786_a871_aa75_5e5d),
     ("ring-paper-real", "kinematic", 0xf9c2_d9b2_fb8d_7412),
-    ("ring-slow-target", "physics", 0x7cac_83be_782a_e143),
+    // Two agents touch while forming: since issue 24 the drive does not
+    // push an agent on into another it touches (0x7cac_83be_782a_e143 before).
+    ("ring-slow-target", "physics", 0xacb5_022e_d404_2fc9),
     ("ring-slow-target", "kinematic", 0x65f4_e2e8_f43f_1f78),
     ("skid", "physics", 0xb1fc_1a23_da80_6129),
     // The kinematic plant has no grip: skid's run is ring-paper's.
@@ -58,6 +60,7 @@ fn as_before(text: &str) -> String {
 fn worlds_without_the_new_tables_give_the_outputs_they_gave_before() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = std::env::temp_dir().join(format!("vigil-golden-{}", std::process::id()));
+    let mut changed = Vec::new();
     for (world, plant, hash) in GOLDEN {
         let path = root.join("worlds").join(format!("{world}.toml"));
         let status = Command::new(env!("CARGO_BIN_EXE_vigil"))
@@ -68,7 +71,10 @@ fn worlds_without_the_new_tables_give_the_outputs_they_gave_before() {
         // Over 20 s some worlds' [expect] cannot hold (exit 1); the outputs are written either way.
         assert!(status.code() == Some(0) || status.code() == Some(1), "{world} on {plant}: {status}");
         let got = fnv1a(as_before(&std::fs::read_to_string(out.join("trajectory.csv")).unwrap()).as_bytes());
-        assert_eq!(got, hash, "{world} on {plant}: trajectory.csv changed (hash {got:#018x})");
+        if got != hash {
+            changed.push(format!("{world} on {plant}: hash {got:#018x}"));
+        }
     }
     let _ = std::fs::remove_dir_all(&out);
+    assert!(changed.is_empty(), "trajectory.csv changed:\n{}", changed.join("\n"));
 }

@@ -82,15 +82,31 @@ pub(super) struct Motion {
 
 impl Actuation {
     /// Sets `body`'s force and turn rate for `command` over the next step,
-    /// and writes what it did into `effort[i]`.
-    pub fn apply(&self, body: &mut RigidBody, command: &Command, motion: &Motion, effort: &mut Effort, i: usize) {
+    /// and writes what it did into `effort[i]`. The drive never pushes the
+    /// body into another agent it touches: the tyre's impulse loses its
+    /// part along each of `touching` (unit directions out of them) that
+    /// points in.
+    pub fn apply(
+        &self,
+        body: &mut RigidBody,
+        command: &Command,
+        motion: &Motion,
+        touching: impl Iterator<Item = Vec2>,
+        (effort, i): (&mut Effort, usize),
+    ) {
         let dt = self.dt;
         let (sin, cos) = motion.trig;
         let speed = motion.velocity.x * cos + motion.velocity.y * sin;
         let drive = self.train.step(command, speed, motion.turn_rate, dt);
         let h1 = rotated(motion.trig, drive.turn.angle);
         let speed_next = speed + drive.accel * dt;
-        let tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
+        let mut tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
+        for out in touching {
+            let into = tyre.impulse.dot(&out);
+            if into < 0.0 {
+                tyre.impulse -= into * out;
+            }
+        }
         // The tyre's force D/dt, constant over the step: V₁ = V₀ + D/m, and
         // the displacement that of a constant force, (V₀ + D/2m)·dt (see
         // `substep_split`).

@@ -105,7 +105,7 @@ impl Spawn {
             .mass(self.body.mass)
             .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
             .contact_force_event_threshold(0.0)
-            .user_data(AGENT_COLLIDER);
+            .user_data(AGENT_COLLIDER | agents.handle.len() as u128);
         let (handle, collider) = world.insert(body, collider);
         agents.collider.push(collider);
         let props = world.bodies[handle].mass_properties().local_mprops;
@@ -162,5 +162,11 @@ impl AgentView for Agents {
     }
 }
 
-/// `user_data` of an agent's collider.
-pub(super) const AGENT_COLLIDER: u128 = 1;
+/// `user_data` of agent i's collider: this bit, and i below it.
+const AGENT_COLLIDER: u128 = 1 << 64;
+
+/// The agent a collider's `user_data` names, if it is an agent's.
+#[inline]
+pub(super) fn agent_index(user_data: u128) -> Option<usize> {
+    (user_data & AGENT_COLLIDER != 0).then_some(user_data as u64 as usize)
+}

@@ -6,6 +6,7 @@ use super::actuation::Actuation;
 // Also at its old path, `sim::physics::builder::AgentBody`.
 pub use super::agent_body::AgentBody;
 use super::bodies::{Agents, Spawn, Target};
+use super::contact_map::ContactMap;
 use super::contacts::ContactCounter;
 use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
@@ -412,6 +413,8 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
         contacts_started: 0,
         contacts_total: 0,
         spawn,
+        apart: Vec::new(),
+        contact_map: ContactMap::default(),
     };
     plant.observe(false);
     plant

@@ -17,6 +17,7 @@
 //! | `read_back.rs` | a body's state after the step: pose, slip, ground speed, footprint; ideal grip under contacts |
 //! | `actuation.rs` | a command turned into one step's force and turn rate on a body |
 //! | `contacts.rs` | the contact counter over Rapier's events |
+//! | `contact_map.rs` | what each agent touches after a step, from one pass over the engine's pairs |
 //! | `accessors.rs` | what the plant tells of itself between steps |
 //! | [`no_slip`], [`footprint`], [`proximity`] | the tyre, the sensor's footprint in parry, separations and near pairs |
 //!
@@ -84,6 +85,7 @@ mod actuation;
 mod agent_body;
 mod bodies;
 pub mod builder;
+mod contact_map;
 mod contacts;
 mod convert;
 pub mod footprint;
@@ -101,10 +103,12 @@ pub use proximity::Proximity;
 
 use super::metrics::{Headings, StepSink, StepView};
 use crate::formation::Controls;
+use crate::geometry::Vec2;
 use crate::sim::pipeline::{Clock, Pipeline, Stages};
 use crate::surveillance::FootprintTest;
 use actuation::Actuation;
 use bodies::{Agents, Spawn, Target};
+use contact_map::ContactMap;
 use contacts::ContactCounter;
 use convert::vector;
 use rapier2d_f64::prelude::*;
@@ -131,6 +135,10 @@ pub struct PhysicsPlant {
     contacts_started: u64,
     contacts_total: u64,
     spawn: Spawn,
+    /// Scratch: how far the read-back moves each agent to hold pairs apart.
+    apart: Vec<Vec2>,
+    /// What each agent touches after the last step.
+    contact_map: ContactMap,
 }
 
 impl PhysicsPlant {
@@ -155,6 +163,8 @@ impl PhysicsPlant {
             world: &mut self.world,
             agents: &mut self.agents,
             actuation: &self.actuation,
+            apart: &mut self.apart,
+            contact_map: &self.contact_map,
             spawn: &self.spawn,
             sensor: self.sensor.as_ref(),
             target: self.target.as_ref(),
@@ -203,6 +213,9 @@ impl PhysicsPlant {
     /// stages, planning the next step's effort, and proximity.
     fn observe(&mut self, stepped: bool) {
         let clock = self.clock();
+        if stepped {
+            self.contact_map.update(&self.world.narrow_phase, &self.world.colliders, self.agents.handle.len());
+        }
         let (pipeline, mut bodies) = self.bodies(stepped, true);
         pipeline.observe(&mut bodies, clock);
         pipeline.control(&mut bodies, clock, Stages::FromLaw, None);

@@ -33,7 +33,8 @@
 //! the tyre's bounded force stops it.
 
 use super::actuation::{Actuation, body_rate};
-use super::bodies::{AGENT_COLLIDER, Agents};
+use super::bodies::{Agents, agent_index};
+use super::contact_map::ContactMap;
 use super::convert::{vec2, vector};
 use super::no_slip::NoSlip;
 use crate::geometry::Vec2;
@@ -57,13 +58,16 @@ pub(super) fn read_back(
     sensor: Option<&FootprintTest>,
     target: Option<Vec2>,
     ring: &LiveRing,
-    stepped: bool,
+    (stepped, map, apart): (bool, &ContactMap, &mut Vec<Vec2>),
 ) {
     let dt = actuation.dt;
     let substep = actuation.substep;
     let ideal = actuation.no_slip == NoSlip::Ideal;
     let PhysicsWorld { bodies, narrow_phase, colliders, .. } = world;
     let (w0, w1) = actuation.rolling_weights;
+    if stepped {
+        hold_apart(map, colliders, bodies, a, apart);
+    }
     for i in 0..a.handle.len() {
         let body = &bodies[a.handle[i]];
         let rot = *body.rotation();
@@ -72,6 +76,10 @@ pub(super) fn read_back(
         let mut speed = velocity.x * cos + velocity.y * sin;
         let mut p = vec2(body.translation());
         let angvel = body.angvel();
+        let held_apart = stepped && apart[i] != Vec2::zeros();
+        if held_apart {
+            p += apart[i];
+        }
         let mut turn_rate = a.turn_rate[i];
         if stepped {
             // Slip: the step's displacement beyond what rolling at its
@@ -95,9 +103,9 @@ pub(super) fn read_back(
                 // next step's effort. Without a contact the step is rolling
                 // to round-off (~1e-14 m), left alone so the body is not
                 // marked moved.
-                let collider = a.collider[i];
-                if (lateral.abs() > IDEAL_LATERAL_TOLERANCE || near_fixed(narrow_phase, colliders, collider))
-                    && !touches_agent(narrow_phase, colliders, collider)
+                if (lateral.abs() > IDEAL_LATERAL_TOLERANCE || map.near_fixed(i))
+                    && !held_apart
+                    && !map.touches_agent(i)
                 {
                     let before = p;
                     if lateral.abs() > IDEAL_LATERAL_TOLERANCE {
@@ -126,6 +134,9 @@ pub(super) fn read_back(
                 }
                 velocity = Vec2::new(speed * cos, speed * sin);
             }
+            if held_apart {
+                bodies[a.handle[i]].set_translation(vector(p), false);
+            }
             a.slip[i] = lateral / dt;
             a.ground_speed[i] = moved.norm() / dt;
             // The rate loop's ω, plus what contacts added to the body's.
@@ -145,22 +156,28 @@ pub(super) fn read_back(
     }
 }
 
-/// Whether the engine lists `collider` near a body that is not an agent
-/// (an obstacle, the target): its broad phase found them within the
-/// contact margin.
-fn near_fixed(narrow_phase: &NarrowPhase, colliders: &ColliderSet, collider: ColliderHandle) -> bool {
-    narrow_phase.contact_pairs_with(collider).any(|pair| {
-        let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
-        colliders.get(other).is_some_and(|c| c.user_data != AGENT_COLLIDER)
-    })
-}
-
-/// Whether `collider` is in contact with another agent's collider.
-fn touches_agent(narrow_phase: &NarrowPhase, colliders: &ColliderSet, collider: ColliderHandle) -> bool {
-    narrow_phase.contact_pairs_with(collider).any(|pair| {
-        let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
-        pair.has_any_active_contact() && colliders.get(other).is_some_and(|c| c.user_data == AGENT_COLLIDER)
-    })
+/// How far each agent must move for the pairs the step left overlapping
+/// by more than [`OVERLAP_KEPT`] to be held apart, into `apart` (by agent):
+/// each of a touching pair half the excess, along the line of their
+/// centres. The engine's resolution stands up to there; a soft contact at
+/// a long step leaves centimetres, and a drive can press on into it. Each
+/// pair once, from the engine's positions, so the order of agents does not
+/// matter (a chain is held a pair at a time).
+fn hold_apart(map: &ContactMap, colliders: &ColliderSet, bodies: &RigidBodySet, a: &Agents, apart: &mut Vec<Vec2>) {
+    apart.clear();
+    apart.resize(a.handle.len(), Vec2::zeros());
+    let radius = |k: usize| colliders.get(a.collider[k]).and_then(|c| c.shape().as_ball()).map_or(0.0, |b| b.radius);
+    for &(i, j) in map.agent_pairs() {
+        let (i, j) = (i as usize, j as usize);
+        let centres = vec2(bodies[a.handle[j]].translation()) - vec2(bodies[a.handle[i]].translation());
+        let distance = centres.norm();
+        let excess = radius(i) + radius(j) - OVERLAP_KEPT - distance;
+        if excess > 0.0 && distance > 0.0 {
+            let shift = (0.5 * excess / distance) * centres;
+            apart[i] -= shift;
+            apart[j] += shift;
+        }
+    }
 }
 
 /// m: the overlap an ideal agent is left with against a fixed body, as
@@ -202,7 +219,7 @@ fn hold_clear(
         for pair in narrow_phase.contact_pairs_with(collider) {
             let other = if pair.collider1 == collider { pair.collider2 } else { pair.collider1 };
             let Some(surface) = colliders.get(other) else { continue };
-            if surface.user_data == AGENT_COLLIDER {
+            if agent_index(surface.user_data).is_some() {
                 continue;
             }
             let at = Pose::from_translation(vector(*p));

@@ -7,6 +7,7 @@
 
 use super::actuation::{Actuation, Motion};
 use super::bodies::{Agents, Spawn, Target};
+use super::contact_map::ContactMap;
 use super::read_back::read_back;
 use crate::formation::{AgentState, Command, PointState, Slot};
 use crate::geometry::Vec2;
@@ -22,6 +23,11 @@ pub(super) struct Bodies<'a> {
     pub world: &'a mut PhysicsWorld,
     pub agents: &'a mut Agents,
     pub actuation: &'a Actuation,
+    /// Scratch for the read-back: how far each agent is moved to hold a
+    /// pair apart.
+    pub apart: &'a mut Vec<Vec2>,
+    /// What each agent touches after the step.
+    pub contact_map: &'a ContactMap,
     pub spawn: &'a Spawn,
     pub sensor: Option<&'a FootprintTest>,
     pub target: Option<&'a Target>,
@@ -53,7 +59,8 @@ impl Plant for Bodies<'_> {
     }
 
     fn read_back(&mut self, ring: &LiveRing) {
-        read_back(self.world, self.agents, self.actuation, self.sensor, self.target_position, ring, self.stepped);
+        let stepped = (self.stepped, self.contact_map, &mut *self.apart);
+        read_back(self.world, self.agents, self.actuation, self.sensor, self.target_position, ring, stepped);
     }
 
     fn detect(&mut self, sensing: &mut TargetSensing, _ring: &LiveRing, step: u64, _time: f64) -> Option<PointState> {
@@ -80,6 +87,7 @@ impl Plant for Bodies<'_> {
         let a = &mut *self.agents;
         let motion = Motion { velocity: a.velocity[i], turn_rate: a.turn_rate[i], trig: a.trig[i] };
         let effort = if self.planning { &mut a.planned } else { &mut a.applied };
-        self.actuation.apply(&mut self.world.bodies[a.handle[i]], command, &motion, effort, i);
+        let touching = self.contact_map.touching(i);
+        self.actuation.apply(&mut self.world.bodies[a.handle[i]], command, &motion, touching, (effort, i));
     }
 }

@@ -195,6 +195,22 @@ pub enum Obstacle {
 }
 
 impl Obstacle {
+    /// Signed distance from `p` to the obstacle's surface, m: negative
+    /// inside, as deep as `p` is below the nearest face.
+    #[must_use]
+    pub fn signed_gap(&self, p: Vec2) -> f64 {
+        match *self {
+            Obstacle::Circle { center, radius } => (p - center).norm() - radius,
+            Obstacle::Box { center, half_extents, angle } => {
+                let (sin, cos) = angle.sin_cos();
+                let d = p - center;
+                let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
+                let q = Vec2::new(local.x.abs() - half_extents.x, local.y.abs() - half_extents.y);
+                Vec2::new(q.x.max(0.0), q.y.max(0.0)).norm() + q.x.max(q.y).min(0.0)
+            }
+        }
+    }
+
     /// Distance from `p` to the obstacle's surface, m (0 inside).
     #[must_use]
     pub fn gap(&self, p: Vec2) -> f64 {
@@ -248,6 +264,9 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "angle_error_max_deg",
     "angle_error_rms_deg",
     "min_separation",
+    "max_penetration",
+    "min_clearance_obstacles",
+    "min_clearance_target",
     "contacts",
     "near_pairs",
     "saturation",

@@ -9,6 +9,7 @@
 //! through each other here). It keeps its per-agent buffers between steps,
 //! so a step allocates nothing once they have grown to the team's size.
 
+use super::clearance::surface_clearances;
 use super::view::{Headings, StepSink, StepView};
 use crate::formation::{AgentState, Path, formation_error};
 use crate::geometry::Vec2;
@@ -192,6 +193,13 @@ impl KinematicProbe {
         self.proximity.update(&self.x, &self.y, self.radius, self.safety_distance);
         let contacts_started = self.contacts(target.map(|t| t.position));
         let has_target = self.sensor.is_some() && target.is_some();
+        let (obstacle_clearance, target_clearance) = surface_clearances(
+            &self.x,
+            &self.y,
+            self.radius,
+            &self.obstacles,
+            target.map(|t| (t.position, self.target_radius)),
+        );
         recorder.record(&StepView {
             time: plant.time(),
             slot_distance: &self.slot_distance,
@@ -212,6 +220,8 @@ impl KinematicProbe {
             target,
             estimate: plant.estimate(),
             min_separation: self.proximity.min_separation(),
+            obstacle_clearance,
+            target_clearance,
             near_pairs: self.proximity.near_pairs(),
             contacts_started,
             filtered: plant.safety_verdicts(),

@@ -16,7 +16,7 @@
 //! | `counts.rs` | steps and agent-steps, the denominators the families share | `steps`, `agents`, `agent_steps_per_s` |
 //! | `coverage.rs` | whether any footprint holds the target | `coverage`, `coverage_settled`, `longest_gap_s` |
 //! | `formation.rs` | distance and angle errors, convergence | `converged_at_s`, `distance_error_*`, `angle_error_*` |
-//! | `clearance.rs` | separation, contacts, near pairs | `min_separation`, `contacts`, `near_pairs` |
+//! | `clearance.rs` | separation, clearance, penetration, contacts, near pairs | `min_separation`, `max_penetration`, `min_clearance_obstacles`, `min_clearance_target`, `contacts`, `near_pairs` |
 //! | `driving.rs` | saturation, slip, ground speed, traction, reversing | `saturation`, `max_slip`, `max_ground_speed`, `traction_limited`, `reversed` |
 //! | `tracking.rs` | the team's estimate against the target | `track_error_max`, `track_error_rms`, `track_lost_s` |
 //! | `safety.rs` | the safety filter's verdicts | `filter_active`, `filter_active_settled`, `filter_infeasible`, `filter_deadlocks` |
@@ -56,6 +56,7 @@ mod tracking;
 mod trajectory;
 mod view;
 
+pub use clearance::surface_clearances;
 pub use events::{EVENT_WINDOW_S, EventMetric};
 pub use formation::{ANGLE_TOLERANCE, DISTANCE_TOLERANCE};
 pub use kinematic_probe::KinematicProbe;
@@ -86,6 +87,9 @@ pub struct Summary {
     pub angle_error_max_deg: Option<f64>,
     pub angle_error_rms_deg: Option<f64>,
     pub min_separation: Option<f64>,
+    pub max_penetration: f64,
+    pub min_clearance_obstacles: Option<f64>,
+    pub min_clearance_target: Option<f64>,
     pub contacts: u64,
     pub near_pairs: u64,
     pub saturation: f64,
@@ -206,7 +210,8 @@ impl MetricsRecorder {
         self.driving.traction(view.traction_limited);
         self.run.agent_steps += live_agents;
         self.formation.step(view.time, all_within, live_agents);
-        self.clearance.record(view.min_separation, view.contacts_started, view.near_pairs);
+        let clearances = (view.min_separation, view.obstacle_clearance, view.target_clearance);
+        self.clearance.record(clearances, view.contacts_started, view.near_pairs);
         if let Some(trajectory) = self.trajectory.as_mut() {
             trajectory.record(view, self.run.steps);
         }
@@ -228,6 +233,9 @@ impl MetricsRecorder {
             angle_error_max_deg: self.formation.angle_error_max_deg(samples),
             angle_error_rms_deg: self.formation.angle_error_rms_deg(samples),
             min_separation: self.clearance.min_separation(),
+            max_penetration: self.clearance.max_penetration(),
+            min_clearance_obstacles: self.clearance.min_clearance_obstacles(),
+            min_clearance_target: self.clearance.min_clearance_target(),
             contacts: self.clearance.contacts(),
             near_pairs: self.clearance.near_pairs(),
             saturation: self.driving.saturation(run.agent_steps),

@@ -47,8 +47,16 @@ pub struct StepView<'a> {
     pub target: Option<PointState>,
     /// The team's estimate of the target, with `[tracking]`.
     pub estimate: Option<EstimateView>,
-    /// Smallest surface distance between agents, m (+∞ for one agent).
+    /// Smallest surface distance between agents, m (+∞ for one agent;
+    /// negative: overlap, at most the deepest contact the solver resolved
+    /// in the step).
     pub min_separation: f64,
+    /// Smallest surface distance from an agent to an obstacle, m (+∞
+    /// without obstacles; negative: overlap).
+    pub obstacle_clearance: f64,
+    /// Smallest surface distance from an agent to the target, m (+∞
+    /// without a target; negative: overlap).
+    pub target_clearance: f64,
     /// Agent pairs closer than the safety distance this step.
     pub near_pairs: &'a [(u32, u32)],
     /// Contact pairs that started this step.

@@ -415,6 +415,8 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
         spawn,
         apart: Vec::new(),
         contact_map: ContactMap::default(),
+        agent_contact_depth: f64::INFINITY,
+        obstacles: b.obstacles.clone(),
     };
     plant.observe(false);
     plant

@@ -2,6 +2,7 @@
 //! turned into the number of contacts that started in each step (the
 //! summary's `contacts`, the trajectory's contact marks).
 
+use super::bodies::agent_index;
 use rapier2d_f64::prelude::*;
 use std::sync::Mutex;
 
@@ -22,13 +23,21 @@ pub(super) struct ContactCounter {
 /// Steps without a push, after the engine reports a pair apart, that end its meeting.
 const CONTACT_GAP_STEPS: u64 = 3;
 
-#[derive(Default)]
 struct ContactEpisodes {
     /// Pairs in a counted meeting, sorted by key: (key, last step pushed, reported apart).
     counted: Vec<((u64, u64), u64, bool)>,
     /// The step being taken.
     step: u64,
     started: u64,
+    /// The deepest contact between two agents the solver pushed apart in
+    /// the step (its contact distance, m, at most 0); +∞ without one.
+    agent_depth: f64,
+}
+
+impl Default for ContactEpisodes {
+    fn default() -> Self {
+        Self { counted: Vec::new(), step: 0, started: 0, agent_depth: f64::INFINITY }
+    }
 }
 
 fn pair_key(a: ColliderHandle, b: ColliderHandle) -> (u64, u64) {
@@ -45,13 +54,15 @@ impl ContactCounter {
         self.state.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
-    /// Contacts that started in the step just taken.
-    pub(super) fn take(&self) -> u64 {
+    /// Contacts that started in the step just taken, and the deepest
+    /// contact between two agents the solver pushed apart in it (m, at most
+    /// 0; +∞ without one): two agents it pushed apart touched.
+    pub(super) fn take(&self) -> (u64, f64) {
         let mut s = self.lock();
         let step = s.step;
         s.counted.retain(|&(_, pushed, apart)| !apart || step < pushed + CONTACT_GAP_STEPS);
         s.step += 1;
-        std::mem::take(&mut s.started)
+        (std::mem::take(&mut s.started), std::mem::replace(&mut s.agent_depth, f64::INFINITY))
     }
 }
 
@@ -75,9 +86,26 @@ impl EventHandler for ContactCounter {
     }
 
     /// Called for every pair the solver pushed apart this step (force > 0).
-    fn handle_contact_force_event(&self, _: Real, _: &RigidBodySet, _: &ColliderSet, pair: &ContactPair, _: Real) {
+    fn handle_contact_force_event(
+        &self,
+        _: Real,
+        _: &RigidBodySet,
+        colliders: &ColliderSet,
+        pair: &ContactPair,
+        _: Real,
+    ) {
         let key = pair_key(pair.collider1, pair.collider2);
+        let is_agent = |h: ColliderHandle| colliders.get(h).is_some_and(|c| agent_index(c.user_data).is_some());
+        let depth = if is_agent(pair.collider1) && is_agent(pair.collider2) {
+            let deepest = pair.manifolds().iter().flat_map(|m| m.data.solver_contacts.iter()).map(|c| c.dist);
+            Some(deepest.fold(0.0_f64, f64::min))
+        } else {
+            None
+        };
         let mut s = self.lock();
+        if let Some(depth) = depth {
+            s.agent_depth = s.agent_depth.min(depth);
+        }
         let step = s.step;
         match s.counted.binary_search_by_key(&key, |e| e.0) {
             Ok(at) => s.counted[at] = (key, step, false),

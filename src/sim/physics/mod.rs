@@ -101,7 +101,7 @@ pub use footprint::{EDGE_TOLERANCE, ParrySector, compound, sensor_pose};
 pub use no_slip::{GRAVITY, NoSlip, TyreImpulse, tyre_impulse, yaw_grip};
 pub use proximity::Proximity;
 
-use super::metrics::{Headings, StepSink, StepView};
+use super::metrics::{Headings, StepSink, StepView, surface_clearances};
 use crate::formation::Controls;
 use crate::geometry::Vec2;
 use crate::sim::pipeline::{Clock, Pipeline, Stages};
@@ -139,6 +139,11 @@ pub struct PhysicsPlant {
     apart: Vec<Vec2>,
     /// What each agent touches after the last step.
     contact_map: ContactMap,
+    /// The deepest contact between two agents the solver pushed apart in
+    /// the last step, m (at most 0; +∞ without one).
+    agent_contact_depth: f64,
+    /// The world's obstacles, for the clearance metrics.
+    obstacles: Vec<crate::world::Obstacle>,
 }
 
 impl PhysicsPlant {
@@ -201,7 +206,7 @@ impl PhysicsPlant {
         }
         // Engine.
         self.world.step_with_events(&(), &self.events);
-        self.contacts_started = self.events.take();
+        (self.contacts_started, self.agent_contact_depth) = self.events.take();
         self.contacts_total += self.contacts_started;
         self.steps += 1;
         self.time = next_time;
@@ -223,15 +228,28 @@ impl PhysicsPlant {
         self.proximity.update(&a.x, &a.y, self.body.radius, self.body.safety_distance);
     }
 
+    /// The smallest surface distance between agents over the last step:
+    /// at its end, or the deepest contact the solver pushed apart in it (two
+    /// agents it pushed apart touched, whatever their distance at the
+    /// end). NaN stays NaN (a diverged state).
+    fn min_separation(&self) -> f64 {
+        let at_end = self.proximity.min_separation();
+        if at_end.is_nan() { at_end } else { at_end.min(self.agent_contact_depth) }
+    }
+
     /// Feeds the state after the last step to `recorder` (each agent's
     /// formation error, eq. 3, is the one the law computed from it).
     pub fn record(&mut self, recorder: &mut impl StepSink) {
         let target = self.target_state();
+        let min_separation = self.min_separation();
         let a = &mut self.agents;
         for i in 0..a.handle.len() {
             a.saturated[i] = a.applied.command[i].saturation.any() || a.applied.actuator[i].any();
         }
         let has_target = self.target.is_some() && self.sensor.is_some();
+        let target_disc = self.target.as_ref().zip(target).map(|(t, now)| (now.position, t.radius));
+        let (obstacle_clearance, target_clearance) =
+            surface_clearances(&a.x, &a.y, self.body.radius, &self.obstacles, target_disc);
         recorder.record(&StepView {
             time: self.time,
             slot_distance: &a.slot_distance,
@@ -251,7 +269,9 @@ impl PhysicsPlant {
             active: (!self.pipeline.ring.is_still()).then_some(self.pipeline.ring.alive_mask()),
             target,
             estimate: self.pipeline.estimate(),
-            min_separation: self.proximity.min_separation(),
+            min_separation,
+            obstacle_clearance,
+            target_clearance,
             near_pairs: self.proximity.near_pairs(),
             contacts_started: self.contacts_started,
             filtered: self.pipeline.safety_verdicts(),

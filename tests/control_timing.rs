@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use vigil::sim::run::{Observer, run};
+use vigil::sim::run::{NoObserver, Observer, run};
 use vigil::sim::{PlantKind, StepView};
 use vigil::world::{self, Overrides, Scenario};
 
@@ -105,8 +105,14 @@ fn bad_timing_is_a_located_error() {
     }
 }
 
-/// The hexagon with `[agent] noise` and a seed.
+/// The hexagon with `[agent] noise` and a seed, for 20 s.
 fn noisy(noise: &str, seed: u64) -> Scenario {
+    noisy_for(noise, seed, 20.0)
+}
+
+/// The hexagon with `[agent] noise` and a seed, for `duration` s (settled
+/// from 20 s).
+fn noisy_for(noise: &str, seed: u64, duration: f64) -> Scenario {
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/hexagon.toml")).unwrap();
     let text: String = text.lines().take_while(|l| *l != "[expect]").map(|l| format!("{l}\n")).collect();
     let text = text.replacen("[agent]\n", &format!("[agent]\n{noise}\n"), 1).replacen(
@@ -114,7 +120,27 @@ fn noisy(noise: &str, seed: u64) -> Scenario {
         "[world]\nrecord_every = 1\n",
         1,
     );
-    world::parse(&text, "hexagon-noise.toml", Overrides { duration: Some(20.0), seed: Some(seed) }).unwrap()
+    world::parse(&text, "hexagon-noise.toml", Overrides { duration: Some(duration), seed: Some(seed) }).unwrap()
+}
+
+/// The README's figure: with 2 cm, 1° and 2 cm/s of noise on what each law
+/// reads of itself, the hexagon's distance error over the settled 20–40 s,
+/// seeds 1 and 2, both plants.
+#[test]
+fn the_noisy_hexagon_settles_to_millimetres() {
+    let n = "noise = { position = 0.02, heading_deg = 1.0, speed = 0.02 }";
+    let mut all = Vec::new();
+    for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+        for seed in [1, 2] {
+            let s = run(&noisy_for(n, seed, 40.0), plant, &mut NoObserver, &mut |_| true).unwrap();
+            let rms = s.distance_error_rms.unwrap();
+            println!("{plant:?}, seed {seed}: settled (20–40 s) distance error rms {:.2} mm", rms * 1e3);
+            all.push(rms);
+        }
+    }
+    let (low, high) = all.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), &r| (l.min(r), h.max(r)));
+    println!("the noisy hexagon: {:.1}–{:.1} mm rms", low * 1e3, high * 1e3);
+    assert!(low > 1e-3 && high < 4e-3, "{low} – {high} m rms");
 }
 
 /// σ = 0 is exact knowledge; σ > 0 is the same run for one seed and another

@@ -375,3 +375,32 @@ fn a_team_that_has_all_failed_has_not_formed() {
         assert_eq!(summary.converged_at_s, None, "{plant:?}");
     }
 }
+
+/// A join while the ring is still respacing after a failure (slots moving
+/// and accelerating the way they must go on): every slot stays finite and
+/// the run completes on both plants, with the controller's clock, more
+/// events and the safety filter too. (A quintic within the rate bound did
+/// not exist from such a state; the search for one ran to 1e154 s, and the
+/// slots went NaN.)
+#[test]
+fn a_join_while_the_ring_respaces_keeps_every_slot_finite() {
+    let base = world_text("ring-fault-respace.toml")
+        .replace("duration = 260.0", "duration = 20.0")
+        .replace("settle_time = 35.0", "settle_time = 5.0");
+    let base: String = base.lines().take_while(|l| !l.starts_with("[[event]]")).map(|l| format!("{l}\n")).collect();
+    let events = "\n[[event]]\nat = 3.0\nkind = \"agent_fail\"\nagent = 1\n\n[[event]]\nat = 6.0\nkind = \"agent_join\"\n\
+                  pose = { x = 6.0, y = 3.0, heading_deg = 30.0, speed = 1.3 }\n";
+    let busy = "\n[[event]]\nat = 9.0\nkind = \"sensor_fail\"\nagent = 3\n\n[[event]]\nat = 12.0\nkind = \"sensor_restore\"\n\
+                agent = 3\n\n[[event]]\nat = 13.0\nkind = \"agent_fail\"\nagent = 7\n\n[[event]]\nat = 14.0\n\
+                kind = \"agent_join\"\npose = { x = -6.0, y = 1.0, heading_deg = -30.0, speed = 1.1 }\n\n\
+                [safety]\nfilter = \"cbf\"\nmargin = 0.2\ngain = 2.0\nhorizon = 5.0\n";
+    let timed = base.replacen("[controller]\n", "[controller]\nperiod = 0.03\nlatency = 0.05\n", 1);
+    for text in [format!("{base}{events}"), format!("{timed}{events}{busy}")] {
+        let s = scenario(&text);
+        for plant in [PlantKind::Kinematic, PlantKind::Physics] {
+            let summary = run(&s, plant, &mut vigil::sim::run::NoObserver, &mut |_| true)
+                .unwrap_or_else(|e| panic!("{plant:?}: {e}"));
+            assert!(summary.distance_error_max.is_some_and(f64::is_finite), "{plant:?}: {summary:?}");
+        }
+    }
+}

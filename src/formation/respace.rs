@@ -20,6 +20,9 @@ use crate::geometry::wrap_angle;
 /// α̇ peaks at this times Δα/T on a ramp from rest to rest.
 pub const QUINTIC_PEAK: f64 = 1.875;
 
+/// The longest ramp tried, over the first guess 1.875·|Δ|/rate_max.
+const GROWTH_MAX: f64 = 1e3;
+
 /// A slot angle over time: fixed, or moving along a quintic from `start`
 /// for `duration` s, then fixed at its end.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,7 +44,9 @@ impl AngleRamp {
 
     /// From (α, α̇, α̈) at `start` to rest at α + `delta` (rad), over the
     /// shortest time (to 0.1 %) whose quintic keeps |α̇| ≤ `rate_max` (rad/s);
-    /// from rest that is 1.875·|Δ|/rate_max.
+    /// from rest that is 1.875·|Δ|/rate_max. From a start whose acceleration
+    /// no quintic can bring within the bound (its least peak is above it),
+    /// the quintic with the least peak.
     #[must_use]
     pub fn to(start: f64, (alpha, rate, accel): (f64, f64, f64), delta: f64, rate_max: f64) -> Self {
         if delta == 0.0 && rate == 0.0 && accel == 0.0 {
@@ -55,9 +60,22 @@ impl AngleRamp {
         // (A start faster than the bound can only slow down from it.)
         let bound = rate_max.max(rate.abs()) * (1.0 + 1e-9);
         let fits = |t: f64| peak(&make(t)) <= bound;
-        let mut hi = (QUINTIC_PEAK * delta.abs() / rate_max).max(1e-6);
+        let first = (QUINTIC_PEAK * delta.abs() / rate_max).max(1e-6);
+        let mut hi = first;
         while !fits(hi) {
             hi *= 1.5;
+            if hi > GROWTH_MAX * first {
+                // A start accelerating the way it must go can overshoot the
+                // bound whatever the time: a longer ramp lets the start's
+                // acceleration act longer. The quintic with the least peak,
+                // over times from 1/64 to GROWTH_MAX of the first guess.
+                let least = |t: f64| (peak(&make(t)), t);
+                let best = (0..=96)
+                    .map(|k| first / 64.0 * (64.0 * GROWTH_MAX).powf(f64::from(k) / 96.0))
+                    .map(least)
+                    .fold((f64::INFINITY, first), |b, c| if c.0 < b.0 { c } else { b });
+                return make(best.1);
+            }
         }
         let mut lo = hi / 1.5;
         if fits(lo) {
@@ -164,6 +182,23 @@ pub fn widest_gap_middle(alphas: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A slot still respacing (moving and accelerating) that must move on
+    /// the same way: a quintic within the bound may not exist, but the ramp
+    /// is finite, starts from the state and ends at rest at its target.
+    #[test]
+    fn a_ramp_from_a_slot_accelerating_its_way_is_finite() {
+        let rate_max = 5f64.to_radians();
+        let state = (2.631652511759566, -0.045854855578235536, -0.012358046184205333);
+        let ramp = AngleRamp::to(6.0, state, -0.43964615677419516, rate_max);
+        assert!(ramp.duration.is_finite() && ramp.coefficients.iter().all(|c| c.is_finite()), "{ramp:?}");
+        let (a0, v0, c0) = ramp.at(6.0);
+        assert!((a0 - state.0).abs() < 1e-15 && (v0 - state.1).abs() < 1e-15 && (c0 - state.2).abs() < 1e-15);
+        let end = ramp.at(6.0 + ramp.duration);
+        assert!((end.0 - (state.0 - 0.43964615677419516)).abs() < 1e-9 && end.1 == 0.0);
+        let peak = (0..=1000).map(|k| ramp.at(6.0 + ramp.duration * f64::from(k) / 1000.0).1.abs()).fold(0.0, f64::max);
+        assert!(peak < 2.0 * rate_max, "peak {peak} rad/s against {rate_max}");
+    }
 
     #[test]
     fn a_ramp_is_smooth_its_derivatives_are_derivatives_and_it_keeps_its_rate() {

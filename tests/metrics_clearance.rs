@@ -9,10 +9,29 @@ use vigil::formation::{AgentState, Controls, Law, Leaders, Limits, Path, Slot};
 use vigil::geometry::Vec2;
 use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
 use vigil::sim::run::{Observer, PlantKind, run};
-use vigil::sim::{MetricsRecorder, StepView};
+use vigil::sim::{MetricsRecorder, StepView, Summary};
 
 fn leaders() -> Leaders {
     Leaders { path: Path::Line { start: Vec2::zeros(), velocity: Vec2::new(1.0, 0.0) }, b1: 2.0, phase: 0.0, spin: 0.0 }
+}
+
+/// Agent 0's surface gap to something, by `gap`, at every recorded step.
+struct Gaps(fn(&StepView<'_>) -> f64, Vec<f64>);
+
+impl Observer for Gaps {
+    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+        self.1.push((self.0)(view));
+        Ok(())
+    }
+}
+
+/// `text`'s run on `plant` and the closest agent 0 came by `gap`, from
+/// positions (the first row is t = 0, which the metrics do not see).
+fn closest(text: &str, plant: PlantKind, gap: fn(&StepView<'_>) -> f64) -> (Summary, f64) {
+    let scenario = vigil::world::parse(text, "world.toml", Default::default()).unwrap();
+    let mut gaps = Gaps(gap, Vec::new());
+    let summary = run(&scenario, plant, &mut gaps, &mut |_| true).unwrap();
+    (summary, gaps.1[1..].iter().copied().fold(f64::INFINITY, f64::min))
 }
 
 /// Two agents driven head-on at dt 0.2 s, both grip modes: the metrics
@@ -88,21 +107,10 @@ slots = [{ d = 5.0, alpha_deg = 0.0 }]
 [initial]
 poses = [{ x = 0.1, y = 0.0, heading_deg = 0.0, speed = 0.01 }]
 "#;
-    #[derive(Default)]
-    struct Gaps(Vec<f64>);
-    impl Observer for Gaps {
-        fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
-            let t = view.target.unwrap().position;
-            self.0.push((t - Vec2::new(view.x[0], view.y[0])).norm() - 0.25 - 0.3);
-            Ok(())
-        }
-    }
     for plant in [PlantKind::Kinematic, PlantKind::Physics] {
-        let scenario = vigil::world::parse(text, "target.toml", Default::default()).unwrap();
-        let mut gaps = Gaps::default();
-        let s = run(&scenario, plant, &mut gaps, &mut |_| true).unwrap();
-        // The first row is t = 0, which the metrics do not see.
-        let closest = gaps.0[1..].iter().copied().fold(f64::INFINITY, f64::min);
+        let (s, closest) = closest(text, plant, |view| {
+            (view.target.unwrap().position - Vec2::new(view.x[0], view.y[0])).norm() - 0.25 - 0.3
+        });
         println!(
             "{}: min_clearance_target {:?}, from positions {closest:.4} m; max_penetration {:.4} m",
             plant.name(),
@@ -156,22 +164,12 @@ shape = "box"
 center = [5.0, 0.0]
 size = [0.2, 10.0]
 "#;
-    #[derive(Default)]
-    struct Gaps(Vec<f64>);
-    impl Observer for Gaps {
-        fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+    for plant in [PlantKind::Kinematic, PlantKind::Physics] {
+        let (s, closest) = closest(text, plant, |view| {
             // The wall's face is at x = 4.9; its signed distance from the centre.
             let (qx, qy) = ((view.x[0] - 5.0).abs() - 0.1, view.y[0].abs() - 5.0);
-            let signed = qx.max(0.0).hypot(qy.max(0.0)) + qx.max(qy).min(0.0);
-            self.0.push(signed - 0.25);
-            Ok(())
-        }
-    }
-    for plant in [PlantKind::Kinematic, PlantKind::Physics] {
-        let scenario = vigil::world::parse(text, "wall.toml", Default::default()).unwrap();
-        let mut gaps = Gaps::default();
-        let s = run(&scenario, plant, &mut gaps, &mut |_| true).unwrap();
-        let closest = gaps.0[1..].iter().copied().fold(f64::INFINITY, f64::min);
+            qx.max(0.0).hypot(qy.max(0.0)) + qx.max(qy).min(0.0) - 0.25
+        });
         println!(
             "{}: min_clearance_obstacles {:?}, from positions {closest:.4} m; max_penetration {:.4} m",
             plant.name(),

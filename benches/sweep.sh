@@ -6,8 +6,7 @@
 #   benches/sweep.sh            (builds the release binary first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -q
-vigil="$PWD/target/release/vigil"
+vigil="$(tests/release-bin.sh)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 

@@ -39,7 +39,7 @@ if [ ! -f node_modules/playwright-core/package.json ] \
   timeout 300 npm ci --no-audit --no-fund --loglevel=error || skip "npm could not install playwright-core"
 fi
 cd "$root"
-cargo build --release -q --bin vigil
+vigil="$("$root/tests/release-bin.sh")"
 echo "browser test: $("$chromium" --version 2>/dev/null | head -1), Node.js $(node --version)"
-CHROMIUM="$chromium" VIGIL_BIN="$root/target/release/vigil" \
+CHROMIUM="$chromium" VIGIL_BIN="$vigil" \
   timeout 600 node --test --test-concurrency=1 --test-reporter=spec tests/browser/replay.test.mjs

@@ -22,6 +22,5 @@ trap 'rm -rf "$venv"' EXIT
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet ./python pytest 'tomli; python_version < "3.11"'
 # The CLI the tests compare against: the release build cargo's tests made.
-cargo build --release --quiet --bin vigil
-VIGIL_BIN="$PWD/target/release/vigil" "$venv/bin/python" -m pytest python/tests -q
+VIGIL_BIN="$(tests/release-bin.sh)" "$venv/bin/python" -m pytest python/tests -q
 echo "python test: passed"

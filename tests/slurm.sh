@@ -25,8 +25,7 @@ if ! command -v sbatch >/dev/null || ! command -v slurmctld >/dev/null || ! comm
 fi
 [ "$(id -u)" = 0 ] || skip "the single-node cluster's daemons run as root here"
 
-cargo build --release -q
-vigil="$root/target/release/vigil"
+vigil="$("$root/tests/release-bin.sh")"
 work="$(mktemp -d /tmp/vigil-slurm.XXXXXX)"
 chmod 755 "$work"
 pids=()

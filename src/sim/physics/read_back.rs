@@ -31,6 +31,12 @@
 //!
 //! With `friction = μ` nothing is taken back: a push slides the agent until
 //! the tyre's bounded force stops it.
+//!
+//! In either mode, two agents the step left overlapping by more than 1 mm
+//! are moved apart, half each, along the line of their centres
+//! ([`hold_apart`]): at a long step the solver's soft contact leaves
+//! centimetres (12 cm at dt 0.1, 32 cm at dt 0.2 for driven head-on pairs;
+//! `tests/physics_driven_pairs.rs` measures 1.0 mm and 1.7 cm now).
 
 use super::actuation::{Actuation, body_rate};
 use super::bodies::{Agents, agent_index};

@@ -74,3 +74,51 @@ fn differential_hexagons_converge_within_a_quarter_more_than_the_unicycles_time(
         }
     }
 }
+
+/// On μ = 0.1 a differential drive's wheels each carry at most their
+/// share of the grip, μ·m·g/2: read back, in every contact-free step of
+/// the hexagon on a 0.3 m track, from the body's velocity change (the net
+/// tyre impulse D) and its turn-rate change (the yaw impulse I·Δω, which
+/// the wheels give as opposed longitudinal forces ±I·Δω/w): each wheel's
+/// (D·h/2 ± I·Δω/w, D·n/2) over dt.
+#[test]
+fn each_wheel_keeps_within_its_share_of_the_grip() {
+    let (mu, track) = (0.1, 0.3);
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/hexagon.toml")).unwrap();
+    let text = text.replace(
+        "no_slip = \"ideal\"",
+        &format!("no_slip = {{ friction = {mu} }}\ndrive = {{ differential = {{ track = {track} }} }}"),
+    );
+    let scenario = vigil::world::parse(&text, "hexagon.toml", Default::default()).unwrap();
+    let mut plant = vigil::sim::run::physics_plant(&scenario).unwrap();
+    let (mass, inertia) = plant.mass_properties();
+    let share = 0.5 * mu * mass * vigil::sim::physics::GRAVITY;
+    let (n, dt) = (plant.len(), plant.dt());
+    let (mut worst, mut steps) = (0.0_f64, 0usize);
+    for _ in 0..((scenario.duration / dt).round() as usize) {
+        let before: Vec<_> = (0..n).map(|i| (plant.velocity(i), plant.turn_rate(i))).collect();
+        plant.step();
+        if plant.contacts_started() > 0 || plant.proximity().min_separation() < 0.01 {
+            continue;
+        }
+        steps += 1;
+        for (i, &(v0, w0)) in before.iter().enumerate() {
+            let d = mass * (plant.velocity(i) - v0);
+            let heading = plant.agent(i).heading;
+            let (h, l) = (
+                vigil::geometry::Vec2::new(heading.cos(), heading.sin()),
+                vigil::geometry::Vec2::new(-heading.sin(), heading.cos()),
+            );
+            let yaw = inertia * (plant.turn_rate(i) - w0) / track;
+            for side in [1.0, -1.0] {
+                let wheel = (0.5 * d.dot(&h) + side * yaw).hypot(0.5 * d.dot(&l)) / dt;
+                worst = worst.max(wheel / share);
+            }
+        }
+    }
+    println!(
+        "μ = {mu}, track {track} m: each wheel's force up to {worst:.4}× its share μ·m·g/2 ({steps} contact-free steps)"
+    );
+    assert!(steps > 1000);
+    assert!(worst <= 1.05, "a wheel carried {worst:.3}× its share of the grip");
+}

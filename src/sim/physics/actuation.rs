@@ -9,10 +9,10 @@
 //! exactly the rate loop's Δθ over the step ([`engine_rate`]).
 
 use super::convert::vector;
-use super::no_slip::{NoSlip, tyre_impulse};
+use super::no_slip::{GRAVITY, NoSlip, tyre_impulse};
 use crate::formation::Command;
 use crate::geometry::Vec2;
-use crate::sim::drive::{ActuatorSaturation, DriveTrain};
+use crate::sim::drive::{ActuatorSaturation, DriveKind, DriveTrain};
 use crate::sim::timing::IDLE as IDLE_COMMAND;
 use crate::small_angle;
 use rapier2d_f64::prelude::*;
@@ -101,6 +101,18 @@ impl Actuation {
         let h1 = rotated(motion.trig, drive.turn.angle);
         let speed_next = speed + drive.accel * dt;
         let mut tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
+        if let (DriveKind::Differential { track }, NoSlip::Friction { mu }) = (self.train.kind, self.no_slip) {
+            // Two wheels, each with its own share of the grip: the turn's
+            // yaw impulse I·Δω comes first (the rate loop kept it within
+            // the yaw grip), the body's impulse gets what is left.
+            let yaw = self.mass * self.train.gyration_sq * (drive.turn.rate - motion.turn_rate);
+            let share = 0.5 * mu * self.mass * GRAVITY * dt;
+            let scale = wheel_scale(tyre.impulse, h1, yaw / track, share);
+            if scale < 1.0 {
+                tyre.impulse *= scale;
+                tyre.on_circle = true;
+            }
+        }
         for out in touching {
             let into = tyre.impulse.dot(&out);
             if into < 0.0 {
@@ -129,6 +141,33 @@ impl Actuation {
         effort.engine_rate[i] = engine;
         effort.traction_limited[i] = tyre.on_circle || drive.yaw_grip_limited;
     }
+}
+
+/// The largest s in [0, 1] for which a differential drive's two wheels,
+/// each within its circle of `share` (N·s), give the body the impulse
+/// s·`impulse` while opposed longitudinal impulses ±`opposed` (N·s, the
+/// yaw impulse over the track) turn it: with D = s·impulse split evenly,
+/// wheel ± carries (D·h/2 ± opposed, D·n/2), and |·| ≤ share for both.
+fn wheel_scale(impulse: Vec2, heading: Vec2, opposed: f64, share: f64) -> f64 {
+    let (along, across) = (impulse.dot(&heading), impulse.x * -heading.y + impulse.y * heading.x);
+    // (s·along/2 ± opposed)² + (s·across/2)² ≤ share²: a·s² ± b·s + c ≤ 0.
+    let a = 0.25 * (along * along + across * across);
+    if a == 0.0 {
+        return 1.0;
+    }
+    let c = opposed * opposed - share * share;
+    if c >= 0.0 {
+        // The turn takes a wheel's whole share (the yaw grip's limit): no drive.
+        return 0.0;
+    }
+    [1.0, -1.0]
+        .map(|side: f64| {
+            let b = side * along * opposed;
+            (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a)
+        })
+        .into_iter()
+        .fold(1.0, f64::min)
+        .max(0.0)
 }
 
 /// Rapier's 2-D position update turns a body by atan(ω'·h), not ω'·h, in a

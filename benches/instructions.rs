@@ -3,9 +3,11 @@
 //! steps it in `measure_*` only, so that
 //!
 //! ```text
-//! valgrind --tool=callgrind --toggle-collect='*measure_*' \
-//!     target/release/deps/instructions-<hash> MODE
+//! valgrind --tool=callgrind --toggle-collect='*measure_*' BENCH MODE
 //! ```
+//!
+//! (BENCH: the executable `cargo bench --no-run` prints for
+//! `benches/instructions.rs`, in cargo's build folder)
 //!
 //! counts the steps alone, the same to the instruction from run to run.
 //! MODE: `step` (the default physics plant, 50 steps), `safe` (with the

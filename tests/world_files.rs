@@ -189,3 +189,20 @@ fn absurd_worlds_are_warned_about_or_refused() {
         assert!(s.warnings().is_empty(), "{name}: {:?}", s.warnings());
     }
 }
+
+/// A `[tracking]` table that can never deliver a detection (its latency as
+/// long as the run) or almost never (drop ≥ 0.99) is warned about; the
+/// shipped tracked worlds are not.
+#[test]
+fn a_tracker_that_can_never_see_is_warned_about() {
+    let text = std::fs::read_to_string(shipped("ring-paper-tracked.toml")).unwrap();
+    let short = Overrides { duration: Some(5.0), ..Overrides::default() };
+    let late = world::parse(&text.replace("latency = 0.05", "latency = 9.0"), "late.toml", short).unwrap();
+    assert!(late.warnings().iter().any(|w| w.contains("no detection is ever fused")), "{:?}", late.warnings());
+    let lossy = world::parse(&text.replace("drop = 0.05", "drop = 0.995"), "lossy.toml", Overrides::default()).unwrap();
+    assert!(lossy.warnings().iter().any(|w| w.contains("almost every detection is lost")), "{:?}", lossy.warnings());
+    for name in ["ring-paper-tracked.toml", "ring-naive-tracked.toml"] {
+        let s = world::load(&shipped(name)).unwrap();
+        assert!(s.warnings().is_empty(), "{name}: {:?}", s.warnings());
+    }
+}

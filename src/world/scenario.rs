@@ -361,6 +361,20 @@ impl Scenario {
                     .to_owned(),
             );
         }
+        if let Some(t) = &self.tracking {
+            if t.latency_steps as f64 >= steps {
+                out.push(format!(
+                    "[tracking] latency ({} steps) is as long as the run ({steps} steps): no detection is ever fused, \
+                     the estimate is only predicted",
+                    t.latency_steps
+                ));
+            } else if t.detection.drop >= 0.99 {
+                out.push(format!(
+                    "[tracking] drop = {}: almost every detection is lost, the estimate is almost only predicted",
+                    t.detection.drop
+                ));
+            }
+        }
         if self.tracking.is_some() && self.agent.sensor.is_none() {
             out.push(
                 "[tracking] without an [agent] sensor: nobody ever detects the target, the estimate is only predicted"

@@ -14,7 +14,8 @@ import { pathToFileURL } from "node:url";
 import { chromium } from "playwright-core";
 
 const ROOT = resolve(import.meta.dirname, "../..");
-const VIGIL = process.env.VIGIL_BIN || join(ROOT, "target/release/vigil");
+const VIGIL = process.env.VIGIL_BIN;
+if (!VIGIL) throw new Error("VIGIL_BIN is not set: run tests/browser.sh, which builds the binary and finds it");
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
 const SHIPPED = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "hexagon"];
 // Worlds written here: a ring 100 km from the origin with a hostile name,

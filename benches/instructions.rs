@@ -1,5 +1,5 @@
 //! Instructions per step, for `valgrind --tool=callgrind`: builds one
-//! N = 1,000 plant like the criterion benches' (past its transient), then
+//! N = 1,000 plant of the criterion benches' (`common`, past its transient), then
 //! steps it in `measure_*` only, so that
 //!
 //! ```text
@@ -17,78 +17,19 @@
 
 mod common;
 
-use common::leaders;
-use std::f64::consts::{PI, TAU};
-use vigil::formation::{AgentState, Law, Limits, Slot};
-use vigil::geometry::Vec2;
-use vigil::rng::Rng;
+use common::{kinematic_ring, past_transient, physics_builder};
 use vigil::sim::KinematicPlant;
-use vigil::sim::physics::{AgentBody, DriveKind, NoSlip, PhysicsPlant};
-use vigil::surveillance::Sensor;
+use vigil::sim::physics::{DriveKind, NoSlip, PhysicsPlant};
 use vigil::world::validate::SAFETY_DEFAULTS;
 
 const N: usize = 1_000;
 
-/// N slots on rings 1.5 m apart and agents near them (`benches/physics.rs`'s).
-fn layout(n: usize) -> Vec<(Slot, AgentState)> {
-    let start = leaders().at(0.0);
-    let mut rng = Rng::new(1);
-    let mut out = Vec::with_capacity(n);
-    let mut ring = 0;
-    while out.len() < n {
-        let d = 5.0 + 1.5 * f64::from(ring);
-        let count = ((TAU * d / 1.5) as usize).min(n - out.len());
-        for k in 0..count {
-            let slot = Slot::new(d, TAU * k as f64 / count as f64);
-            let p = start.first.position
-                + slot.offset(start.frame_angle())
-                + Vec2::new(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
-            out.push((slot, AgentState::new(p.x, p.y, PI / 2.0, 1.5)));
-        }
-        ring += 1;
-    }
-    out
-}
-
 fn physics(safe: bool, no_slip: NoSlip, drive: DriveKind) -> PhysicsPlant {
-    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
-    let mut b = PhysicsPlant::builder(leaders(), Law::default(), limits)
-        .body(AgentBody { radius: 0.25, mass: 1.0, drive, ..AgentBody::default() })
-        .no_slip(no_slip)
-        .ccd(true)
-        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
-        .target(leaders().path, 0.0)
-        .dt(0.01);
-    for (slot, state) in layout(N) {
-        b = b.agent(slot, state);
-    }
+    let mut builder = physics_builder(N, no_slip, true, drive);
     if safe {
-        b = b.safety(SAFETY_DEFAULTS);
+        builder = builder.safety(SAFETY_DEFAULTS);
     }
-    let mut plant = b.build().unwrap();
-    for _ in 0..200 {
-        plant.step();
-    }
-    plant
-}
-
-/// `benches/controller.rs`'s ring of N agents.
-fn kinematic() -> KinematicPlant {
-    let start = leaders().at(0.0);
-    let mut rng = Rng::new(1);
-    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
-    let mut plant = KinematicPlant::new(leaders(), Law::default(), limits);
-    for i in 0..N {
-        let slot = Slot::new(5.0 + (i / 64) as f64, 2.0 * PI * (i % 64) as f64 / 64.0);
-        let p = start.first.position
-            + slot.offset(start.frame_angle())
-            + Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
-        plant.add_agent(slot, AgentState::new(p.x, p.y, PI / 2.0, 1.5));
-    }
-    for _ in 0..500 {
-        plant.step(0.01);
-    }
-    plant
+    past_transient(builder.build().unwrap())
 }
 
 #[inline(never)]
@@ -115,7 +56,7 @@ fn main() {
         Some("friction") => Some(physics(false, friction, DriveKind::Unicycle)),
         Some("differential") => Some(physics(false, friction, differential)),
         Some("kinematic") => {
-            let mut plant = kinematic();
+            let mut plant = kinematic_ring(N);
             measure_kinematic(&mut plant, 500);
             println!("agent 0 after: {:?}", plant.agent(0));
             None

@@ -17,46 +17,18 @@
 
 mod common;
 
-use common::leaders;
+use common::{DT, LIMITS, layout, leaders, past_transient, physics_builder};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use rapier2d_f64::prelude::*;
-use std::f64::consts::{PI, TAU};
 use std::time::Duration;
-use vigil::formation::{AgentState, Law, Limits, Slot};
 use vigil::geometry::Vec2;
-use vigil::rng::Rng;
 use vigil::safety::Settings;
 use vigil::sim::MetricsRecorder;
-use vigil::sim::physics::{AgentBody, NoSlip, PhysicsPlant};
+use vigil::sim::physics::{AgentBody, DriveKind, NoSlip, PhysicsPlant};
 use vigil::sim::safety::{SafetyLayer, Surroundings};
 use vigil::sim::timing::ControlTiming;
-use vigil::surveillance::Sensor;
 use vigil::tracking::{DetectionModel, TrackingSpec};
 use vigil::world::validate::{SAFETY_DEFAULTS, TRACKING_DEFAULTS};
-
-const DT: f64 = 0.01;
-
-/// N slots on rings 1.5 m apart, neighbours ≥ 1.5 m apart on each ring,
-/// and agents near them, moving with the formation.
-fn layout(n: usize) -> Vec<(Slot, AgentState)> {
-    let start = leaders().at(0.0);
-    let mut rng = Rng::new(1);
-    let mut out = Vec::with_capacity(n);
-    let mut ring = 0;
-    while out.len() < n {
-        let d = 5.0 + 1.5 * f64::from(ring);
-        let count = ((TAU * d / 1.5) as usize).min(n - out.len());
-        for k in 0..count {
-            let slot = Slot::new(d, TAU * k as f64 / count as f64);
-            let p = start.first.position
-                + slot.offset(start.frame_angle())
-                + Vec2::new(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
-            out.push((slot, AgentState::new(p.x, p.y, PI / 2.0, 1.5)));
-        }
-        ring += 1;
-    }
-    out
-}
 
 fn plant(n: usize) -> PhysicsPlant {
     plant_with(n, NoSlip::Ideal, true)
@@ -93,30 +65,14 @@ fn plant_full(
     tracking: Option<TrackingSpec>,
     safety: Option<Settings>,
 ) -> PhysicsPlant {
-    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
-    let mut builder = PhysicsPlant::builder(leaders(), Law::default(), limits)
-        .body(AgentBody { radius: 0.25, mass: 1.0, ..AgentBody::default() })
-        .no_slip(no_slip)
-        .ccd(ccd)
-        .timing(timing)
-        .sensor(Sensor::new(90f64.to_radians(), 2.0, 8.0, std::f64::consts::FRAC_PI_2).unwrap())
-        .target(leaders().path, 0.0)
-        .dt(DT);
-    for (slot, state) in layout(n) {
-        builder = builder.agent(slot, state);
-    }
+    let mut builder = physics_builder(n, no_slip, ccd, DriveKind::Unicycle).timing(timing);
     if let Some(spec) = tracking {
         builder = builder.tracking(spec, 1);
     }
     if let Some(settings) = safety {
         builder = builder.safety(settings);
     }
-    let mut plant = builder.build().unwrap();
-    // Past the initial transient.
-    for _ in 0..200 {
-        plant.step();
-    }
-    plant
+    past_transient(builder.build().unwrap())
 }
 
 /// The same bodies in a bare Rapier world: no control, no queries.
@@ -252,7 +208,7 @@ fn safety_filter(c: &mut Criterion) {
                         Vec::new(),
                         Some(0.0),
                     );
-                    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
+                    let limits = LIMITS;
                     (layer, x, y, velocity, speed, heading, turn_rate, commands, limits, plant.time())
                 });
             b.iter(|| {

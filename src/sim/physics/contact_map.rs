@@ -22,7 +22,7 @@ use crate::geometry::Vec2;
 use rapier2d_f64::prelude::*;
 
 /// m: a contact point this close (or overlapping) is touching.
-pub(super) const TOUCHING_DISTANCE: f64 = 1e-3;
+const TOUCHING_DISTANCE: f64 = 1e-3;
 
 /// What each agent touches now, by agent index (reused step to step).
 #[derive(Default)]

@@ -16,21 +16,25 @@ use std::process::Command;
 const GOLDEN: [(&str, &str, u64); 14] = [
     ("hexagon", "physics", 0xd1f1_71cf_d34b_210d),
     ("hexagon", "kinematic", 0x20ce_09c1_046d_e772),
-    ("obstacles", "physics", 0xb2a6_d581_d476_4d06),
-    ("obstacles", "kinematic", 0x3ac5_9ad8_27a9_efa9),
+    // Friction worlds: since issue 24 the unicycle's tyre carries force and yaw moment
+    // on one ellipse, and the law saturates onto it (`[controller] grip = "aware"`,
+    // the default with friction; on both plants, so the kinematic runs change too).
+    ("obstacles", "physics", 0x71a7_d25f_a144_3265),
+    ("obstacles", "kinematic", 0x63dc_b54a_c763_2a06),
     ("ring-naive", "physics", 0xfe17_6d92_574b_750a),
     ("ring-naive", "kinematic", 0xc207_8449_2ae2_70cf),
     ("ring-paper", "physics", 0xafef_adf8_7d91_8f30),
     ("ring-paper", "kinematic", 0x286d_f896_f187_9cca),
-    ("ring-paper-real", "physics", 0xe786_a871_aa75_5e5d),
-    ("ring-paper-real", "kinematic", 0xf9c2_d9b2_fb8d_7412),
+    // Friction: changed by issue 24, as obstacles.
+    ("ring-paper-real", "physics", 0xeed0_08b6_3c95_71c9),
+    ("ring-paper-real", "kinematic", 0x4816_9d26_c38f_897b),
     // Two agents touch while forming: since issue 24 the drive does not
     // push an agent on into another it touches (0x7cac_83be_782a_e143 before).
     ("ring-slow-target", "physics", 0xacb5_022e_d404_2fc9),
     ("ring-slow-target", "kinematic", 0x65f4_e2e8_f43f_1f78),
-    ("skid", "physics", 0xb1fc_1a23_da80_6129),
-    // The kinematic plant has no grip: skid's run is ring-paper's.
-    ("skid", "kinematic", 0x286d_f896_f187_9cca),
+    // Friction: changed by issue 24, as obstacles.
+    ("skid", "physics", 0xd8da_baf4_50f4_cde8),
+    ("skid", "kinematic", 0x7bd1_f792_62c1_7744),
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {

@@ -455,11 +455,13 @@ fn agents_accelerating_without_a_speed_bound_do_not_tunnel() {
 
 /// With a single Rapier substep (no velocity split), an agent rolling
 /// within its grip reads no slip: rolling is measured with the integrator's
-/// own weights.
+/// own weights. (Its turn ramps at 20 rad/s², a third of the yaw moment
+/// μ = 0.8 gives, so the force left on the tyre's ellipse carries the turn.)
 #[test]
 fn one_substep_rolls_without_slip() {
     for no_slip in [NoSlip::Ideal, NoSlip::Friction { mu: 0.8 }] {
         let mut plant = open_loop(Limits::NONE, no_slip, 0.01)
+            .body(AgentBody { turn_accel_max: 20.0, ..AgentBody::default() })
             .substeps(1)
             .agent(Slot::new(4.0, 0.0), AgentState::new(0.0, 0.0, 0.0, 2.5))
             .build()

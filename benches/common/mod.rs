@@ -3,7 +3,8 @@
 #![allow(dead_code)]
 
 use std::f64::consts::{PI, TAU};
-use vigil::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use vigil::formation::grip::Tyres;
+use vigil::formation::{AgentState, Grip, Law, Leaders, Limits, Path, Slot};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;
 use vigil::sim::KinematicPlant;
@@ -50,9 +51,18 @@ pub fn layout(n: usize) -> Vec<(Slot, AgentState)> {
 
 /// The physics benches' plant of N agents on [`layout`], before its
 /// timing, tracking or safety: 0.25 m, 1 kg bodies on `drive`, a 90°
-/// sensor, a point target on the leaders' path, dt = [`DT`].
+/// sensor, a point target on the leaders' path, dt = [`DT`]; with
+/// friction, the law knows its grip (a world's default).
 pub fn physics_builder(n: usize, no_slip: NoSlip, ccd: bool, drive: DriveKind) -> PhysicsPlantBuilder {
+    let grip = match no_slip {
+        NoSlip::Ideal => None,
+        NoSlip::Friction { mu } => Some(match drive {
+            DriveKind::Unicycle => Grip::from_friction(mu, 0.25, 0.5 * 0.25 * 0.25, Tyres::Patch),
+            DriveKind::Differential { track } => Grip::from_friction(mu, 0.5 * track, 0.5 * 0.25 * 0.25, Tyres::Wheels),
+        }),
+    };
     let mut builder = PhysicsPlant::builder(leaders(), Law::default(), LIMITS)
+        .grip(grip)
         .body(AgentBody { radius: 0.25, mass: 1.0, drive, ..AgentBody::default() })
         .no_slip(no_slip)
         .ccd(ccd)

@@ -50,11 +50,16 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
     say!(out, "  bumpers: contact friction {}, restitution {}", s.agent.contact_friction, s.agent.restitution);
     say!(
         out,
-        "  controller: every {} step(s) ({} s), acting {} step(s) ({} s) late",
+        "  controller: every {} step(s) ({} s), acting {} step(s) ({} s) late; {}",
         s.control_period_steps,
         time_text(s.control_period_steps as f64 * s.dt),
         s.control_latency_steps,
-        time_text(s.control_latency_steps as f64 * s.dt)
+        time_text(s.control_latency_steps as f64 * s.dt),
+        match (s.grip, s.agent.no_slip) {
+            (_, world::NoSlip::Ideal) => "ideal grip, nothing to saturate onto",
+            (world::GripMode::Aware, _) => "grip-aware: commands saturated onto what the tyres give",
+            (world::GripMode::Unaware, _) => "grip-unaware: the paper's law as is, whatever the tyres give",
+        }
     );
     let [position, heading, speed] = s.agent.noise;
     if s.agent.noise == [0.0; 3] {

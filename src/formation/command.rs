@@ -56,6 +56,8 @@ impl Saturation {
     pub const SPEED_MIN: Self = Self(4);
     /// u was lowered so the speed stays at or below V_max.
     pub const SPEED_MAX: Self = Self(8);
+    /// (ω, u) were brought onto what the tyres can give ([`Grip`](super::Grip)).
+    pub const GRIP: Self = Self(16);
 
     #[must_use]
     pub fn contains(self, other: Self) -> bool {

@@ -27,6 +27,7 @@
 pub mod agent;
 pub mod command;
 pub mod error;
+pub mod grip;
 pub mod law;
 pub mod leaders;
 pub mod limits;
@@ -37,6 +38,7 @@ pub mod slot;
 pub use agent::AgentState;
 pub use command::{Command, Controls, LawCase, Saturation};
 pub use error::{ErrorTerms, FormationError, error_terms, formation_error, slot_error_terms};
+pub use grip::Grip;
 pub use law::{Gains, Law};
 pub use leaders::{LeaderState, Leaders};
 pub use limits::Limits;

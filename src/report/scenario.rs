@@ -92,6 +92,10 @@ pub fn scenario_json(s: &Scenario) -> Value {
             "latency": s.control_latency_steps as f64 * s.dt,
             "latency_steps": s.control_latency_steps,
             "leader_clearance": s.law.leader_clearance,
+            "grip": match s.grip {
+                crate::world::GripMode::Aware => "aware",
+                crate::world::GripMode::Unaware => "unaware",
+            },
         },
         "target": target,
         "tracking": s.tracking.map(|t| json!({

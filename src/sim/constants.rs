@@ -1,5 +1,4 @@
 //! Physical constants the plants, the drive train and the ring share.
 
-/// Standard gravity, m/s²: the grip bound μ·m·g, a failed agent's rolling
-/// resistance.
-pub const GRAVITY: f64 = 9.81;
+/// Standard gravity, m/s² (the law's grip, `formation::grip`, owns it).
+pub use crate::formation::grip::GRAVITY;

@@ -13,7 +13,8 @@
 //!                             clamped by the limits over the controller's hold
 //!                          5. the controller's period and latency (commands held and delayed);
 //!                             a late or noisy command clamped again, over the step, as it acts
-//!                          6. the safety filter (`[safety]`), and the limits on what it gives
+//!                          6. the safety filter (`[safety]`), and the limits on what it gives;
+//!                             the law's command onto the tyres' grip (`[controller] grip`)
 //!                          7. the plant's actuators, over the step to t + dt
 //!             ─► commit: the commands made act now (the filter's verdicts become the step's)
 //!             ─► the plant moves to t + dt; the run loop records the state
@@ -47,7 +48,7 @@ use super::sensing::{EstimateView, TargetSensing};
 use super::timing::CommandDelay;
 use crate::formation::agent::HeadingVectorState;
 use crate::formation::{
-    AgentState, Command, Controls, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
+    AgentState, Command, Controls, Grip, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
 use crate::world::EventKind;
@@ -68,6 +69,9 @@ pub(crate) trait AgentView {
 
     /// Agent `i`'s true speed v, m/s.
     fn speed(&self, i: usize) -> f64;
+
+    /// Agent `i`'s turn rate ω now, rad/s.
+    fn turn_rate(&self, i: usize) -> f64;
 }
 
 /// What a plant supplies to the pipeline: its agents, its read-back and
@@ -141,6 +145,8 @@ pub(crate) struct Pipeline {
     pub leaders: Leaders,
     pub law: Law,
     pub limits: Limits,
+    /// The tyres' grip, when the law knows it (`[controller] grip = "aware"`).
+    pub grip: Option<Grip>,
     /// The law's commands between its ticks and the actuators.
     pub delay: CommandDelay,
     /// What each law reads of its agent, besides the truth.
@@ -196,7 +202,7 @@ impl Pipeline {
     /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
-        let Self { law, limits, delay, noise, leader_now: leaders, ring, safety, .. } = self;
+        let Self { law, limits, grip, delay, noise, leader_now: leaders, ring, safety, .. } = self;
         let run_law = stages == Stages::FromLaw;
         let timing = delay.timing();
         let tick = run_law && timing.is_tick(step);
@@ -261,6 +267,10 @@ impl Pipeline {
             if let Some(safety) = safety.as_mut() {
                 let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target));
                 command = limits.saturate(filtered, speed, dt);
+            }
+            // The law's command within the tyres' grip.
+            if let (Some(grip), None) = (grip.as_ref(), open_loop) {
+                command = grip.saturate(command, speed, plant.agents().turn_rate(i), dt);
             }
             // 7. The actuators.
             plant.actuate(i, &command);

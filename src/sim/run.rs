@@ -16,8 +16,9 @@ use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summar
 use super::noise::SelfNoise;
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
 use super::timing::ControlTiming;
-use crate::formation::Path;
-use crate::world::Scenario;
+use crate::formation::grip::Tyres;
+use crate::formation::{Grip, Path};
+use crate::world::{DriveKind, GripMode, NoSlip, Scenario};
 
 /// Which plant integrates the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -135,6 +136,26 @@ fn noise(s: &Scenario) -> SelfNoise {
     SelfNoise { position, heading, speed }
 }
 
+/// What the law knows of its tyres' grip: with friction and
+/// `[controller] grip = "aware"`, μ·g and the yaw moment's bound over the
+/// inertia of the disc-shaped body (I/m = r²/2, as both plants model it).
+#[must_use]
+pub fn grip(s: &Scenario) -> Option<Grip> {
+    let a = &s.agent;
+    match (s.grip, a.no_slip) {
+        (GripMode::Aware, NoSlip::Friction { mu }) => Some(Grip::from_friction(
+            mu,
+            DriveTrain::yaw_lever(a.drive, a.radius),
+            0.5 * a.radius * a.radius,
+            match a.drive {
+                DriveKind::Unicycle => Tyres::Patch,
+                DriveKind::Differential { .. } => Tyres::Wheels,
+            },
+        )),
+        _ => None,
+    }
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
@@ -149,6 +170,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
             drive: a.drive,
         })
         .no_slip(a.no_slip)
+        .grip(grip(s))
         .timing(timing(s))
         .noise(noise(s), s.seed)
         .dt(s.dt);
@@ -193,6 +215,7 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     };
     let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits)
         .drive_train(train)
+        .grip(grip(s))
         .timing(timing(s))
         .noise(noise(s), s.seed);
     for (slot, state) in s.slots.iter().zip(&s.initial) {

@@ -22,6 +22,9 @@ pub struct Scenario {
     pub record_every: usize,
     pub agent: AgentSpec,
     pub law: Law,
+    /// `[controller] grip`: whether the law saturates onto its tyres' grip
+    /// (with friction; ideal grip has nothing to saturate onto).
+    pub grip: GripMode,
     /// The controller's period, in steps (≥ 1).
     pub control_period_steps: u64,
     /// The controller's latency, in steps (≥ 0).
@@ -46,6 +49,15 @@ pub struct Scenario {
     /// Bound on |α̇| of a respacing slot, rad/s.
     pub respace_rate: f64,
     pub expect: Vec<Expectation>,
+}
+
+/// `[controller] grip`: whether the law knows what its tyres can give.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GripMode {
+    /// Saturate the law onto the tyres' grip (the default with friction).
+    Aware,
+    /// The paper's law as is, whatever the tyres can give.
+    Unaware,
 }
 
 /// What the ring does when the set of agents that can see changes.
@@ -350,6 +362,19 @@ impl Scenario {
                 "the latency ({} steps) is as long as the run ({steps} steps): no command ever acts",
                 self.control_latency_steps
             ));
+        }
+        if let (GripMode::Unaware, NoSlip::Friction { mu }) = (self.grip, self.agent.no_slip) {
+            let l = &self.agent.limits;
+            let grip = mu * crate::formation::grip::GRAVITY;
+            let turn = l.speed_max * l.turn_rate_max;
+            if l.accel_max > grip || turn > grip {
+                out.push(format!(
+                    "[controller] grip = \"unaware\" on friction μ = {mu}: accel_max {} m/s² and speed_max·turn_rate_max \
+                     {turn:.3} m/s² against μ·g = {grip:.3} m/s²; the law will ask for more than the tyres give \
+                     and the agents skid (grip = \"aware\" saturates the law onto the grip)",
+                    l.accel_max
+                ));
+            }
         }
         if let Some(t) = &self.tracking
             && t.process_noise == 0.0

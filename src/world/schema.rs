@@ -92,6 +92,8 @@ pub struct ControllerSection {
     pub period: Option<Number>,
     /// s, 0 to 10.
     pub latency: Option<Number>,
+    /// `"aware"` or `"unaware"`.
+    pub grip: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

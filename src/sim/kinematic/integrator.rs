@@ -68,6 +68,11 @@ impl AgentView for Agents {
     fn speed(&self, i: usize) -> f64 {
         self.state[i].speed
     }
+
+    #[inline]
+    fn turn_rate(&self, i: usize) -> f64 {
+        self.turn_rate[i]
+    }
 }
 
 /// Everyone's state at the step's start, as the safety filter reads it.

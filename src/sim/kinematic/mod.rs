@@ -38,7 +38,7 @@ use super::ring::LiveRing;
 use super::safety::SafetyLayer;
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
-use crate::formation::{AgentState, Command, Controls, Law, LeaderState, Leaders, Limits, Path, Slot};
+use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Leaders, Limits, Path, Slot};
 use crate::geometry::Vec2;
 use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
@@ -77,6 +77,7 @@ impl KinematicPlant {
                 leaders,
                 law,
                 limits,
+                grip: None,
                 delay: CommandDelay::new(ControlTiming::default(), 0),
                 noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
                 sensing: None,
@@ -140,6 +141,14 @@ impl KinematicPlant {
     #[must_use]
     pub fn noise(mut self, noise: SelfNoise, seed: u64) -> Self {
         self.pipeline.noise = NoiseStreams::new(noise, seed, self.len());
+        self
+    }
+
+    /// The law saturates its commands onto `grip` (default: none, the
+    /// paper's law as is). The plant itself still rolls exactly.
+    #[must_use]
+    pub fn grip(mut self, grip: Option<Grip>) -> Self {
+        self.pipeline.grip = grip;
         self
     }
 

@@ -100,7 +100,14 @@ impl Actuation {
         let drive = self.train.step(command, speed, motion.turn_rate, dt);
         let h1 = rotated(motion.trig, drive.turn.angle);
         let speed_next = speed + drive.accel * dt;
-        let mut tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, h1, speed_next, dt);
+        // A unicycle's one patch carries the turn's yaw moment and the
+        // force on one ellipse, the moment first; a differential drive's
+        // wheels share theirs below.
+        let yaw_used = match self.train.kind {
+            DriveKind::Unicycle => (drive.turn.rate - motion.turn_rate).abs() / (dt * self.train.yaw_grip),
+            DriveKind::Differential { .. } => 0.0,
+        };
+        let mut tyre = tyre_impulse(self.no_slip, self.mass, motion.velocity, (h1, speed_next), yaw_used, dt);
         if let (DriveKind::Differential { track }, NoSlip::Friction { mu }) = (self.train.kind, self.no_slip) {
             // Two wheels, each with its own share of the grip: the turn's
             // yaw impulse I·Δω comes first (the rate loop kept it within

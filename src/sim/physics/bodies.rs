@@ -160,6 +160,11 @@ impl AgentView for Agents {
     fn speed(&self, i: usize) -> f64 {
         self.speed[i]
     }
+
+    #[inline]
+    fn turn_rate(&self, i: usize) -> f64 {
+        self.turn_rate[i]
+    }
 }
 
 /// `user_data` of agent i's collider: this bit, and i below it.

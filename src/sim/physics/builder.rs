@@ -11,7 +11,7 @@ use super::contacts::ContactCounter;
 use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
-use crate::formation::{AgentState, Law, Leaders, Limits, Path, Slot};
+use crate::formation::{AgentState, Grip, Law, Leaders, Limits, Path, Slot};
 use crate::safety::Settings;
 use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
@@ -82,6 +82,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) leaders: Leaders,
     pub(super) law: Law,
     pub(super) limits: Limits,
+    pub(super) grip: Option<Grip>,
     pub(super) body: AgentBody,
     pub(super) no_slip: NoSlip,
     pub(super) sensor: Option<Sensor>,
@@ -108,6 +109,7 @@ impl PhysicsPlantBuilder {
             leaders,
             law,
             limits,
+            grip: None,
             body: AgentBody::default(),
             no_slip: NoSlip::Ideal,
             sensor: None,
@@ -131,6 +133,13 @@ impl PhysicsPlantBuilder {
     /// Every agent's body (default: [`AgentBody::default`]).
     pub fn body(mut self, body: AgentBody) -> Self {
         self.body = body;
+        self
+    }
+
+    /// The law saturates its commands onto `grip` (default: none, the
+    /// paper's law as is).
+    pub fn grip(mut self, grip: Option<Grip>) -> Self {
+        self.grip = grip;
         self
     }
 
@@ -365,6 +374,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             leaders: b.leaders.clone(),
             law: b.law,
             limits: b.limits,
+            grip: b.grip,
             delay: CommandDelay::new(b.timing, b.agents.len()),
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
             sensing,

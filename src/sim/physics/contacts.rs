@@ -13,15 +13,17 @@ use std::sync::Mutex;
 /// steps it lasts. A meeting ends when the engine reports the pair apart
 /// and the solver has not pushed it for [`CONTACT_GAP_STEPS`] steps: the
 /// engine's broad phase can drop and re-find a touching pair within a step
-/// or two (soft CCD reads the velocity the plant presets), which is one
-/// meeting, not two.
+/// or two (soft CCD reads the velocity the plant presets), and an agent
+/// pressed into a wall lifts off by a tenth of a millimetre for a few steps
+/// while its tyres spend their grip stopping the spin the contact gave it
+/// (the yaw moment comes first on the tyre's ellipse): one meeting, not two.
 #[derive(Default)]
 pub(super) struct ContactCounter {
     state: Mutex<ContactEpisodes>,
 }
 
 /// Steps without a push, after the engine reports a pair apart, that end its meeting.
-const CONTACT_GAP_STEPS: u64 = 3;
+const CONTACT_GAP_STEPS: u64 = 10;
 
 struct ContactEpisodes {
     /// Pairs in a counted meeting, sorted by key: (key, last step pushed, reported apart).

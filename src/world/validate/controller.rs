@@ -6,6 +6,7 @@ use toml::Spanned;
 
 use super::rules::{Checker, Result, show};
 use crate::formation::{Gains, Law};
+use crate::world::GripMode;
 use crate::world::limits::MIN_POSITIVE;
 use crate::world::schema;
 
@@ -42,6 +43,20 @@ pub(super) fn resolve_timing(c: &Checker<'_>, s: &schema::ControllerSection, dt:
         }
     };
     Ok((period, latency))
+}
+
+/// `[controller] grip`: "aware" (the default) or "unaware".
+pub(super) fn resolve_grip(c: &Checker<'_>, s: &schema::ControllerSection) -> Result<GripMode> {
+    match &s.grip {
+        None => Ok(GripMode::Aware),
+        Some(v) => match v.get_ref().as_str() {
+            "aware" => Ok(GripMode::Aware),
+            "unaware" => Ok(GripMode::Unaware),
+            other => {
+                Err(c.fail(v.span(), "controller.grip", format!("expected \"aware\" or \"unaware\", got {other:?}")))
+            }
+        },
+    }
 }
 
 pub(super) fn resolve_controller(c: &Checker<'_>, s: &schema::ControllerSection, speed_max: f64) -> Result<Law> {

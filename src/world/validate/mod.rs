@@ -48,7 +48,7 @@ mod tracking;
 use toml::Spanned;
 
 use self::agent::resolve_agent;
-use self::controller::{resolve_controller, resolve_timing};
+use self::controller::{resolve_controller, resolve_grip, resolve_timing};
 use self::events::resolve_events;
 use self::expect::resolve_expect;
 use self::feasibility::check_feasible;
@@ -110,6 +110,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
 
     let agent = resolve_agent(&c, &file.agent)?;
     let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
+    let grip = resolve_grip(&c, &file.controller)?;
     let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;
     let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
     let formation = file.formation.get_ref();
@@ -178,6 +179,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         record_every,
         agent,
         law,
+        grip,
         control_period_steps,
         control_latency_steps,
         target,

@@ -1,4 +1,5 @@
-//! `vigil check WORLD`: validate and print the resolved scenario.
+//! `vigil check WORLD`: validate and print the resolved scenario (a study
+//! file is checked as one, `check_study`).
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -9,7 +10,11 @@ use crate::report::scenario::scenario_json;
 use crate::world;
 
 pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
-    let s = world::load(path)?;
+    let bytes = world::read_bounded(path, "world")?;
+    if std::str::from_utf8(&bytes).is_ok_and(super::check_study::is_study) {
+        return super::check_study::check_study(path, json);
+    }
+    let s = world::parse_bytes(&bytes, &path.display().to_string(), world::Overrides::default())?;
     if json {
         let text = serde_json::to_string_pretty(&scenario_json(&s)).map_err(|e| CliError::Failed(e.to_string()))?;
         super::emit_json(&format!("{text}\n"))?;

@@ -1,6 +1,7 @@
 //! The commands behind `vigil run`, `check`, `plan` and `sweep`.
 
 pub mod check;
+pub mod check_study;
 pub mod plan;
 pub mod run;
 pub mod sweep;

@@ -140,6 +140,24 @@ fn counts(records: &[RunRecord]) -> String {
     format!("{} ok, {} invalid, {} failed", n(Status::Ok), n(Status::Invalid), n(Status::Failed))
 }
 
+/// Exit 0 when some run is ok (or there were none to run), else 1 with
+/// what went wrong: the counts and the first run's error.
+fn verdict(records: &[RunRecord]) -> Result<ExitCode, CliError> {
+    if records.is_empty() || records.iter().any(|r| r.status == Status::Ok) {
+        return Ok(ExitCode::SUCCESS);
+    }
+    let n = |s| records.iter().filter(|r| r.status == s).count();
+    let first = &records[0];
+    Err(CliError::Failed(format!(
+        "no run was ok ({} invalid, {} failed); the first, run {}, is {}: {}",
+        n(Status::Invalid),
+        n(Status::Failed),
+        first.index,
+        first.status.name(),
+        first.error.as_deref().unwrap_or("no error recorded")
+    )))
+}
+
 pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
     sweep_until(args, &*watch_signals()?)
 }
@@ -266,7 +284,7 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
     if !args.quiet {
         super::emit(&format!("{out}\n"))?;
     }
-    Ok(ExitCode::SUCCESS)
+    verdict(&records)
 }
 
 /// Joins shards' journals into the files of one sweep.
@@ -352,5 +370,5 @@ pub fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> Result<ExitCode, Cl
             out.display()
         ))?;
     }
-    Ok(ExitCode::SUCCESS)
+    verdict(&records)
 }

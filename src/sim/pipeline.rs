@@ -268,8 +268,9 @@ impl Pipeline {
                 let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target));
                 command = limits.saturate(filtered, speed, dt);
             }
-            // The law's command within the tyres' grip.
-            if let (Some(grip), None) = (grip.as_ref(), open_loop) {
+            // Within the tyres' grip, as the limits: every command, the
+            // law's or one given from outside.
+            if let Some(grip) = grip.as_ref() {
                 command = grip.saturate(command, speed, plant.agents().turn_rate(i), dt);
             }
             // 7. The actuators.

@@ -66,7 +66,7 @@ struct StudyFile {
 #[serde(deny_unknown_fields)]
 struct AxisSection {
     key: Spanned<String>,
-    values: Option<Spanned<Vec<toml::Value>>>,
+    values: Option<Spanned<Vec<Spanned<toml::Value>>>>,
     range: Option<Spanned<RangeSection>>,
 }
 
@@ -98,12 +98,16 @@ struct FigureSection {
 /// Reads and resolves a study file.
 pub fn load(path: &Path) -> Result<Study, WorldError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| WorldError {
+    let bytes = crate::world::read_bounded(path, "study")?;
+    let text = String::from_utf8(bytes).map_err(|e| WorldError {
         file: file.clone(),
         line: 0,
         column: 0,
         key: String::new(),
-        message: format!("cannot read the study file: {e}"),
+        message: format!(
+            "expected UTF-8 text (a TOML study file), found invalid bytes at byte {}",
+            e.utf8_error().valid_up_to()
+        ),
     })?;
     let folder = path.parent().unwrap_or(Path::new("."));
     parse(&text, &file, folder)
@@ -114,13 +118,23 @@ pub fn load(path: &Path) -> Result<Study, WorldError> {
 pub fn parse(text: &str, file: &str, folder: &Path) -> Result<Study, WorldError> {
     let raw = raw(text, file)?;
     let base_path = folder.join(raw.base.get_ref());
-    let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
-        Source { file, text }.error(
-            Some(raw.base.span()),
-            "base",
-            format!("cannot read the base world {}: {e}", base_path.display()),
-        )
-    })?;
+    let base_text = crate::world::read_bounded(&base_path, "world")
+        .and_then(|bytes| {
+            String::from_utf8(bytes).map_err(|_| WorldError {
+                file: base_path.display().to_string(),
+                line: 0,
+                column: 0,
+                key: String::new(),
+                message: "expected UTF-8 text (a TOML world file)".into(),
+            })
+        })
+        .map_err(|e| {
+            Source { file, text }.error(
+                Some(raw.base.span()),
+                "base",
+                format!("cannot read the base world {}: {}", base_path.display(), e.message),
+            )
+        })?;
     resolve(text, file, base_path, base_text)
 }
 
@@ -162,37 +176,24 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
             return Err(fail(span, "keep", format!("expected \"trajectory\", got \"{other}\"")));
         }
     };
-    let mut axes = Vec::new();
+    // The grid's size from its axes, before any value is made: refusing a
+    // grid costs nothing, whatever it would have held.
+    let mut sizes = Vec::with_capacity(raw.axis.len());
     for (i, a) in raw.axis.iter().enumerate() {
         let a = a.get_ref();
-        let key = a.key.get_ref().clone();
         check_key(&fail, &a.key, &format!("axis[{i}].key"))?;
-        if axes.iter().any(|b: &Axis| b.key == key) {
+        if raw.axis[..i].iter().any(|b| b.get_ref().key.get_ref() == a.key.get_ref()) {
+            let key = a.key.get_ref();
             return Err(fail(a.key.span(), &format!("axis[{i}].key"), format!("`{key}` is already an axis")));
         }
-        let values = match (&a.values, &a.range) {
+        sizes.push(match (&a.values, &a.range) {
             (Some(v), None) => {
                 if v.get_ref().is_empty() {
                     return Err(fail(v.span(), &format!("axis[{i}].values"), "expected at least one value".into()));
                 }
-                for value in v.get_ref() {
-                    if !matches!(
-                        value,
-                        toml::Value::Integer(_)
-                            | toml::Value::Float(_)
-                            | toml::Value::String(_)
-                            | toml::Value::Boolean(_)
-                    ) {
-                        return Err(fail(
-                            v.span(),
-                            &format!("axis[{i}].values"),
-                            format!("expected numbers, strings or booleans, got {}", value.type_str()),
-                        ));
-                    }
-                }
-                v.get_ref().clone()
+                v.get_ref().len()
             }
-            (None, Some(r)) => range_values(&fail, r, i)?,
+            (None, Some(r)) => range_count(&fail, r, i)?,
             (Some(v), Some(_)) => {
                 return Err(fail(v.span(), &format!("axis[{i}]"), "give `values` or `range`, not both".into()));
             }
@@ -203,21 +204,63 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
                     "expected `values = [...]` or `range = { ... }`".into(),
                 ));
             }
-        };
-        axes.push(Axis { key, values });
+        });
     }
-    let sample = raw.sample.as_ref().map(|s| resolve_sample(&fail, s, &axes)).transpose()?;
-    let points = cartesian(&axes, sample.as_ref());
-    if points.len() > MAX_POINTS || points.len().saturating_mul(seeds as usize) > MAX_RUNS {
+    let axis_keys: Vec<&str> = raw.axis.iter().map(|a| a.get_ref().key.get_ref().as_str()).collect();
+    let sample = raw.sample.as_ref().map(|s| resolve_sample(&fail, s, &axis_keys)).transpose()?;
+    let grid = sizes.iter().fold(1u128, |n, &k| n.saturating_mul(k as u128));
+    let points_count = grid.saturating_mul(sample.as_ref().map_or(1, |s| s.count as u128));
+    let runs_count = points_count.saturating_mul(u128::from(seeds));
+    if points_count > MAX_POINTS as u128 || runs_count > MAX_RUNS as u128 {
+        let largest = sizes.iter().enumerate().max_by_key(|(_, n)| **n).map(|(i, _)| i);
+        let span = largest.map_or(0..0, |i| raw.axis[i].span());
+        let shape = sizes.iter().map(usize::to_string).collect::<Vec<_>>().join(" × ");
+        let shape = match &sample {
+            Some(s) if shape.is_empty() => format!("{} sampled", s.count),
+            Some(s) => format!("{shape} × {} sampled", s.count),
+            None => shape,
+        };
         return Err(fail(
-            0..0,
+            span,
             "axis",
             format!(
-                "expected at most {MAX_POINTS} points and {MAX_RUNS} runs, got {} points × {seeds} seeds",
-                points.len()
+                "expected at most {MAX_POINTS} points and {MAX_RUNS} runs, got {} points ({shape}) × {seeds} seeds = {} runs",
+                count_text(points_count),
+                count_text(runs_count)
             ),
         ));
     }
+    let mut axes = Vec::with_capacity(raw.axis.len());
+    for (i, a) in raw.axis.iter().enumerate() {
+        let a = a.get_ref();
+        let (values, spans) = match (&a.values, &a.range) {
+            (Some(v), _) => {
+                for value in v.get_ref() {
+                    if !matches!(
+                        value.get_ref(),
+                        toml::Value::Integer(_)
+                            | toml::Value::Float(_)
+                            | toml::Value::String(_)
+                            | toml::Value::Boolean(_)
+                    ) {
+                        return Err(fail(
+                            value.span(),
+                            &format!("axis[{i}].values"),
+                            format!("expected numbers, strings or booleans, got {}", value.get_ref().type_str()),
+                        ));
+                    }
+                }
+                (
+                    v.get_ref().iter().map(|x| x.get_ref().clone()).collect(),
+                    v.get_ref().iter().map(Spanned::span).collect(),
+                )
+            }
+            (None, Some(r)) => (range_values(&fail, r, i)?, vec![r.span()]),
+            (None, None) => unreachable!("refused above"),
+        };
+        axes.push(Axis { key: a.key.get_ref().clone(), values, spans });
+    }
+    let points = cartesian(&axes, sample.as_ref());
     let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
     let mut figures = Vec::new();
     for (i, f) in raw.figure.iter().enumerate() {
@@ -272,20 +315,47 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
         keep_trajectory,
         points,
     };
-    // Each key must be one a world has: the first point, built, would say
-    // "unknown key" otherwise, and so would every other.
-    if let Err(e) = super::points::world(&study, 0)
-        && (e.message.contains("unknown key")
-            || e.message.contains("invalid type")
-            || e.message.contains("unknown field")
-            || e.message.contains("cannot set"))
-    {
-        let key = study.keys().into_iter().find(|k| e.key.starts_with(k.as_str()) || k.starts_with(e.key.as_str()));
-        let span = key.as_ref().and_then(|k| text.find(&format!("\"{k}\""))).map_or(0..0, |at| at..at + 1);
-        let what = if e.message.contains("invalid type") { "a value of the wrong type" } else { "not a world key" };
-        return Err(fail(span, key.as_deref().unwrap_or("axis"), format!("{what}: {}", e.message)));
-    }
+    check_value_types(&study, &fail)?;
     Ok(study)
+}
+
+/// Each varied key must be a world key and each of its values of a type
+/// the key takes: one value of each TOML type an axis holds (and a sampled
+/// key's low end) is set alone on the base world, which is valid, so an
+/// "unknown field" or "invalid type" can only be that value's. The study
+/// is refused at the value; a value of the right type that the world
+/// refuses (a radius of −1) only makes its points invalid.
+fn check_value_types(
+    study: &Study,
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+) -> Result<(), WorldError> {
+    let mut trials: Vec<(&str, toml::Value, Range<usize>)> = Vec::new();
+    for a in &study.axes {
+        let mut seen = Vec::new();
+        for (k, v) in a.values.iter().enumerate() {
+            let kind = std::mem::discriminant(v);
+            if !seen.contains(&kind) {
+                seen.push(kind);
+                trials.push((&a.key, v.clone(), a.span(k)));
+            }
+        }
+    }
+    if let Some(s) = &study.sample {
+        trials.extend(s.uniform.iter().map(|(k, lo, _)| (k.as_str(), toml::Value::Float(*lo), s.span.clone())));
+    }
+    for (key, value, span) in trials {
+        let Err(e) = super::points::base_with(study, key, &value) else { continue };
+        let m = &e.message;
+        let what = if m.contains("invalid type") {
+            format!("{value} is a value of the wrong type for `{key}`")
+        } else if m.contains("unknown key") || m.contains("unknown field") || m.contains("cannot set") {
+            format!("`{key}` is not a world key")
+        } else {
+            continue;
+        };
+        return Err(fail(span, key, format!("{what}: {}", e.message)));
+    }
+    Ok(())
 }
 
 /// A dotted key: names separated by dots, none empty.
@@ -334,23 +404,41 @@ fn tidy(v: f64, scale: f64) -> f64 {
     format!("{v:.*e}", 11).parse().unwrap_or(v)
 }
 
-/// A range's values: `steps` evenly from `from` to `to` inclusive, or from
-/// `from` by `step` up to `to` (inclusive within 1e-9 of a step). Whole
-/// numbers stay whole when `from`, `to` and `step` all are.
-fn range_values(
+/// A range, checked: its ends, its count of values, and its step when
+/// given by `step`.
+struct RangeSpec {
+    from: f64,
+    to: f64,
+    count: usize,
+    /// `step = S` (None: `steps = N`, evenly from `from` to `to`).
+    step: Option<f64>,
+    /// `from`, `to` and `step` are all whole numbers.
+    integers: bool,
+}
+
+/// A range's count of values, without making them.
+fn range_count(
     fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
     r: &Spanned<RangeSection>,
     i: usize,
-) -> Result<Vec<toml::Value>, WorldError> {
+) -> Result<usize, WorldError> {
+    range_spec(fail, r, i).map(|spec| spec.count)
+}
+
+fn range_spec(
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+    r: &Spanned<RangeSection>,
+    i: usize,
+) -> Result<RangeSpec, WorldError> {
     let key = format!("axis[{i}].range");
     let g = r.get_ref();
     let from = number(g.from.get_ref())
         .ok_or_else(|| fail(g.from.span(), &format!("{key}.from"), "expected a number".into()))?;
     let to =
         number(g.to.get_ref()).ok_or_else(|| fail(g.to.span(), &format!("{key}.to"), "expected a number".into()))?;
-    let mut integers =
+    let integers =
         matches!(g.from.get_ref(), toml::Value::Integer(_)) && matches!(g.to.get_ref(), toml::Value::Integer(_));
-    let values: Vec<f64> = match (&g.steps, &g.step) {
+    match (&g.steps, &g.step) {
         (Some(n), None) => {
             let n = *n.get_ref();
             if !(1..=MAX_POINTS as i64).contains(&n) {
@@ -360,20 +448,12 @@ fn range_values(
                     format!("expected 1 ≤ steps ≤ {MAX_POINTS}, got {n}"),
                 ));
             }
-            if n == 1 {
-                vec![from]
-            } else {
-                let span = (to - from) / (n - 1) as f64;
-                integers &= span.fract() == 0.0;
-                let last = (n - 1) as f64;
-                let scale = from.abs().max(to.abs());
-                (0..n).map(|k| tidy((from * (last - k as f64) + to * k as f64) / last, scale)).collect()
-            }
+            let whole_span = n == 1 || ((to - from) / (n - 1) as f64).fract() == 0.0;
+            Ok(RangeSpec { from, to, count: n as usize, step: None, integers: integers && whole_span })
         }
         (None, Some(s)) => {
             let step = number(s.get_ref())
                 .ok_or_else(|| fail(s.span(), &format!("{key}.step"), "expected a number".into()))?;
-            integers &= matches!(s.get_ref(), toml::Value::Integer(_));
             if step == 0.0 || (to - from) * step < 0.0 {
                 return Err(fail(
                     s.span(),
@@ -389,10 +469,33 @@ fn range_values(
                     format!("expected at most {MAX_POINTS} values, got {count:e}"),
                 ));
             }
-            let scale = from.abs().max(to.abs()).max(step.abs());
-            (0..count as usize).map(|k| tidy(from + step * k as f64, scale)).collect()
+            let integers = integers && matches!(s.get_ref(), toml::Value::Integer(_));
+            Ok(RangeSpec { from, to, count: count as usize, step: Some(step), integers })
         }
-        _ => return Err(fail(r.span(), &key, "expected `steps = N` or `step = S`, one of them".into())),
+        _ => Err(fail(r.span(), &key, "expected `steps = N` or `step = S`, one of them".into())),
+    }
+}
+
+/// A range's values: `steps` evenly from `from` to `to` inclusive, or from
+/// `from` by `step` up to `to` (inclusive within 1e-9 of a step). Whole
+/// numbers stay whole when `from`, `to` and `step` all are.
+fn range_values(
+    fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
+    r: &Spanned<RangeSection>,
+    i: usize,
+) -> Result<Vec<toml::Value>, WorldError> {
+    let RangeSpec { from, to, count, step, integers } = range_spec(fail, r, i)?;
+    let values: Vec<f64> = match step {
+        None if count == 1 => vec![from],
+        None => {
+            let last = (count - 1) as f64;
+            let scale = from.abs().max(to.abs());
+            (0..count).map(|k| tidy((from * (last - k as f64) + to * k as f64) / last, scale)).collect()
+        }
+        Some(step) => {
+            let scale = from.abs().max(to.abs()).max(step.abs());
+            (0..count).map(|k| tidy(from + step * k as f64, scale)).collect()
+        }
     };
     Ok(values
         .into_iter()
@@ -400,10 +503,22 @@ fn range_values(
         .collect())
 }
 
+/// A count for a message: whole below 10¹⁵, then in powers of ten (a
+/// saturated count reads "more than 10³⁸").
+fn count_text(n: u128) -> String {
+    if n == u128::MAX {
+        "more than 3.4e38".to_owned()
+    } else if n < 1_000_000_000_000_000 {
+        n.to_string()
+    } else {
+        format!("{:.3e}", n as f64)
+    }
+}
+
 fn resolve_sample(
     fail: &impl Fn(Range<usize>, &str, String) -> WorldError,
     s: &Spanned<SampleSection>,
-    axes: &[Axis],
+    axes: &[&str],
 ) -> Result<Sample, WorldError> {
     let g = s.get_ref();
     let count = *g.count.get_ref();
@@ -422,7 +537,7 @@ fn resolve_sample(
         let name = format!("sample.uniform.{key}");
         let here = g.uniform.span();
         check_key(fail, &Spanned::new(here.clone(), key.clone()), &name)?;
-        if axes.iter().any(|a| &a.key == key) {
+        if axes.contains(&key.as_str()) {
             return Err(fail(here, &name, format!("`{key}` is already an axis")));
         }
         let pair = value.as_array().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
@@ -435,7 +550,7 @@ fn resolve_sample(
         return Err(fail(g.uniform.span(), "sample.uniform", "expected at least one key = [low, high]".into()));
     }
     uniform.sort_by(|a, b| a.0.cmp(&b.0));
-    Ok(Sample { count: count as usize, seed, uniform })
+    Ok(Sample { count: count as usize, seed, uniform, span: g.uniform.span() })
 }
 
 /// Every point: the axes' Cartesian product (the last axis fastest), each

@@ -4,7 +4,7 @@
 //! The base's `[expect]` is dropped: a study measures, it does not judge.
 
 use super::resolved::Study;
-use crate::world::{Overrides, Scenario, WorldError};
+use crate::world::{Overrides, Scenario, Source, WorldError};
 
 /// Sets `value` at the dotted `key` of `table`, making tables on the way;
 /// a whole-number part indexes an array of tables (`event.0.at` is the
@@ -50,8 +50,8 @@ pub fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(),
     Ok(())
 }
 
-/// The world text of `point` with `seed`.
-fn text(study: &Study, point: usize, seed: u64) -> Result<String, WorldError> {
+/// The base world with `values` set and `seed`, as TOML text.
+fn text_with(study: &Study, values: &[(String, toml::Value)], seed: u64) -> Result<String, WorldError> {
     let fail = |key: &str, message: String| WorldError {
         file: study.base_name.clone(),
         line: 0,
@@ -61,11 +61,23 @@ fn text(study: &Study, point: usize, seed: u64) -> Result<String, WorldError> {
     };
     let mut table: toml::Table = toml::from_str(&study.base_text).map_err(|e| fail("", e.message().to_owned()))?;
     table.remove("expect");
-    for (key, value) in &study.points[point] {
+    for (key, value) in values {
         set(&mut table, key, value.clone()).map_err(|m| fail(key, m))?;
     }
     set(&mut table, "world.seed", toml::Value::Integer(seed as i64)).map_err(|m| fail("world.seed", m))?;
     toml::to_string(&table).map_err(|e| fail("", e.to_string()))
+}
+
+/// The world text of `point` with `seed`.
+fn text(study: &Study, point: usize, seed: u64) -> Result<String, WorldError> {
+    text_with(study, &study.points[point], seed)
+}
+
+/// The base world with the one value `value` at `key`, as a run would be
+/// built (the base seed), for checking what that value does alone.
+pub fn base_with(study: &Study, key: &str, value: &toml::Value) -> Result<Scenario, WorldError> {
+    let text = text_with(study, &[(key.to_owned(), value.clone())], study.base_seed)?;
+    crate::world::parse(&text, &study.base_name, Overrides::default())
 }
 
 /// Point `point`'s world with the base seed.
@@ -73,13 +85,33 @@ pub fn world(study: &Study, point: usize) -> Result<Scenario, WorldError> {
     run_world(study, point * study.seeds as usize)
 }
 
-/// Run `index`'s world: its point's values and its seed. Errors name the
-/// key and what was expected (no line: the text is the point's, not a file's).
+/// Run `index`'s world: its point's values and its seed. An error a
+/// varied value caused is located at that value in the study file, with
+/// its axis; any other names the key and the point's values (no line: the
+/// text is the point's, not a file's).
 pub fn run_world(study: &Study, index: usize) -> Result<Scenario, WorldError> {
     let (point, seed) = study.run_at(index);
-    let name = study.base_name.clone();
     let text = text(study, point, seed)?;
-    crate::world::parse(&text, &name, Overrides::default()).map_err(|e| WorldError { line: 0, column: 0, ..e })
+    crate::world::parse(&text, &study.base_name, Overrides::default()).map_err(|e| locate(study, point, e))
+}
+
+/// Point `point`'s error `e` (from the world its values make), at the study
+/// line of the value of the key it names.
+fn locate(study: &Study, point: usize, e: WorldError) -> WorldError {
+    let names = |k: &str| e.key == k || e.key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{}.", e.key));
+    let varied = study.keys().into_iter().find(|k| !e.key.is_empty() && names(k));
+    match varied.and_then(|k| study.value_source(point, &k).map(|s| (k, s))) {
+        Some((key, (span, value))) => Source { file: &study.file, text: &study.text }.error(
+            Some(span),
+            &e.key,
+            format!("{} (axis `{key}` = {value}, point {point}, on the base world {})", e.message, study.base_name),
+        ),
+        None => {
+            let values: Vec<String> = study.points[point].iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let values = if values.is_empty() { String::new() } else { format!(": {}", values.join(", ")) };
+            WorldError { line: 0, column: 0, message: format!("{} (point {point}{values})", e.message), ..e }
+        }
+    }
 }
 
 #[cfg(test)]

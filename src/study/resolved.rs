@@ -8,6 +8,7 @@
 //! Run `i` is point `i / seeds` with seed `base_seed + i mod seeds`
 //! ([`Study::run_at`]).
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use crate::sim::PlantKind;
@@ -18,6 +19,17 @@ pub struct Axis {
     /// Dotted world key, e.g. `formation.agents`.
     pub key: String,
     pub values: Vec<toml::Value>,
+    /// Where each value is in the study file (byte ranges): one per value
+    /// of a `values` list, one for a whole `range`.
+    pub spans: Vec<Range<usize>>,
+}
+
+impl Axis {
+    /// Where value `k` is in the study file.
+    #[must_use]
+    pub fn span(&self, k: usize) -> Range<usize> {
+        self.spans.get(k).or(self.spans.last()).cloned().unwrap_or(0..0)
+    }
 }
 
 /// Monte Carlo sampling: `count` points, each key uniform in its interval.
@@ -27,6 +39,8 @@ pub struct Sample {
     pub seed: u64,
     /// (key, low, high), in key order.
     pub uniform: Vec<(String, f64, f64)>,
+    /// Where `[sample] uniform` is in the study file.
+    pub span: Range<usize>,
 }
 
 /// One figure: a metric's median against an axis, one line per group.
@@ -86,6 +100,32 @@ impl Study {
     #[must_use]
     pub fn file_name(&self) -> String {
         Path::new(&self.file).file_name().map_or_else(|| self.file.clone(), |n| n.to_string_lossy().into_owned())
+    }
+
+    /// Point `point`'s value of axis `axis`, by index into its values:
+    /// the grid's last axis varies fastest, and each grid point is taken
+    /// with every sampled point in turn.
+    #[must_use]
+    pub fn value_index(&self, point: usize, axis: usize) -> usize {
+        let grid = self.sample.as_ref().map_or(point, |s| point / s.count.max(1));
+        let faster: usize = self.axes[axis + 1..].iter().map(|a| a.values.len().max(1)).product();
+        (grid / faster) % self.axes[axis].values.len().max(1)
+    }
+
+    /// Where point `point`'s value of the varied key `key` is in the
+    /// study file, and the value as written there.
+    #[must_use]
+    pub fn value_source(&self, point: usize, key: &str) -> Option<(Range<usize>, String)> {
+        if let Some(a) = self.axes.iter().position(|a| a.key == key) {
+            let k = self.value_index(point, a);
+            return Some((self.axes[a].span(k), self.axes[a].values[k].to_string()));
+        }
+        let sample = self.sample.as_ref()?;
+        sample.uniform.iter().any(|u| u.0 == key).then(|| {
+            let value =
+                self.points[point].iter().find(|(k, _)| k == key).map_or_else(String::new, |(_, v)| v.to_string());
+            (sample.span.clone(), value)
+        })
     }
 
     /// Run `index`'s point and seed.

@@ -48,18 +48,25 @@ pub fn load(path: &std::path::Path) -> Result<Scenario, WorldError> {
 
 /// Reads and resolves a world file, with command-line overrides.
 pub fn load_with(path: &std::path::Path, overrides: Overrides) -> Result<Scenario, WorldError> {
+    let bytes = read_bounded(path, "world")?;
+    parse_bytes(&bytes, &path.display().to_string(), overrides)
+}
+
+/// A world or study file's bytes, refused past [`MAX_WORLD_BYTES`]: at
+/// most one byte past the limit is read, whatever the file claims to be
+/// (a device, a pipe, a file growing while read). `what` names the file
+/// in errors ("world", "study").
+pub fn read_bounded(path: &std::path::Path, what: &str) -> Result<Vec<u8>, WorldError> {
     let file = path.display().to_string();
     let fail = |message: String| WorldError { file: file.clone(), line: 0, column: 0, key: String::new(), message };
-    // Read at most one byte past the limit, whatever the file claims to be
-    // (a device, a pipe, a file growing while read).
-    let reader = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+    let reader = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the {what} file: {e}")))?;
     let mut bytes = Vec::new();
     std::io::Read::read_to_end(&mut std::io::Read::take(reader, MAX_WORLD_BYTES as u64 + 1), &mut bytes)
-        .map_err(|e| fail(format!("cannot read the world file: {e}")))?;
+        .map_err(|e| fail(format!("cannot read the {what} file: {e}")))?;
     if bytes.len() > MAX_WORLD_BYTES {
-        return Err(fail(format!("the file is larger than {MAX_WORLD_BYTES} bytes, the limit for world files")));
+        return Err(fail(format!("the file is larger than {MAX_WORLD_BYTES} bytes, the limit for {what} files")));
     }
-    parse_bytes(&bytes, &file, overrides)
+    Ok(bytes)
 }
 
 /// Resolves a world file's bytes; `file` names it in errors.

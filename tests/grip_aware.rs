@@ -112,8 +112,8 @@ fn on_skid_the_aware_law_keeps_its_grip_and_both_plants_agree() {
         skidding.max_slip
     );
     assert!(physics.max_slip < 0.01, "max_slip {}", physics.max_slip);
-    assert!((cov(&physics) - cov(&kinematic)).abs() < 0.005);
-    assert!(cov(&physics) > 0.9);
+    assert!((cov(&physics) - cov(&kinematic)).abs() < 0.01);
+    assert!(cov(&physics) > 0.95);
     // Without it the shared tyre budget starves the paper's law.
     assert!(skidding.max_slip > 0.5 && cov(&skidding) < cov(&physics) - 0.2);
 }
@@ -172,4 +172,29 @@ fn the_unicycles_force_and_yaw_moment_share_one_ellipse() {
             assert!(on_edge > 1000, "the paper's law never reached the grip");
         }
     }
+}
+
+/// Why skid.toml keeps less than ideal grip's 1.0 whatever the law: the
+/// lateral grip binds. The paper's law on ideal grip, bounded to |u| ≤ μg
+/// and a turn rate at which v·ω ≤ μg at V_max (28°/s), keeps much less
+/// than with twice that turn rate (v·ω ≤ μg only at V_min).
+#[test]
+fn on_skid_the_lateral_grip_is_what_binds() {
+    let base = world("skid.toml");
+    let NoSlip::Friction { mu } = base.agent.no_slip else { panic!("skid.toml is not a friction world") };
+    let boxed = |turn_rate_max: f64| {
+        let mut s = base.clone();
+        s.agent.no_slip = NoSlip::Ideal;
+        s.agent.limits.accel_max = mu * GRAVITY;
+        s.agent.limits.turn_rate_max = turn_rate_max;
+        record(&s, PlantKind::Kinematic).0.coverage_settled.unwrap()
+    };
+    let g = mu * GRAVITY;
+    let (tight, loose) = (boxed(g / base.agent.limits.speed_max), boxed(g / base.agent.limits.speed_min));
+    println!(
+        "skid on ideal grip, |u| ≤ μg: |ω| ≤ {:.0}°/s keeps {tight:.3}, |ω| ≤ {:.0}°/s keeps {loose:.3}",
+        (g / base.agent.limits.speed_max).to_degrees(),
+        (g / base.agent.limits.speed_min).to_degrees()
+    );
+    assert!(tight < 0.85 && loose > 0.99, "{tight} {loose}");
 }

@@ -33,8 +33,8 @@ const GOLDEN: [(&str, &str, u64); 14] = [
     ("ring-slow-target", "physics", 0xacb5_022e_d404_2fc9),
     ("ring-slow-target", "kinematic", 0x65f4_e2e8_f43f_1f78),
     // Friction: changed by issue 24, as obstacles.
-    ("skid", "physics", 0xd8da_baf4_50f4_cde8),
-    ("skid", "kinematic", 0x7bd1_f792_62c1_7744),
+    ("skid", "physics", 0x6b01_55be_82d9_dd05),
+    ("skid", "kinematic", 0xb0ec_eeb6_ef34_a9af),
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {

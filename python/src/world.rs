@@ -11,11 +11,11 @@ use std::path::PathBuf;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 
 use vigil::world::{self, Overrides, Scenario, WorldError as CoreWorldError};
 
-use crate::convert::{json_to_py, py_to_toml};
+use crate::convert::{Budget, ValueError, json_to_py, py_to_toml};
 use crate::errors::{guarded, world_error};
 
 /// A resolved world (immutable).
@@ -53,6 +53,23 @@ impl World {
     }
 }
 
+/// What `with_values` errors name as their file.
+const WITH_VALUES: &str = "with_values";
+
+/// An error at `key` of `file` with no line (values given from Python).
+fn bound_error(file: &str, key: &str, message: String) -> CoreWorldError {
+    CoreWorldError { file: file.to_owned(), line: 0, column: 0, key: key.to_owned(), message }
+}
+
+/// A value that could not become TOML: `WorldError` for a world file's
+/// bounds, the Python error as it is otherwise.
+fn value_error(py: Python<'_>, file: &str, e: ValueError) -> PyErr {
+    match e {
+        ValueError::Bound { key, message } => world_error(py, &bound_error(file, &key, message)),
+        ValueError::Other(e) => e,
+    }
+}
+
 #[pymethods]
 impl World {
     /// Reads and validates a world file (as `vigil check`).
@@ -60,57 +77,76 @@ impl World {
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         guarded(|| {
             let name = path.display().to_string();
-            let scenario = world::load(&path).map_err(|e| world_error(py, &e))?;
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                world_error(
-                    py,
-                    &CoreWorldError {
-                        file: name.clone(),
-                        line: 0,
-                        column: 0,
-                        key: String::new(),
-                        message: format!("cannot read the world file: {e}"),
-                    },
-                )
-            })?;
+            // Read once, under the command line's bound.
+            let bytes = world::read_bounded(&path, "world").map_err(|e| world_error(py, &e))?;
+            let scenario = world::parse_bytes(&bytes, &name, Overrides::default()).map_err(|e| world_error(py, &e))?;
+            let text = String::from_utf8(bytes).map_err(|e| PyValueError::new_err(e.to_string()))?;
             Ok(Self { text, name, scenario })
         })
     }
 
-    /// A world from TOML text; `name` names it in errors.
+    /// A world from TOML text; `name` names it in errors. Text over the
+    /// world file's bound is refused before it is copied.
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>".to_owned()))]
-    fn from_toml(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
-        guarded(|| Self::parse(py, text, name))
+    fn from_toml(py: Python<'_>, text: &Bound<'_, PyString>, name: String) -> PyResult<Self> {
+        guarded(|| {
+            // Counted in characters before it is copied (UTF-8 is longer).
+            let too_long = |bytes: usize| bytes > world::MAX_WORLD_BYTES;
+            let chars = text.len()?;
+            let text = if too_long(chars) { std::borrow::Cow::Borrowed("") } else { text.to_cow()? };
+            if too_long(chars) || too_long(text.len()) {
+                let size =
+                    if too_long(chars) { format!("{chars} characters") } else { format!("{} bytes", text.len()) };
+                let message =
+                    format!("the text is {size}; world files are limited to {} bytes", world::MAX_WORLD_BYTES);
+                return Err(world_error(py, &bound_error(&name, "", message)));
+            }
+            Self::parse(py, text.into_owned(), name)
+        })
     }
 
-    /// A world from a dict shaped like the TOML file.
+    /// A world from a dict shaped like the TOML file, within a world file's
+    /// size and depth.
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
         guarded(|| {
-            let value = py_to_toml(d.as_any(), "")?;
+            let value = py_to_toml(d.as_any(), "", &mut Budget::new()).map_err(|e| value_error(py, "<dict>", e))?;
             let text = toml::to_string(&value).map_err(|e| PyValueError::new_err(format!("not a world: {e}")))?;
             Self::parse_generated(py, text, "<dict>".to_owned())
         })
     }
 
-    /// A copy with values set at dotted keys, as studies set them.
+    /// A copy with values set at dotted keys, as studies set them. Errors
+    /// the values cause are located at them: "with_values: `world.dt`: …".
     fn with_values(&self, py: Python<'_>, values: &Bound<'_, PyDict>) -> PyResult<Self> {
         guarded(|| {
             let mut table: toml::Table =
                 toml::from_str(&self.text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let mut budget = Budget::new();
+            let mut keys = Vec::with_capacity(values.len());
             for (k, v) in values.iter() {
                 let key: String = k.extract()?;
-                let value = py_to_toml(&v, &key)?;
-                vigil::study::points::set(&mut table, &key, value).map_err(|m| {
-                    world_error(
-                        py,
-                        &CoreWorldError { file: self.name.clone(), line: 0, column: 0, key: key.clone(), message: m },
-                    )
-                })?;
+                let value = py_to_toml(&v, &key, &mut budget).map_err(|e| value_error(py, WITH_VALUES, e))?;
+                vigil::study::points::set(&mut table, &key, value)
+                    .map_err(|m| world_error(py, &bound_error(WITH_VALUES, &key, m)))?;
+                keys.push(key);
             }
             let text = toml::to_string(&table).map_err(|e| PyValueError::new_err(e.to_string()))?;
-            Self::parse_generated(py, text, self.name.clone())
+            let scenario = world::parse(&text, &self.name, Overrides::default()).map_err(|e| {
+                // The base world is valid: the values made the error. At the
+                // one it names, or (a rule between keys) at all of them.
+                let names = |k: &str| {
+                    e.key == k || e.key.starts_with(&format!("{k}.")) || k.starts_with(&format!("{}.", e.key))
+                };
+                let file = if keys.iter().any(|k| !e.key.is_empty() && names(k)) {
+                    WITH_VALUES.to_owned()
+                } else {
+                    format!("{WITH_VALUES} ({}) on {}", keys.join(", "), self.name)
+                };
+                world_error(py, &CoreWorldError { file, line: 0, column: 0, ..e })
+            })?;
+            Ok(Self { text, name: self.name.clone(), scenario })
         })
     }
 

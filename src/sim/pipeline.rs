@@ -271,7 +271,7 @@ impl Pipeline {
             // Within the tyres' grip, as the limits: every command, the
             // law's or one given from outside.
             if let Some(grip) = grip.as_ref() {
-                command = grip.saturate(command, speed, plant.agents().turn_rate(i), dt);
+                command = grip.saturate(command, speed, plant.agents().turn_rate(i), dt, limits.speed_min);
             }
             // 7. The actuators.
             plant.actuate(i, &command);

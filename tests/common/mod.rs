@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod mutate;
+
 use vigil::formation::{AgentState, Leaders, Maneuver, Path, UnicycleTrack};
 use vigil::geometry::Vec2;
 use vigil::rng::Rng;

@@ -6,9 +6,14 @@
 
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
+
+mod common;
+
+use common::poses::Poses;
+use common::tyre::contact_free_changes;
 use vigil::formation::grip::GRAVITY;
-use vigil::sim::run::{Observer, PlantKind, run};
-use vigil::sim::{StepView, Summary};
+use vigil::sim::Summary;
+use vigil::sim::run::{PlantKind, run};
 use vigil::world::{GripMode, NoSlip, Scenario};
 
 fn world(name: &str) -> Scenario {
@@ -16,21 +21,6 @@ fn world(name: &str) -> Scenario {
     let mut s = vigil::world::load(&path).unwrap();
     s.record_every = 1;
     s
-}
-
-/// One agent's pose: x, y (m), θ (rad).
-type Pose = (f64, f64, f64);
-
-/// Every step's time (s) and each agent's pose.
-#[derive(Default)]
-struct Poses(Vec<(f64, Vec<Pose>)>);
-
-impl Observer for Poses {
-    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
-        let poses = (0..view.x.len()).map(|i| (view.x[i], view.y[i], view.heading.angle(i))).collect();
-        self.0.push((view.time, poses));
-        Ok(())
-    }
 }
 
 fn record(s: &Scenario, plant: PlantKind) -> (Summary, Poses) {
@@ -145,22 +135,14 @@ fn the_unicycles_force_and_yaw_moment_share_one_ellipse() {
         let (mass, inertia) = plant.mass_properties();
         let (force_max, moment_max) = (mu * mass * GRAVITY, mu * mass * GRAVITY * s.agent.radius);
         let (n, dt) = (plant.len(), plant.dt());
-        let (mut worst, mut on_edge, mut steps) = (0.0_f64, 0usize, 0usize);
-        for _ in 0..((s.duration / dt).round() as usize) {
-            let before: Vec<_> = (0..n).map(|i| (plant.velocity(i), plant.turn_rate(i))).collect();
-            plant.step();
-            if plant.contacts_started() > 0 || plant.proximity().min_separation() < 0.01 {
-                continue;
-            }
-            steps += 1;
-            for (i, &(v0, w0)) in before.iter().enumerate() {
-                let force = mass * (plant.velocity(i) - v0).norm() / dt / force_max;
-                let moment = inertia * (plant.turn_rate(i) - w0) / dt / moment_max;
-                let used = force.hypot(moment);
-                worst = worst.max(used);
-                on_edge += usize::from(used > 0.99);
-            }
-        }
+        let (mut worst, mut on_edge) = (0.0_f64, 0usize);
+        let steps = contact_free_changes(&mut plant, (s.duration / dt).round() as usize, |_, _, dv, dw| {
+            let force = mass * dv.norm() / dt / force_max;
+            let moment = inertia * dw / dt / moment_max;
+            let used = force.hypot(moment);
+            worst = worst.max(used);
+            on_edge += usize::from(used > 0.99);
+        });
         println!(
             "skid, {grip:?}: force and moment up to {worst:.4} of the ellipse; {:.1} % of agent-steps within 1 % of it \
              ({steps} contact-free steps)",

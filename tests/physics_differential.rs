@@ -5,23 +5,13 @@
 //! from positions and headings at every step, as trajectory.csv has them).
 
 use std::path::Path;
-use vigil::sim::run::{Observer, PlantKind, run};
-use vigil::sim::{StepView, Summary};
 
-/// One agent's pose: x, y (m), θ (rad).
-type Pose = (f64, f64, f64);
+mod common;
 
-/// Every recorded step's time (s) and poses, by agent.
-#[derive(Default)]
-struct Poses(Vec<(f64, Vec<Pose>)>);
-
-impl Observer for Poses {
-    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
-        let poses = (0..view.x.len()).map(|i| (view.x[i], view.y[i], view.heading.angle(i))).collect();
-        self.0.push((view.time, poses));
-        Ok(())
-    }
-}
+use common::poses::Poses;
+use common::tyre::contact_free_changes;
+use vigil::sim::Summary;
+use vigil::sim::run::{PlantKind, run};
 
 /// The hexagon on `plant`, on a differential drive of `track` (m) or the
 /// paper's unicycle, recorded at every step.
@@ -93,29 +83,21 @@ fn each_wheel_keeps_within_its_share_of_the_grip() {
     let mut plant = vigil::sim::run::physics_plant(&scenario).unwrap();
     let (mass, inertia) = plant.mass_properties();
     let share = 0.5 * mu * mass * vigil::sim::physics::GRAVITY;
-    let (n, dt) = (plant.len(), plant.dt());
-    let (mut worst, mut steps) = (0.0_f64, 0usize);
-    for _ in 0..((scenario.duration / dt).round() as usize) {
-        let before: Vec<_> = (0..n).map(|i| (plant.velocity(i), plant.turn_rate(i))).collect();
-        plant.step();
-        if plant.contacts_started() > 0 || plant.proximity().min_separation() < 0.01 {
-            continue;
+    let dt = plant.dt();
+    let mut worst = 0.0_f64;
+    let steps = contact_free_changes(&mut plant, (scenario.duration / dt).round() as usize, |plant, i, dv, dw| {
+        let d = mass * dv;
+        let heading = plant.agent(i).heading;
+        let (h, l) = (
+            vigil::geometry::Vec2::new(heading.cos(), heading.sin()),
+            vigil::geometry::Vec2::new(-heading.sin(), heading.cos()),
+        );
+        let yaw = inertia * dw / track;
+        for side in [1.0, -1.0] {
+            let wheel = (0.5 * d.dot(&h) + side * yaw).hypot(0.5 * d.dot(&l)) / dt;
+            worst = worst.max(wheel / share);
         }
-        steps += 1;
-        for (i, &(v0, w0)) in before.iter().enumerate() {
-            let d = mass * (plant.velocity(i) - v0);
-            let heading = plant.agent(i).heading;
-            let (h, l) = (
-                vigil::geometry::Vec2::new(heading.cos(), heading.sin()),
-                vigil::geometry::Vec2::new(-heading.sin(), heading.cos()),
-            );
-            let yaw = inertia * (plant.turn_rate(i) - w0) / track;
-            for side in [1.0, -1.0] {
-                let wheel = (0.5 * d.dot(&h) + side * yaw).hypot(0.5 * d.dot(&l)) / dt;
-                worst = worst.max(wheel / share);
-            }
-        }
-    }
+    });
     println!(
         "μ = {mu}, track {track} m: each wheel's force up to {worst:.4}× its share μ·m·g/2 ({steps} contact-free steps)"
     );

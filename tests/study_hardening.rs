@@ -5,17 +5,14 @@
 //! checks every point without running it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn vigil(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vigil")).args(args).output().expect("vigil runs")
-}
+mod common;
+
+use common::cli::vigil;
 
 fn scratch(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vigil-study-hardening-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::cli::scratch("study-hardening", tag)
 }
 
 /// `study.toml` in `dir` on the naive ring (shortened to 12 s), with `axes`.

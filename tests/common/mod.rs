@@ -1,7 +1,10 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod mutate;
+pub mod poses;
+pub mod tyre;
 
 use vigil::formation::{AgentState, Leaders, Maneuver, Path, UnicycleTrack};
 use vigil::geometry::Vec2;

@@ -10,6 +10,7 @@
 //! | [`small_angle`] | sin, cos, tan and atan of a step's small turn angles, by series |
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
+//! | [`navigation`] | navigation tasks: the go-to-goal law, generated antipodal and crossing tasks, start jitter |
 //! | [`safety`] | the safety filter: barrier constraints, the per-agent problem and its exact solver, deadlocks; its own obstacle shapes |
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
@@ -30,6 +31,7 @@ pub mod cli;
 pub mod formation;
 pub mod fs;
 pub mod geometry;
+pub mod navigation;
 pub mod report;
 pub mod rng;
 pub mod safety;

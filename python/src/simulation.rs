@@ -69,10 +69,7 @@ impl Simulation {
 }
 
 fn recorder_for(s: &Scenario) -> MetricsRecorder {
-    MetricsRecorder::new(s.dt, s.settle_time).ring_radius(vigil::sim::run::ring_radius(s)).events(
-        s.events.iter().map(|e| (e.at, e.kind.name(), e.kind.agent())).collect(),
-        vigil::sim::run::revolution(s),
-    )
+    vigil::sim::run::recorder(s)
 }
 
 #[pymethods]

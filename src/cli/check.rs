@@ -141,16 +141,26 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
             r.case.as_ref().map_or(String::new(), |c| format!(", case {c}"))
         );
     }
-    say!(
-        out,
-        "  slots (d m, α°): {}",
-        s.slots
-            .iter()
-            .take(12)
-            .map(|sl| format!("({}, {})", sl.distance, angle_deg(sl.alpha)))
-            .collect::<Vec<_>>()
-            .join(" ")
-    );
+    if let Some(n) = &s.navigation {
+        say!(
+            out,
+            "  navigation: {} agents to their goals (the go-to-goal law), arrived within {} m: {}",
+            n.goals.len(),
+            n.tolerance,
+            n.goals.iter().take(12).map(|g| format!("({:.3}, {:.3})", g.x, g.y)).collect::<Vec<_>>().join(" ")
+        );
+    } else {
+        say!(
+            out,
+            "  slots (d m, α°): {}",
+            s.slots
+                .iter()
+                .take(12)
+                .map(|sl| format!("({}, {})", sl.distance, angle_deg(sl.alpha)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
     if s.slots.len() > 12 {
         say!(out, "  … and {} more", s.slots.len() - 12);
     }

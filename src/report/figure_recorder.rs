@@ -82,6 +82,8 @@ impl FigureRecorder {
                 })
                 .collect(),
             filter_marks: s.safety.map(|_| Vec::new()),
+            goals: s.navigation.as_ref().map_or_else(Vec::new, |n| n.goals.clone()),
+            goal_tolerance: s.navigation.as_ref().map_or(0.0, |n| n.tolerance),
             ..FigureData::default()
         };
         Self {
@@ -115,6 +117,8 @@ impl Observer for FigureRecorder {
             }
             match &v.target {
                 Some(t) => d.target_path.push(t.position),
+                // A navigation task's leaders are a placeholder: not drawn.
+                None if !d.goals.is_empty() => {}
                 None => d.leader_path.push(leaders.first.position),
             }
             if let Some(e) = &v.estimate {
@@ -134,8 +138,12 @@ impl Observer for FigureRecorder {
             rows |= 1 << i;
         }
         let count = sees.iter().filter(|&&s| s).count() as u32;
-        let worst_distance =
-            v.distance_error.iter().zip(v.slot_distance).map(|(e, dist)| (e / dist).abs()).fold(0.0, f64::max);
+        let worst_distance = if d.goals.is_empty() {
+            v.distance_error.iter().zip(v.slot_distance).map(|(e, dist)| (e / dist).abs()).fold(0.0, f64::max)
+        } else {
+            // A navigation task: the distance to the goal, m.
+            v.distance_error.iter().map(|e| e.abs()).fold(0.0, f64::max)
+        };
         let worst_angle = v.angle_error.iter().map(|e| e.abs().to_degrees()).fold(0.0, f64::max);
         if self.filled == 0 {
             d.times.push(v.time);

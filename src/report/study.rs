@@ -93,8 +93,12 @@ pub fn timing_csv(records: &[RunRecord]) -> String {
 pub fn point_values(study: &Study, records: &[RunRecord], metric: &str) -> Vec<Vec<f64>> {
     let mut values = vec![Vec::new(); study.points.len()];
     for r in records.iter().filter(|r| r.status == Status::Ok) {
-        if let Some(v) =
-            r.metrics.as_ref().and_then(|m| m.get(metric)).and_then(Value::as_f64).filter(|v| v.is_finite())
+        if let Some(v) = r
+            .metrics
+            .as_ref()
+            .and_then(|m| m.get(metric))
+            .and_then(|v| v.as_f64().or_else(|| v.as_bool().map(f64::from)))
+            .filter(|v| v.is_finite())
         {
             values[study.run_at(r.index).0].push(v);
         }

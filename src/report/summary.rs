@@ -52,7 +52,8 @@ pub fn check_expectations(summary: &Summary, expect: &[Expectation]) -> Vec<Chec
     expect
         .iter()
         .map(|e| {
-            let actual = metrics.get(&e.key).and_then(Value::as_f64);
+            // `success` is a bool: 1 or 0 against its bound.
+            let actual = metrics.get(&e.key).and_then(|v| v.as_f64().or_else(|| v.as_bool().map(f64::from)));
             let met = actual.is_some_and(|a| match e.bound {
                 Bound::Min => a >= e.value,
                 Bound::Max => a <= e.value,

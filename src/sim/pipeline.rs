@@ -51,6 +51,7 @@ use crate::formation::{
     AgentState, Command, Controls, Grip, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
+use crate::navigation::GoalLaw;
 use crate::world::EventKind;
 
 /// What the law reads of a plant's agents.
@@ -147,6 +148,9 @@ pub(crate) struct Pipeline {
     pub limits: Limits,
     /// The tyres' grip, when the law knows it (`[controller] grip = "aware"`).
     pub grip: Option<Grip>,
+    /// A navigation task's law: each agent to its slot point, its goal
+    /// (None: the formation law).
+    pub goal_law: Option<GoalLaw>,
     /// The law's commands between its ticks and the actuators.
     pub delay: CommandDelay,
     /// What each law reads of its agent, besides the truth.
@@ -202,7 +206,7 @@ impl Pipeline {
     /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
-        let Self { law, limits, grip, delay, noise, leader_now: leaders, ring, safety, .. } = self;
+        let Self { law, limits, grip, goal_law, delay, noise, leader_now: leaders, ring, safety, .. } = self;
         let run_law = stages == Stages::FromLaw;
         let timing = delay.timing();
         let tick = run_law && timing.is_tick(step);
@@ -235,7 +239,22 @@ impl Pipeline {
             // and, at a tick, the command for what the agent believes.
             if run_law {
                 let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
-                let offered = if tick && noise.is_none() {
+                let offered = if let Some(goal_law) = goal_law {
+                    // A navigation task: the slot point is the goal.
+                    let goal = slot.point(leaders).position;
+                    if P::KEEPS_ERRORS {
+                        let at = plant.agents().law_state(i).position;
+                        plant.keep_error(i, (goal - at).norm(), 0.0);
+                    }
+                    tick.then(|| {
+                        let s = if noise.is_none() {
+                            plant.agents().law_state(i)
+                        } else {
+                            plant.agents().believed_state(i, &noise.draw(i))
+                        };
+                        limits.saturate(goal_law.command(s.position, s.sin_cos, s.speed, goal), s.speed, hold)
+                    })
+                } else if tick && noise.is_none() {
                     let (wanted, error) = law.evaluate(&slot, &plant.agents().law_state(i), leaders);
                     if P::KEEPS_ERRORS {
                         keep_law_error(plant, i, &slot, error);

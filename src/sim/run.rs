@@ -18,6 +18,7 @@ use super::physics::{AgentBody, BuildError, PhysicsPlant};
 use super::timing::ControlTiming;
 use crate::formation::grip::Tyres;
 use crate::formation::{Grip, Path};
+use crate::navigation::GoalLaw;
 use crate::world::{DriveKind, GripMode, NoSlip, Scenario};
 
 /// Which plant integrates the agents.
@@ -156,6 +157,29 @@ pub fn grip(s: &Scenario) -> Option<Grip> {
     }
 }
 
+/// The metrics recorder for a scenario: its settling, ring, events and
+/// navigation task.
+#[must_use]
+pub fn recorder(s: &Scenario) -> MetricsRecorder {
+    let recorder = MetricsRecorder::new(s.dt, s.settle_time)
+        .ring_radius(ring_radius(s))
+        .events(s.events.iter().map(|e| (e.at, e.kind.name(), e.kind.agent())).collect(), revolution(s));
+    match &s.navigation {
+        Some(n) => recorder.navigation(
+            s.initial.iter().map(|z| crate::geometry::Vec2::new(z.x, z.y)).collect(),
+            n.goals.clone(),
+            n.tolerance,
+        ),
+        None => recorder,
+    }
+}
+
+/// A navigation task's go-to-goal law (None: a formation).
+#[must_use]
+pub fn goal_law(s: &Scenario) -> Option<GoalLaw> {
+    s.navigation.as_ref().map(|n| GoalLaw::new(s.agent.limits.speed_max, s.agent.limits.accel_max, n.tolerance))
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
@@ -171,6 +195,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
         })
         .no_slip(a.no_slip)
         .grip(grip(s))
+        .goal_law(goal_law(s))
         .timing(timing(s))
         .noise(noise(s), s.seed)
         .dt(s.dt);
@@ -216,6 +241,7 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits)
         .drive_train(train)
         .grip(grip(s))
+        .goal_law(goal_law(s))
         .timing(timing(s))
         .noise(noise(s), s.seed);
     for (slot, state) in s.slots.iter().zip(&s.initial) {
@@ -231,7 +257,7 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
     if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
         plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);
     }
-    let mut probe = KinematicProbe::new(s.agent.radius, s.agent.safety_distance);
+    let mut probe = KinematicProbe::new(s.agent.radius, s.agent.safety_distance).navigation(s.navigation.is_some());
     if let Some(sensor) = s.agent.sensor {
         probe = probe.sensor(sensor);
     }
@@ -287,10 +313,7 @@ pub fn run(
 ) -> Result<Summary, RunError> {
     let steps = step_count(scenario);
     let mut sink = Fanout {
-        recorder: MetricsRecorder::new(scenario.dt, scenario.settle_time).ring_radius(ring_radius(scenario)).events(
-            scenario.events.iter().map(|e| (e.at, e.kind.name(), e.kind.agent())).collect(),
-            revolution(scenario),
-        ),
+        recorder: recorder(scenario),
         observer,
         every: scenario.record_every.max(1) as u64,
         step: 0,

@@ -22,8 +22,8 @@ pub mod validate;
 
 pub use error::{Source, WorldError};
 pub use scenario::{
-    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Event, EventKind, Expectation, FailurePolicy, GripMode, NoSlip,
-    Obstacle, RingChoice, Scenario, TargetSpec,
+    AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Event, EventKind, Expectation, FailurePolicy, GripMode, Navigation,
+    NoSlip, Obstacle, RingChoice, Scenario, TargetSpec,
 };
 
 /// Largest world file accepted, bytes.

@@ -22,6 +22,9 @@ pub struct Scenario {
     pub record_every: usize,
     pub agent: AgentSpec,
     pub law: Law,
+    /// `[navigation]` / `[scenario]`: each agent to its goal (its slot
+    /// point), instead of a formation.
+    pub navigation: Option<Navigation>,
     /// `[controller] grip`: whether the law saturates onto its tyres' grip
     /// (with friction; ideal grip has nothing to saturate onto).
     pub grip: GripMode,
@@ -49,6 +52,15 @@ pub struct Scenario {
     /// Bound on |α̇| of a respacing slot, rad/s.
     pub respace_rate: f64,
     pub expect: Vec<Expectation>,
+}
+
+/// A navigation task: agent i to `goals[i]`, arrived within `tolerance`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Navigation {
+    /// One per agent, m.
+    pub goals: Vec<Vec2>,
+    /// m
+    pub tolerance: f64,
 }
 
 /// `[controller] grip`: whether the law knows what its tyres can give.
@@ -292,6 +304,11 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "filter_active_settled",
     "filter_infeasible",
     "filter_deadlocks",
+    "arrived",
+    "success",
+    "arrival_time_mean",
+    "arrival_time_max",
+    "path_efficiency",
     "reversed",
     "steps",
     "agents",
@@ -465,6 +482,10 @@ impl Scenario {
     /// (max(V_min, speed floor) to V_max): agents there cannot settle.
     #[must_use]
     pub fn unreachable_slots(&self) -> Vec<String> {
+        if self.navigation.is_some() {
+            // A navigation task's goals are slots that hold still: no ring speed to reach.
+            return Vec::new();
+        }
         let low = self.agent.limits.speed_min.max(self.law.speed_floor);
         let high = self.agent.limits.speed_max;
         self.slot_speeds()

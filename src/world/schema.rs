@@ -19,7 +19,9 @@ pub struct WorldFile {
     #[serde(default)]
     pub controller: ControllerSection,
     pub target: Option<TargetSection>,
-    pub formation: Spanned<FormationSection>,
+    pub formation: Option<Spanned<FormationSection>>,
+    pub navigation: Option<Spanned<NavigationSection>>,
+    pub scenario: Option<Spanned<ScenarioSection>>,
     pub initial: Option<InitialSection>,
     pub tracking: Option<Spanned<TrackingSection>>,
     pub safety: Option<Spanned<SafetySection>>,
@@ -174,6 +176,35 @@ pub struct FormationSection {
     pub respace_rate_deg_s: Option<Number>,
 }
 
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationSection {
+    pub goals: Option<Spanned<Vec<Spanned<[f64; 2]>>>>,
+    /// m
+    pub tolerance: Option<Number>,
+    /// `"goal"`.
+    pub law: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSection {
+    /// `"antipodal"` or `"crossing"`.
+    pub kind: Spanned<String>,
+    pub agents: Spanned<i64>,
+    /// m, antipodal.
+    pub radius: Option<Number>,
+    /// m, crossing.
+    pub width: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JitterSection {
+    pub position: Option<Number>,
+    pub heading_deg: Option<Number>,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SlotSection {
@@ -199,6 +230,7 @@ pub struct InitialSection {
     pub region: Option<Spanned<RegionSection>>,
     pub speed: Option<Number>,
     pub poses: Option<Spanned<Vec<Spanned<PoseSection>>>>,
+    pub jitter: Option<Spanned<JitterSection>>,
 }
 
 #[derive(Debug, Deserialize)]

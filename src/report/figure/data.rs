@@ -51,9 +51,14 @@ pub struct FigureData {
     pub seen_rows: Vec<u64>,
     /// Per recorded time, how many agents saw the target.
     pub seen_count: Vec<u32>,
-    /// Per recorded time, the largest |distance error| / dᵢ and |angle error| (deg).
+    /// Per recorded time, the largest |distance error| / dᵢ and |angle error|
+    /// (deg); for a navigation task the largest distance to a goal (m) and 0.
     pub errors: Vec<(f64, f64)>,
     pub has_target: bool,
+    /// A navigation task's goals, one per agent (empty for a formation),
+    /// and its arrival tolerance, m.
+    pub goals: Vec<Vec2>,
+    pub goal_tolerance: f64,
     pub settle_time: f64,
     /// `[[event]]`s: time (s) and a label, marked on the timeline.
     pub events: Vec<(f64, String)>,

@@ -67,6 +67,26 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) {
             "virtual leaders",
         ));
     }
+    if !data.goals.is_empty() {
+        // A navigation task: goals instead of leaders.
+        items.retain(|(_, label)| *label != "VL1 path" && *label != "virtual leaders");
+        items.push((
+            |x, y| {
+                format!(
+                    r##"<path d="M{},{}L{},{}M{},{}L{},{}" stroke="#444" stroke-width="1.6"/>"##,
+                    x + 6.0,
+                    y - 4.0,
+                    x + 14.0,
+                    y + 4.0,
+                    x + 6.0,
+                    y + 4.0,
+                    x + 14.0,
+                    y - 4.0
+                )
+            },
+            "goals",
+        ));
+    }
     items.push((
         |x, y| format!(r##"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="#1f77b4"/>"##, x + 20.0),
         "agent trajectories",

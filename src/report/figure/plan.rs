@@ -38,6 +38,7 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) -> f64 {
         .copied()
         .chain(data.target_path.iter().copied())
         .chain(data.leader_path.iter().copied())
+        .chain(data.goals.iter().copied())
         .chain(data.estimate_path.iter().copied())
         .chain(snapshot_points)
         .chain(obstacle_points)
@@ -85,6 +86,24 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) -> f64 {
             svg,
             r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="0.8" stroke-opacity="0.7"/>"#,
             view.polyline(path),
+            PALETTE[i % PALETTE.len()]
+        );
+    }
+    // A navigation task's goals: a cross in each agent's colour.
+    let arm = 4.0;
+    for (i, g) in data.goals.iter().enumerate() {
+        let (x, y) = (view.x(*g), view.y(*g));
+        let _ = writeln!(
+            svg,
+            r#"<path d="M{:.1},{:.1}L{:.1},{:.1}M{:.1},{:.1}L{:.1},{:.1}" stroke="{}" stroke-width="1.6"/>"#,
+            x - arm,
+            y - arm,
+            x + arm,
+            y + arm,
+            x - arm,
+            y + arm,
+            x + arm,
+            y - arm,
             PALETTE[i % PALETTE.len()]
         );
     }

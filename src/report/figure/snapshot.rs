@@ -54,7 +54,8 @@ pub(super) fn draw(
             );
         }
     }
-    if snap.target.is_none() && snap.agents.len() > 2 {
+    let navigating = !data.goals.is_empty();
+    if snap.target.is_none() && snap.agents.len() > 2 && !navigating {
         // The formation's outline: agents in order of bearing from VL1 (Fig. 2's polygon).
         let centre = snap.leaders[0];
         let mut ring: Vec<Vec2> = snap.agents.iter().map(|a| a.position).collect();
@@ -87,7 +88,7 @@ pub(super) fn draw(
             view.x(t),
             view.y(t) + 3.0
         );
-    } else {
+    } else if !navigating {
         for l in snap.leaders {
             let _ = writeln!(
                 svg,

@@ -122,6 +122,8 @@ pub fn document(d: &ReplayData, plant: &str, metrics: &Map<String, Value>) -> Va
         "obstacles": obstacles,
         "events": d.events.iter().map(|(t, kind, agent)| json!({"t": t, "kind": kind, "agent": agent})).collect::<Vec<_>>(),
         "filter": d.has_filter,
+        "navigation": d.goals.is_some(),
+        "goals": d.goals.as_ref().map(|g| g.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()),
         "tracking": d.estimate.is_some(),
         "quanta": {
             "position_m": POSITION_QUANTUM, "angle_deg": ANGLE_QUANTUM_DEG, "speed_m_s": SPEED_QUANTUM,

@@ -119,6 +119,9 @@ pub struct ReplayData {
     pub obstacles: Vec<Obstacle>,
     pub events: Vec<(f64, String, Option<usize>)>,
     pub has_filter: bool,
+    /// A navigation task's goals: its slot points (the leaders are a
+    /// placeholder); None for a formation.
+    pub goals: Option<Vec<Vec2>>,
     pub frames: usize,
     /// µs
     pub time: Stream,
@@ -171,6 +174,7 @@ impl ReplayRecorder {
             obstacles: s.obstacles.clone(),
             events: s.events.iter().map(|e| (e.at, e.kind.name().to_owned(), e.kind.agent())).collect(),
             has_filter: s.safety.is_some(),
+            goals: s.navigation.as_ref().map(|n| n.goals.clone()),
             frames: 0,
             time: Stream::default(),
             agent_count: Stream::default(),

@@ -40,6 +40,7 @@ use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
 use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Leaders, Limits, Path, Slot};
 use crate::geometry::Vec2;
+use crate::navigation::GoalLaw;
 use crate::safety::Settings;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
@@ -78,6 +79,7 @@ impl KinematicPlant {
                 law,
                 limits,
                 grip: None,
+                goal_law: None,
                 delay: CommandDelay::new(ControlTiming::default(), 0),
                 noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
                 sensing: None,
@@ -149,6 +151,14 @@ impl KinematicPlant {
     #[must_use]
     pub fn grip(mut self, grip: Option<Grip>) -> Self {
         self.pipeline.grip = grip;
+        self
+    }
+
+    /// Each agent drives to its slot point, its goal, by `law` (a
+    /// navigation task; default: the formation law).
+    #[must_use]
+    pub fn goal_law(mut self, law: Option<GoalLaw>) -> Self {
+        self.pipeline.goal_law = law;
         self
     }
 

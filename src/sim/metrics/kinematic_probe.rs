@@ -37,6 +37,8 @@ pub struct KinematicProbe {
     touching: Vec<(u32, u32)>,
     touching_now: Vec<(u32, u32)>,
     proximity: Proximity,
+    /// A navigation task: an agent's distance error is to its goal.
+    navigation: bool,
     slot_distance: Vec<f64>,
     distance_error: Vec<f64>,
     angle_error: Vec<f64>,
@@ -66,6 +68,7 @@ impl KinematicProbe {
             touching: Vec::new(),
             touching_now: Vec::new(),
             proximity: Proximity::new(),
+            navigation: false,
             slot_distance: Vec::new(),
             distance_error: Vec::new(),
             angle_error: Vec::new(),
@@ -80,6 +83,14 @@ impl KinematicProbe {
             turn_rate: Vec::new(),
             accel: Vec::new(),
         }
+    }
+
+    /// A navigation task: each agent's distance error is its distance to
+    /// its slot point, its goal, and its angle error 0.
+    #[must_use]
+    pub fn navigation(mut self, navigation: bool) -> Self {
+        self.navigation = navigation;
+        self
     }
 
     #[must_use]
@@ -168,6 +179,8 @@ impl KinematicProbe {
             let command = plant.commands()[i];
             let (d, e) = match formation_error(&slot, &z, &leaders) {
                 _ if !still && !ring.alive(i) => (0.0, 0.0),
+                // A navigation task: the distance to the goal, its slot point.
+                _ if self.navigation => ((slot.point(&leaders).position - Vec2::new(z.x, z.y)).norm(), 0.0),
                 Ok(e) => (e.distance, e.angle),
                 Err(_) => (-slot.distance, std::f64::consts::PI),
             };

@@ -44,6 +44,7 @@
 //! step, with no dynamic dispatch and no allocation but for a new near
 //! pair, a trajectory row, or a word of event bits every 64 steps.
 
+mod arrival;
 mod clearance;
 mod counts;
 mod coverage;
@@ -63,6 +64,7 @@ pub use kinematic_probe::KinematicProbe;
 pub use trajectory::TrajectoryRow;
 pub use view::{Headings, StepSink, StepView};
 
+use arrival::ArrivalMetrics;
 use clearance::ClearanceMetrics;
 use counts::RunCounts;
 use coverage::CoverageMetrics;
@@ -103,6 +105,12 @@ pub struct Summary {
     pub filter_active_settled: Option<f64>,
     pub filter_infeasible: Option<u64>,
     pub filter_deadlocks: Option<u64>,
+    /// A navigation task's (null for a formation, see `arrival.rs`).
+    pub arrived: Option<u64>,
+    pub success: Option<bool>,
+    pub arrival_time_mean: Option<f64>,
+    pub arrival_time_max: Option<f64>,
+    pub path_efficiency: Option<f64>,
     /// One entry per `[[event]]` (null without events).
     pub events: Option<Vec<EventMetric>>,
     pub reversed: u64,
@@ -127,6 +135,8 @@ pub struct MetricsRecorder {
     /// From the first view with the filter's verdicts (null without `[safety]`).
     safety: Option<SafetyFilterCounts>,
     events: EventCoverage,
+    /// A navigation task's arrivals (None: a formation).
+    arrival: Option<ArrivalMetrics>,
     trajectory: Option<TrajectoryRows>,
 }
 
@@ -147,8 +157,23 @@ impl MetricsRecorder {
             tracking: TrackingMetrics::default(),
             safety: None,
             events: EventCoverage::default(),
+            arrival: None,
             trajectory: None,
         }
+    }
+
+    /// A navigation task: agent i from `starts[i]` to `goals[i]`, arrived within `tolerance`
+    /// (m). Its distance error is then the distance to its goal, and
+    /// `converged_at_s` is when every agent was within the tolerance.
+    #[must_use]
+    pub fn navigation(
+        mut self,
+        starts: Vec<crate::geometry::Vec2>,
+        goals: Vec<crate::geometry::Vec2>,
+        tolerance: f64,
+    ) -> Self {
+        self.arrival = Some(ArrivalMetrics::new(starts, goals, tolerance));
+        self
     }
 
     /// The world's events (time s, kind, agent), measured in `events`;
@@ -193,8 +218,15 @@ impl MetricsRecorder {
                 continue;
             }
             live_agents += 1;
-            all_within &=
-                self.formation.agent(view.distance_error[i], view.angle_error[i], view.slot_distance[i], settled);
+            all_within &= match &self.arrival {
+                // Within tolerance of its goal: the same test, d = tolerance / DISTANCE_TOLERANCE.
+                Some(a) => {
+                    self.formation.agent(view.distance_error[i], 0.0, a.tolerance() / DISTANCE_TOLERANCE, settled)
+                }
+                None => {
+                    self.formation.agent(view.distance_error[i], view.angle_error[i], view.slot_distance[i], settled)
+                }
+            };
             self.driving.live_agent(view.saturated[i], view.slip[i], view.ground_speed[i], view.speed[i]);
             if let Some((verdicts, counts)) = filter.as_mut() {
                 counts.agent(verdicts.get(i).copied().unwrap_or(0), settled);
@@ -207,6 +239,9 @@ impl MetricsRecorder {
             self.run.settled_agent_steps += live_agents;
         }
         self.tracking.record(view.estimate, view.target, settled);
+        if let Some(a) = self.arrival.as_mut() {
+            a.record(view.time, view.x, view.y);
+        }
         self.driving.traction(view.traction_limited);
         self.run.agent_steps += live_agents;
         self.formation.step(view.time, all_within, live_agents);
@@ -249,6 +284,11 @@ impl MetricsRecorder {
             filter_active_settled: self.safety.and_then(|f| f.filter_active_settled(samples)),
             filter_infeasible: self.safety.map(|f| f.filter_infeasible()),
             filter_deadlocks: self.safety.map(|f| f.filter_deadlocks()),
+            arrived: self.arrival.as_ref().map(ArrivalMetrics::arrived),
+            success: self.arrival.as_ref().map(ArrivalMetrics::success),
+            arrival_time_mean: self.arrival.as_ref().and_then(ArrivalMetrics::arrival_time_mean),
+            arrival_time_max: self.arrival.as_ref().and_then(ArrivalMetrics::arrival_time_max),
+            path_efficiency: self.arrival.as_ref().and_then(ArrivalMetrics::path_efficiency),
             events: self.events.metrics(self.coverage.has_target(), run.steps, self.dt),
             reversed: self.driving.reversed(),
             steps: run.steps,

@@ -12,6 +12,7 @@ use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
 use crate::formation::{AgentState, Grip, Law, Leaders, Limits, Path, Slot};
+use crate::navigation::GoalLaw;
 use crate::safety::Settings;
 use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
@@ -83,6 +84,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) law: Law,
     pub(super) limits: Limits,
     pub(super) grip: Option<Grip>,
+    pub(super) goal_law: Option<GoalLaw>,
     pub(super) body: AgentBody,
     pub(super) no_slip: NoSlip,
     pub(super) sensor: Option<Sensor>,
@@ -110,6 +112,7 @@ impl PhysicsPlantBuilder {
             law,
             limits,
             grip: None,
+            goal_law: None,
             body: AgentBody::default(),
             no_slip: NoSlip::Ideal,
             sensor: None,
@@ -140,6 +143,13 @@ impl PhysicsPlantBuilder {
     /// paper's law as is).
     pub fn grip(mut self, grip: Option<Grip>) -> Self {
         self.grip = grip;
+        self
+    }
+
+    /// Each agent drives to its slot point, its goal, by `law` (a
+    /// navigation task; default: the formation law).
+    pub fn goal_law(mut self, law: Option<GoalLaw>) -> Self {
+        self.goal_law = law;
         self
     }
 
@@ -375,6 +385,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             law: b.law,
             limits: b.limits,
             grip: b.grip,
+            goal_law: b.goal_law,
             delay: CommandDelay::new(b.timing, b.agents.len()),
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
             sensing,

@@ -13,10 +13,13 @@ use crate::world::limits::MIN_POSITIVE;
 use crate::world::scenario::{AgentSpec, DriveKind, NoSlip};
 use crate::world::schema::{self, Number};
 
-pub(super) fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection) -> Result<AgentSpec> {
+/// `[agent]`, V_min defaulting to `default_speed_min` (m/s: 1 for a
+/// formation, as the paper's agents; 0 for a navigation task, whose agents
+/// stop at their goals).
+pub(super) fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection, default_speed_min: f64) -> Result<AgentSpec> {
     let radius = c.or(a.radius.as_ref(), 0.25, |v| c.positive(v, "agent.radius"))?;
     let mass = c.or(a.mass.as_ref(), 1.0, |v| c.positive(v, "agent.mass"))?;
-    let speed_min = c.or(a.speed_min.as_ref(), 1.0, |v| c.non_negative(v, "agent.speed_min"))?;
+    let speed_min = c.or(a.speed_min.as_ref(), default_speed_min, |v| c.non_negative(v, "agent.speed_min"))?;
     let speed_max = c.or(a.speed_max.as_ref(), 2.0, |v| c.positive(v, "agent.speed_max"))?;
     if speed_min >= speed_max {
         let span = a.speed_min.as_ref().or(a.speed_max.as_ref()).map_or(0..0, Spanned::span);

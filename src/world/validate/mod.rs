@@ -39,6 +39,7 @@ mod expect;
 mod feasibility;
 mod formation;
 mod initial;
+mod navigation;
 mod obstacle;
 mod rules;
 mod safety;
@@ -54,6 +55,7 @@ use self::expect::resolve_expect;
 use self::feasibility::check_feasible;
 use self::formation::{resolve_failure_policy, resolve_formation};
 use self::initial::resolve_initial;
+use self::navigation::resolve_navigation;
 use self::obstacle::resolve_obstacle;
 use self::rules::{Checker, Result};
 use self::safety::resolve_safety;
@@ -108,22 +110,57 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         None => ((0.1 / dt).round() as usize).max(1),
     };
 
-    let agent = resolve_agent(&c, &file.agent)?;
+    let navigating = file.navigation.is_some() || file.scenario.is_some();
+    // A navigation task drives to its goals and stops: V_min defaults to 0.
+    let agent = resolve_agent(&c, &file.agent, if navigating { 0.0 } else { 1.0 })?;
     let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
     let grip = resolve_grip(&c, &file.controller)?;
     let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;
     let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
-    let formation = file.formation.get_ref();
-    let (leaders, slots, ring) = resolve_formation(&c, &file.formation, target.as_ref(), &agent)?;
-    if let (Some(target), "target") = (&target, formation.leader.get_ref().as_str()) {
-        check_feasible(&c, file, target, &leaders, &slots, &agent)?;
+    let (leaders, slots, ring, initial, navigation, on_failure, respace_rate, tracking);
+    match (&file.formation, navigating) {
+        (Some(_), true) => {
+            let span = file.navigation.as_ref().map(Spanned::span).or(file.scenario.as_ref().map(Spanned::span));
+            return Err(c.fail(
+                span.unwrap_or(0..0),
+                if file.navigation.is_some() { "navigation" } else { "scenario" },
+                "a world has a [formation] or a navigation task ([navigation], [scenario]), not both",
+            ));
+        }
+        (None, false) => {
+            return Err(c.fail(
+                0..0,
+                "formation",
+                "expected a [formation] table (or [navigation] goals, or a [scenario])",
+            ));
+        }
+        (Some(formation), false) => {
+            (leaders, slots, ring) = resolve_formation(&c, formation, target.as_ref(), &agent)?;
+            if let (Some(target), "target") = (&target, formation.get_ref().leader.get_ref().as_str()) {
+                check_feasible(&c, file, target, &leaders, &slots, &agent)?;
+            }
+            if let Some(j) = file.initial.as_ref().and_then(|i| i.jitter.as_ref()) {
+                return Err(c.fail(j.span(), "initial.jitter", "jitter is for a navigation task's starts"));
+            }
+            initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
+            tracking = file
+                .tracking
+                .as_ref()
+                .map(|t| resolve_tracking(&c, t, target.as_ref(), formation, dt, slots.len()))
+                .transpose()?;
+            (on_failure, respace_rate) = resolve_failure_policy(&c, formation.get_ref())?;
+            navigation = None;
+        }
+        (None, true) => {
+            if let Some(t) = &file.tracking {
+                return Err(c.fail(t.span(), "tracking", "[tracking] needs a [formation] riding on the target"));
+            }
+            let task = resolve_navigation(&c, file, &agent, seed)?;
+            (leaders, slots, initial) = (task.leaders, task.slots, task.initial);
+            (ring, tracking, navigation) = (None, None, Some(task.navigation));
+            (on_failure, respace_rate) = (crate::world::scenario::FailurePolicy::Hold, RESPACE_RATE_DEG_S.to_radians());
+        }
     }
-    let initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
-    let tracking = file
-        .tracking
-        .as_ref()
-        .map(|t| resolve_tracking(&c, t, target.as_ref(), &file.formation, dt, slots.len()))
-        .transpose()?;
     if let Some(o) = file.obstacle.get(MAX_OBSTACLES) {
         return Err(c.fail(
             o.span(),
@@ -134,7 +171,6 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     let safety = file.safety.as_ref().map(|s| resolve_safety(&c, s)).transpose()?.flatten();
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
-    let (on_failure, respace_rate) = resolve_failure_policy(&c, formation)?;
     let events = resolve_events(&c, &file.event, duration, slots.len())?;
     // Bound the commands in flight under a latency: one per agent per tick.
     if control_latency_steps > 0 {
@@ -180,6 +216,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         agent,
         law,
         grip,
+        navigation,
         control_period_steps,
         control_latency_steps,
         target,

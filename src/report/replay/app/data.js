@@ -91,6 +91,8 @@
   const OBSTACLES = DATA.obstacles.map((o) => o.circle
     ? { circle: { ...o.circle, x: o.circle.x - ORIGIN.x, y: o.circle.y - ORIGIN.y } }
     : { box: { ...o.box, x: o.box.x - ORIGIN.x, y: o.box.y - ORIGIN.y } });
+  // A navigation task's goals, relative (null for a formation).
+  const GOALS = DATA.goals ? DATA.goals.map((g) => [g[0] - ORIGIN.x, g[1] - ORIGIN.y]) : null;
   // Contacts: [frame, t, x, y, kind, a, b], positions relative.
   const CONTACTS = DATA.contacts.map((c) => [c[0], c[1], c[2] - ORIGIN.x, c[3] - ORIGIN.y, c[4], c[5], c[6]]);
   // Sensor failures from the events: per agent, [from, to) intervals.

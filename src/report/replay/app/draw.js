@@ -157,6 +157,8 @@
     }
   }
   function slotPoint(a, l1) {
+    // A navigation task's slot points are its goals, given in the data.
+    if (GOALS) return GOALS[a.agent] || [a.x, a.y];
     // e_dist = |r − VL1| − d and e_angle = ∠(r − VL1) − φ − α, so the slot
     // is VL1 + d·e(∠(r − VL1) − e_angle).
     const dx = a.x - l1.x, dy = a.y - l1.y;

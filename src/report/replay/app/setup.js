@@ -10,7 +10,9 @@
     const m = DATA.summary || {};
     const items = [["plant", DATA.plant], ["agents", String(maxAgents)], ["duration", `${fmt(duration, 1)} s`]];
     const show = [["coverage_settled", "coverage settled", 3], ["coverage", "coverage", 3], ["contacts", "contacts", 0],
-      ["min_separation", "min separation (m)", 3], ["converged_at_s", "formed at (s)", 1], ["filter_active", "filter active", 3]];
+      ["min_separation", "min separation (m)", 3],
+      DATA.navigation ? ["arrival_time_max", "all arrived at (s)", 1] : ["converged_at_s", "formed at (s)", 1],
+      ["arrived", "arrived", 0], ["path_efficiency", "path efficiency", 3], ["filter_active", "filter active", 3]];
     for (const [key, label, d] of show) if (typeof m[key] === "number") items.push([label, d ? fmt(m[key], d) : String(m[key])]);
     for (const [k, v] of items) {
       const span = document.createElement("span");
@@ -50,7 +52,8 @@
     if (sensor) keys.push(["footprint holding the target", COLOURS.seen], ["footprint without it", "rgba(150,150,150,0.35)"]);
     if (target) keys.push(["target", COLOURS.target]);
     if (estimate) keys.push(["estimate, 2\u03c3 ellipse", COLOURS.estimate]);
-    keys.push(["VL1", COLOURS.vl1], ["VL2", COLOURS.vl2]);
+    if (DATA.navigation) keys.push(["goal (a cross)", COLOURS.slot]);
+    else keys.push(["VL1", COLOURS.vl1], ["VL2", COLOURS.vl2]);
     if (CONTACTS.length) keys.push(["contact", COLOURS.contact]);
     if (DATA.filter) keys.push(["filter changed the command", COLOURS.filter], ["no feasible command", COLOURS.infeasible]);
     if (layers.failed !== undefined) keys.push(["failed agent", COLOURS.failed]);

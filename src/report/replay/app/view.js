@@ -10,8 +10,9 @@
     ["footprints", "sensor footprints", !!sensor, true],
     ["target", "target and its path", !!target, true],
     ["estimate", "estimate and 2\u03c3 ellipse", !!estimate, true],
-    ["leaders", "VL1 and VL2", true, true],
-    ["slots", "slot points", true, false],
+    // A navigation task's slot points are its goals; its leaders are a placeholder.
+    ["leaders", "VL1 and VL2", !DATA.navigation, true],
+    ["slots", DATA.navigation ? "goals" : "slot points", true, !!DATA.navigation],
     ["obstacles", "obstacles", DATA.obstacles.length > 0, true],
     ["contacts", "contacts", DATA.contacts.length > 0, true],
     ["filter", "safety filter activity", !!DATA.filter, true],

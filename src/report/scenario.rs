@@ -124,6 +124,10 @@ pub fn scenario_json(s: &Scenario) -> Value {
             })),
             "slots": s.slots.iter().map(|sl| json!({ "d": sl.distance, "alpha_deg": sl.alpha.to_degrees() })).collect::<Vec<_>>(),
         },
+        "navigation": s.navigation.as_ref().map(|n| json!({
+            "goals": n.goals.iter().map(|g| [g.x, g.y]).collect::<Vec<_>>(),
+            "tolerance": n.tolerance,
+        })),
         "initial": s.initial.iter().map(|p| json!({
             "x": p.x, "y": p.y, "heading_deg": p.heading.to_degrees(), "speed": p.speed
         })).collect::<Vec<_>>(),

@@ -9,9 +9,10 @@
 //! | --- | --- |
 //! | `rules.rs` | the rules every number obeys ([`Rule`]) and the checker the tables share |
 //! | `agent.rs` | `[agent]`: body, limits, drive, grip, noise, sensor |
-//! | `controller.rs` | `[controller]`: gains, speed floor, period and latency |
+//! | `controller.rs` | `[controller]`: gains, speed floor, grip, period and latency |
 //! | `target.rs` | `[target]`: start, speed, turn rate, maneuvers |
 //! | `formation.rs` | `[formation]`: leaders, path, slots or ring, failure policy |
+//! | `navigation.rs` | `[navigation]`, `[scenario]`, `[initial] jitter`: a task of goals instead of a formation |
 //! | `feasibility.rs` | eq. (10) when the agents ring a target |
 //! | `initial.rs` | `[initial]`: poses given or drawn from the seed |
 //! | `tracking.rs` | `[tracking]`: detections, model, prior |
@@ -24,7 +25,8 @@
 //! checks is part of the output: `[world]` (duration, dt, seed,
 //! settle_time, record_every), `[agent]`, `[controller]` (gains, then period
 //! and latency), `[target]`, `[formation]` (leaders, slots or ring), eq. (10),
-//! `[initial]`, `[tracking]`, the number of obstacles, `[safety]`, each
+//! `[initial]`, `[tracking]` — or, for a navigation task, `[navigation]` and
+//! `[scenario]` with their starts — the number of obstacles, `[safety]`, each
 //! obstacle, `[expect]`, the formation's `on_failure` and respace rate,
 //! `[[event]]`; last the bounds on the whole run: commands in flight under
 //! a latency, and agent-steps.

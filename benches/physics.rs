@@ -225,7 +225,7 @@ fn safety_filter(c: &mut Criterion) {
                 layer.prepare(&world, limits, DT);
                 let mut sum = 0.0;
                 for (i, c) in commands.iter().enumerate() {
-                    sum += layer.filter(*time, i, *c, &world).accel;
+                    sum += layer.filter(*time, i, *c, &world, f64::INFINITY).accel;
                 }
                 sum
             })

@@ -284,7 +284,9 @@ impl Pipeline {
             };
             // 6. The safety filter, then the limits on what it gives.
             if let Some(safety) = safety.as_mut() {
-                let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target));
+                let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
+                let to_go = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
+                let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target), to_go);
                 command = limits.saturate(filtered, speed, dt);
             }
             // Within the tyres' grip, as the limits: every command, the

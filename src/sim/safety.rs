@@ -100,6 +100,8 @@ struct Planned {
     speed: f64,
     /// The law's u within the limits, m/s².
     law_accel: f64,
+    /// How far it is from its slot point or goal, m.
+    to_go: f64,
     decision: Decision,
 }
 
@@ -187,7 +189,7 @@ impl SafetyLayer {
             self.applied[i] = match planned.take() {
                 None => Verdict::Unchanged.code(),
                 Some(p) => {
-                    if self.watch[i].observe(p.time, p.speed, p.law_accel, &p.decision) {
+                    if self.watch[i].observe(p.time, p.speed, p.law_accel, &p.decision, p.to_go) {
                         self.deadlocks_started += 1;
                     }
                     p.decision.verdict.code()
@@ -332,8 +334,9 @@ impl SafetyLayer {
 
     /// Agent `i`'s command `command` at `time` (s), filtered against its
     /// neighbours and the rest of `world`, within the limits given to
-    /// [`prepare`](Self::prepare).
-    pub fn filter(&mut self, time: f64, i: usize, command: Command, world: &Surroundings<'_>) -> Command {
+    /// [`prepare`](Self::prepare); `to_go` (m) is how far it is from its
+    /// slot point or goal, for the deadlock watch.
+    pub fn filter(&mut self, time: f64, i: usize, command: Command, world: &Surroundings<'_>, to_go: f64) -> Command {
         self.make_room(i + 1);
         let p = Vec2::new(world.x[i], world.y[i]);
         let (speed, heading) = (world.speed[i], world.heading[i]);
@@ -376,7 +379,7 @@ impl SafetyLayer {
             decision.verdict = Verdict::Filtered;
         }
         let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
-        self.planned[i] = Some(Planned { time, speed, law_accel, decision });
+        self.planned[i] = Some(Planned { time, speed, law_accel, to_go, decision });
         match decision.verdict {
             Verdict::Unchanged => command,
             _ => Command { turn_rate: decision.command[0], accel: decision.command[1], ..command },

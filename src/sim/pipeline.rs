@@ -163,6 +163,10 @@ pub(crate) struct Pipeline {
     pub ring: LiveRing,
     /// The safety filter, with `[safety]`.
     pub safety: Option<SafetyLayer>,
+    /// Per step, each live agent's command as it reaches the filter (None:
+    /// failed), and its distance to its slot point or goal (m).
+    pub acting: Vec<Option<Command>>,
+    pub to_go: Vec<f64>,
 }
 
 impl Pipeline {
@@ -206,7 +210,9 @@ impl Pipeline {
     /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
-        let Self { law, limits, grip, goal_law, delay, noise, leader_now: leaders, ring, safety, .. } = self;
+        let Self {
+            law, limits, grip, goal_law, delay, noise, leader_now: leaders, ring, safety, acting, to_go, ..
+        } = self;
         let run_law = stages == Stages::FromLaw;
         let timing = delay.timing();
         let tick = run_law && timing.is_tick(step);
@@ -221,7 +227,12 @@ impl Pipeline {
         if let Some(safety) = safety.as_mut() {
             safety.prepare(&plant.surroundings(alive, target), limits, dt);
         }
-        for i in 0..plant.agents().agent_count() {
+        let n = plant.agents().agent_count();
+        acting.clear();
+        acting.resize(n, None);
+        to_go.clear();
+        to_go.resize(n, f64::INFINITY);
+        for i in 0..n {
             if !still && !ring.alive(i) {
                 // Failed: no law, no filter; it rolls to a stop.
                 if let Some(safety) = safety.as_mut() {
@@ -277,17 +288,28 @@ impl Pipeline {
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed. (Without either, the command
             // saturated over its hold already keeps it: left as is.)
-            let mut command = match open_loop {
+            acting[i] = Some(match open_loop {
                 Some(controls) => limits.saturate(from_controls(controls[i]), speed, dt),
                 None if late_or_noisy => limits.saturate(*delay.acting(i), speed, dt),
                 None => *delay.acting(i),
-            };
-            // 6. The safety filter, then the limits on what it gives.
-            if let Some(safety) = safety.as_mut() {
+            });
+            if safety.is_some() {
+                // How far from its task, for the filter's deadlock watch.
                 let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
-                let to_go = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
-                let filtered = safety.filter(time, i, command, &plant.surroundings(alive, target), to_go);
-                command = limits.saturate(filtered, speed, dt);
+                to_go[i] = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
+            }
+        }
+        // 6. The safety filter, the whole team's commands at once (an agent
+        // with no feasible command hands its share to its partners), then
+        // the limits on what it gives.
+        if let Some(safety) = safety.as_mut() {
+            safety.filter_team(time, acting, to_go, &plant.surroundings(alive, target));
+        }
+        for (i, command) in acting.iter().enumerate() {
+            let Some(mut command) = *command else { continue };
+            let speed = plant.agents().speed(i);
+            if safety.is_some() {
+                command = limits.saturate(command, speed, dt);
             }
             // Within the tyres' grip, as the limits: every command, the
             // law's or one given from outside.

@@ -14,6 +14,14 @@
 //! and not filtering, is kept away from in full. The target's acceleration
 //! is known.
 //!
+//! The team is filtered together ([`SafetyLayer::filter_team`]): an agent
+//! whose filter finds no feasible command (squeezed between neighbours)
+//! brakes, and carries of each of its barriers only what braking gives;
+//! its partners take over the rest. Those decided before it was found are
+//! decided again, in up to [`ROUNDS`] more rounds, so a pair never counts
+//! on a share that neither carries (one bit per agent and step, as a
+//! robot would broadcast "I cannot give way").
+//!
 //! # Neighbours
 //!
 //! A Verlet list: the proximity grid lists, for every agent, the others
@@ -91,7 +99,21 @@ pub struct SafetyLayer {
     spin: f64,
     deviation_max: f64,
     capability_floor: f64,
+    /// This step, per agent: the filter call (counted from
+    /// [`prepare`](Self::prepare)) that found it had no feasible command
+    /// ([`NOT_MARKED`]: none has), and the call that last decided it.
+    marked_at: Vec<u32>,
+    decided_at: Vec<u32>,
+    calls: u32,
+    /// The commands handed to [`filter_team`](Self::filter_team), kept for its rounds.
+    wanted: Vec<Option<Command>>,
 }
+
+/// No filter call has found the agent without a feasible command this step.
+const NOT_MARKED: u32 = u32::MAX;
+
+/// Rounds of [`SafetyLayer::filter_team`] after the first, at most.
+pub const ROUNDS: usize = 3;
 
 /// What the filter decided for one agent's coming command.
 #[derive(Debug, Clone, Copy)]
@@ -158,6 +180,10 @@ impl SafetyLayer {
             spin: 0.0,
             deviation_max: 0.0,
             capability_floor: 0.0,
+            marked_at: Vec::new(),
+            decided_at: Vec::new(),
+            calls: 0,
+            wanted: Vec::new(),
         }
     }
 
@@ -239,6 +265,11 @@ impl SafetyLayer {
         );
         self.capability_floor = self.packed.iter().map(|p| p[4]).fold(0.0, f64::min);
         self.make_room(n);
+        self.marked_at.clear();
+        self.marked_at.resize(n, NOT_MARKED);
+        self.decided_at.clear();
+        self.decided_at.resize(n, 0);
+        self.calls = 0;
         let mean = |v: &mut dyn Iterator<Item = Vec2>| v.fold(Vec2::zeros(), |s, x| s + x) / n.max(1) as f64;
         let position = |i: usize| Vec2::new(world.x[i], world.y[i]);
         // The rigid motion nearest the team's: V(p) = v̄ + ω × (p − p̄).
@@ -332,6 +363,51 @@ impl SafetyLayer {
         self.planned[i] = None;
     }
 
+    /// Every live agent's command (`commands[i]`, None for one not
+    /// filtered) at `time` (s), filtered in index order; `to_go[i]` (m) as
+    /// in [`filter`](Self::filter). An agent found without a feasible
+    /// command brakes, and its partners take over its share of their
+    /// barriers: those decided before it was found are decided again, in
+    /// up to [`ROUNDS`] more rounds (a round's new finds start the next).
+    pub fn filter_team(
+        &mut self,
+        time: f64,
+        commands: &mut [Option<Command>],
+        to_go: &[f64],
+        world: &Surroundings<'_>,
+    ) {
+        let mut wanted = std::mem::take(&mut self.wanted);
+        wanted.clear();
+        wanted.extend_from_slice(commands);
+        for (i, c) in commands.iter_mut().enumerate() {
+            if let Some(c) = c {
+                *c = self.filter(time, i, *c, world, to_go[i]);
+            }
+        }
+        for _ in 0..ROUNDS {
+            let mut again = false;
+            for i in 0..commands.len() {
+                let Some(c) = wanted[i] else { continue };
+                if self.marked_at[i] != NOT_MARKED {
+                    continue;
+                }
+                let decided = self.decided_at[i];
+                let near = &self.entries[self.start[i] as usize..self.start[i + 1] as usize];
+                if near.iter().any(|&(_, j)| {
+                    let m = self.marked_at[j as usize];
+                    m != NOT_MARKED && m > decided
+                }) {
+                    commands[i] = Some(self.filter(time, i, c, world, to_go[i]));
+                    again = true;
+                }
+            }
+            if !again {
+                break;
+            }
+        }
+        self.wanted = wanted;
+    }
+
     /// Agent `i`'s command `command` at `time` (s), filtered against its
     /// neighbours and the rest of `world`, within the limits given to
     /// [`prepare`](Self::prepare); `to_go` (m) is how far it is from its
@@ -350,6 +426,7 @@ impl SafetyLayer {
             world,
             bounds: &self.bounds,
             packed: &self.packed,
+            marked_at: &self.marked_at,
             clearance: 2.0 * r + s.margin,
             reach: 2.0 * r + s.horizon,
             // |ṙᵢ − Vⱼ| ≤ |ṙᵢ − V(pᵢ)| + |V(pᵢ) − V(pⱼ)| + |V(pⱼ) − Vⱼ|, the middle |ω|ρ.
@@ -380,6 +457,18 @@ impl SafetyLayer {
         }
         let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
         self.planned[i] = Some(Planned { time, speed, law_accel, to_go, decision });
+        self.calls += 1;
+        if let Some(at) = self.decided_at.get_mut(i) {
+            *at = self.calls;
+        }
+        if decision.verdict == Verdict::Infeasible && self.marked_at.get(i) == Some(&NOT_MARKED) {
+            // Its partners take over what it cannot carry: from now on they
+            // see only what its braking gives (its floor with it).
+            self.marked_at[i] = self.calls;
+            let least = -bounds.most_accel(speed);
+            self.packed[i][4] = self.packed[i][4].min(least);
+            self.capability_floor = self.capability_floor.min(least);
+        }
         match decision.verdict {
             Verdict::Unchanged => command,
             _ => Command { turn_rate: decision.command[0], accel: decision.command[1], ..command },
@@ -407,6 +496,8 @@ struct Near<'a> {
     world: &'a Surroundings<'a>,
     bounds: &'a [Bounds],
     packed: &'a [[f64; 5]],
+    /// Who has been found without a feasible command this step.
+    marked_at: &'a [u32],
     clearance: f64,
     /// 2r + horizon, m: centres farther apart are beyond the horizon.
     reach: f64,
@@ -441,7 +532,16 @@ impl Neighbours for Near<'_> {
         let cooperative = w.alive.is_none_or(|a| a[j]);
         let partner = cooperative.then(|| {
             let away = (point - position).try_normalize(0.0).unwrap_or_else(Vec2::zeros);
-            capability(w.speed[j], w.heading[j], away, &self.bounds[j])
+            let b = &self.bounds[j];
+            if self.marked_at.get(j).is_some_and(|&m| m != NOT_MARKED) {
+                // It has no feasible command this step: it brakes, turning
+                // whichever way, and carries only what that gives.
+                let (sin, cos) = w.heading[j];
+                let lateral = w.speed[j] * (-away.x * sin + away.y * cos);
+                b.accel[0] * (away.x * cos + away.y * sin) + (lateral * b.turn[0]).min(lateral * b.turn[1])
+            } else {
+                capability(w.speed[j], w.heading[j], away, b)
+            }
         });
         // A failed agent coasts: its braking is known.
         let acceleration = if cooperative {

@@ -85,6 +85,8 @@ impl KinematicPlant {
                 sensing: None,
                 ring: LiveRing::fixed(&[]),
                 safety: None,
+                acting: Vec::new(),
+                to_go: Vec::new(),
             },
             agents: Agents::default(),
             train: DriveTrain::IDEAL,

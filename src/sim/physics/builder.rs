@@ -397,6 +397,8 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
                 b.respace_rate,
             ),
             safety,
+            acting: Vec::new(),
+            to_go: Vec::new(),
         },
         actuation: Actuation {
             train: DriveTrain {

@@ -49,3 +49,80 @@ fn a_ring_of_12_swapping_to_the_far_side_converges() {
         assert!(summary.min_separation.unwrap() >= 0.95 * 0.2);
     }
 }
+
+/// The antipodal swap of `agents` on a circle of 4 m (issue 25's
+/// benchmark), seeded jitter of 5 cm and 3°, at `dt` (s), with `extra` TOML.
+fn jittered_swap(agents: usize, seed: u64, dt: f64, extra: &str) -> String {
+    format!(
+        "[world]\nduration = 60.0\ndt = {dt}\nseed = {seed}\n\
+         [agent]\nradius = 0.25\nspeed_max = 1.0\naccel_max = 2.0\nturn_rate_max_deg_s = 180.0\n{extra}\
+         [scenario]\nkind = \"antipodal\"\nagents = {agents}\nradius = 4.0\n\
+         [initial]\njitter = {{ position = 0.05, heading_deg = 3.0 }}\n"
+    )
+}
+
+const FILTER: &str = "[safety]\nfilter = \"cbf\"\nmargin = 0.2\n";
+
+/// Jittered crowds of 8 and 16, seeds 1–4, both plants, dt 0.01 and 0.1:
+/// every agent arrives, no contact, and the closest surfaces stay within
+/// 5 % of the margin. (Before the team was filtered together, an agent
+/// squeezed between neighbours braked while its partner still counted on
+/// its share: 0.047–0.124 m at N = 16.)
+#[test]
+fn jittered_crowds_keep_the_margin() {
+    let mut closest = f64::INFINITY;
+    for agents in [8, 16] {
+        for seed in 1..=4 {
+            for dt in [0.01, 0.1] {
+                let text = format!("{}{FILTER}", jittered_swap(agents, seed, dt, ""));
+                let s = vigil::world::parse(&text, "crowd.toml", Default::default()).unwrap();
+                for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+                    let summary = run(&s, plant, &mut NoObserver, &mut |_| true).unwrap();
+                    let separation = summary.min_separation.unwrap();
+                    println!(
+                        "N = {agents}, seed {seed}, dt {dt}, {}: {} arrived, mean {:.1} s, closest {separation:.4} m, \
+                         {} contacts, {} infeasible, {} deadlocks",
+                        plant.name(),
+                        summary.arrived.unwrap(),
+                        summary.arrival_time_mean.unwrap_or(f64::NAN),
+                        summary.contacts,
+                        summary.filter_infeasible.unwrap(),
+                        summary.filter_deadlocks.unwrap()
+                    );
+                    assert_eq!(summary.success, Some(true), "N = {agents}, seed {seed}, dt {dt}, {}", plant.name());
+                    assert_eq!(summary.contacts, 0);
+                    assert!(separation >= 0.95 * 0.2, "N = {agents}, seed {seed}, dt {dt}: {separation}");
+                    closest = closest.min(separation);
+                }
+            }
+        }
+    }
+    println!("closest of all: {closest:.4} m");
+}
+
+/// Issue 25's item 4: 16 agents crowded on μ = 0.3 with a 90°/s² turn
+/// loop, the law at 20 Hz and 0.1 s late. The filter keeps the margin, and
+/// never lets them closer than they come without it.
+#[test]
+fn on_poor_grip_with_a_late_law_the_filter_keeps_the_margin_and_is_never_worse() {
+    let hard =
+        "turn_accel_max_deg_s2 = 90.0\nno_slip = { friction = 0.3 }\n[controller]\nperiod = 0.05\nlatency = 0.1\n";
+    for seed in 1..=2 {
+        let base = jittered_swap(16, seed, 0.01, hard);
+        for plant in [PlantKind::Physics, PlantKind::Kinematic] {
+            let closest = |text: &str| {
+                let s = vigil::world::parse(text, "crowd.toml", Default::default()).unwrap();
+                let summary = run(&s, plant, &mut NoObserver, &mut |_| true).unwrap();
+                (summary.min_separation.unwrap(), summary.contacts, summary.arrived.unwrap())
+            };
+            let with = closest(&format!("{base}{FILTER}"));
+            let without = closest(&base);
+            println!(
+                "seed {seed}, {}: with the filter {with:?}, without {without:?} (closest m, contacts, arrived)",
+                plant.name()
+            );
+            assert!(with.0 >= 0.95 * 0.2 && with.1 == 0, "{with:?}");
+            assert!(with.0 >= without.0, "{with:?} against {without:?}");
+        }
+    }
+}

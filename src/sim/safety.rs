@@ -105,6 +105,8 @@ pub struct SafetyLayer {
     marked_at: Vec<u32>,
     decided_at: Vec<u32>,
     calls: u32,
+    /// Agents marked this step.
+    marks: u32,
     /// The commands handed to [`filter_team`](Self::filter_team), kept for its rounds.
     wanted: Vec<Option<Command>>,
 }
@@ -183,6 +185,7 @@ impl SafetyLayer {
             marked_at: Vec::new(),
             decided_at: Vec::new(),
             calls: 0,
+            marks: 0,
             wanted: Vec::new(),
         }
     }
@@ -269,7 +272,7 @@ impl SafetyLayer {
         self.marked_at.resize(n, NOT_MARKED);
         self.decided_at.clear();
         self.decided_at.resize(n, 0);
-        self.calls = 0;
+        (self.calls, self.marks) = (0, 0);
         let mean = |v: &mut dyn Iterator<Item = Vec2>| v.fold(Vec2::zeros(), |s, x| s + x) / n.max(1) as f64;
         let position = |i: usize| Vec2::new(world.x[i], world.y[i]);
         // The rigid motion nearest the team's: V(p) = v̄ + ω × (p − p̄).
@@ -384,7 +387,13 @@ impl SafetyLayer {
                 *c = self.filter(time, i, *c, world, to_go[i]);
             }
         }
+        let mut seen = 0;
         for _ in 0..ROUNDS {
+            if self.marks == seen {
+                // No one was found short since the last round began.
+                break;
+            }
+            seen = self.marks;
             let mut again = false;
             for i in 0..commands.len() {
                 let Some(c) = wanted[i] else { continue };
@@ -465,6 +474,7 @@ impl SafetyLayer {
             // Its partners take over what it cannot carry: from now on they
             // see only what its braking gives (its floor with it).
             self.marked_at[i] = self.calls;
+            self.marks += 1;
             let least = -bounds.most_accel(speed);
             self.packed[i][4] = self.packed[i][4].min(least);
             self.capability_floor = self.capability_floor.min(least);

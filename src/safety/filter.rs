@@ -39,8 +39,12 @@
 //!    constraint and is optimal for a subset of them, so it is the QP's
 //!    over all: [`Verdict::Filtered`].
 //! 5. Nothing feasible: brake as hard as the limits allow (u at its lower
-//!    bound) and turn at ω_max away from the nearest other (to the right
-//!    when it is dead ahead or behind): [`Verdict::Infeasible`].
+//!    bound), turning at the rate that leaves the worst barrier least short
+//!    (exact: the best of a concave piecewise-linear function of ω); when
+//!    ω changes nothing (a stopped agent), at ω_max away from the nearest
+//!    other (to the right when it is dead ahead or behind):
+//!    [`Verdict::Infeasible`]. Before, it always turned away from the
+//!    nearest, at ω_max, which in a crowd could turn it into a third.
 
 use super::barrier::{Agent, Other, constraint, shared};
 use super::qp::{Constraint, minimiser};
@@ -345,9 +349,7 @@ pub fn decide(
             let (sin, cos) = agent.heading;
             // e · n_θ: which side of the heading points away from the nearest.
             let side = nearest.map_or(0.0, |(_, e)| -e.x * sin + e.y * cos);
-            let [lo, hi] = bounds.turn;
-            let turn = if side > 0.0 { hi } else { lo };
-            let turn = if turn.is_finite() { turn } else { 0.0 };
+            let turn = best_turn_braking(constraints, bounds, side);
             return Decision { command: [turn, bounds.accel[0]], verdict: Verdict::Infeasible };
         };
         let x = bounds.clamp(x);
@@ -357,6 +359,40 @@ pub fn decide(
             return Decision { command: x, verdict: Verdict::Filtered };
         }
     }
+}
+
+/// Step 5's turn: braking as hard as the limits allow (u = u_lo), the ω
+/// in the box that leaves the worst barrier least short, the most over ω
+/// of minₖ (aₖ·(ω, u_lo) − bₖ), a concave piecewise-linear function whose
+/// maximum is at an end of the box or where two of its lines cross. Ties
+/// (a stopped agent, whose r̈ does not depend on ω) go to the end of the
+/// box away from the nearest other (`side` > 0: to the left).
+fn best_turn_braking(constraints: &[Constraint], bounds: &Bounds, side: f64) -> f64 {
+    let [lo, hi] = bounds.turn;
+    let (lo, hi) = (if lo.is_finite() { lo } else { -1e3 }, if hi.is_finite() { hi } else { 1e3 });
+    let u = bounds.accel[0];
+    let worst = |w: f64| constraints.iter().map(|c| c.a[0] * w + c.a[1] * u - c.b).fold(f64::INFINITY, f64::min);
+    let preferred = if side > 0.0 { hi } else { lo };
+    let (mut best, mut value) = (preferred, worst(preferred));
+    let mut consider = |w: f64| {
+        if (lo..=hi).contains(&w) {
+            let v = worst(w);
+            // Strictly better by more than rounding: ties keep the preferred end.
+            if v > value + 1e-12 * (1.0 + value.abs()) {
+                (best, value) = (w, v);
+            }
+        }
+    };
+    consider(if side > 0.0 { lo } else { hi });
+    for (k, p) in constraints.iter().enumerate() {
+        for q in &constraints[k + 1..] {
+            let slope = p.a[0] - q.a[0];
+            if slope.abs() > 1e-12 {
+                consider(((q.a[1] - p.a[1]) * u - q.b + p.b) / slope);
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -524,6 +560,33 @@ mod tests {
         assert_eq!(d.command[0], -3.0);
         let d = decide([0.0, 0.0], &a, &Alone, [disc(0.6, -0.1)], 5.0, &bounds, &mut Workspace::default());
         assert_eq!(d.command[0], 3.0);
+    }
+
+    /// Braking with no feasible command, the turn leaves the worst barrier
+    /// least short: checked against a sweep of 20,001 turn rates over the
+    /// box, on random sets of constraints.
+    #[test]
+    fn braking_the_turn_is_the_best_for_the_worst_barrier() {
+        let mut rng = crate::rng::Rng::new(5);
+        let bounds = Bounds::new(&LIMITS, 2.0, 0.01);
+        let u = bounds.accel[0];
+        for _ in 0..500 {
+            let constraints: Vec<Constraint> = (0..1 + rng.next_u64() % 6)
+                .map(|_| Constraint { a: [rng.uniform(-2.0, 2.0), rng.uniform(-1.0, 1.0)], b: rng.uniform(0.0, 8.0) })
+                .collect();
+            let worst =
+                |w: f64| constraints.iter().map(|c| c.a[0] * w + c.a[1] * u - c.b).fold(f64::INFINITY, f64::min);
+            let w = best_turn_braking(&constraints, &bounds, rng.uniform(-1.0, 1.0));
+            assert!((bounds.turn[0]..=bounds.turn[1]).contains(&w));
+            let swept = (0..=20_000)
+                .map(|k| bounds.turn[0] + (bounds.turn[1] - bounds.turn[0]) * f64::from(k) / 20_000.0)
+                .map(worst)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(worst(w) >= swept - 1e-9, "ω {w}: {} against the sweep's {swept}", worst(w));
+        }
+        // Squeezed ahead on both sides: straight on, not the preferred end.
+        let both = [Constraint { a: [1.0, 0.5], b: 5.0 }, Constraint { a: [-1.0, 0.5], b: 5.0 }];
+        assert!(best_turn_braking(&both, &bounds, 1.0).abs() < 1e-12);
     }
 
     #[test]

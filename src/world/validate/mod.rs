@@ -170,7 +170,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
             format!("expected at most {MAX_OBSTACLES} obstacles, got {}", file.obstacle.len()),
         ));
     }
-    let safety = file.safety.as_ref().map(|s| resolve_safety(&c, s, dt)).transpose()?.flatten();
+    let safety = file.safety.as_ref().map(|s| resolve_safety(&c, s)).transpose()?.flatten();
     let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     let events = resolve_events(&c, &file.event, duration, slots.len())?;

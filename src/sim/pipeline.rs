@@ -228,10 +228,12 @@ impl Pipeline {
             safety.prepare(&plant.surroundings(alive, target), limits, dt);
         }
         let n = plant.agents().agent_count();
-        acting.clear();
-        acting.resize(n, None);
-        to_go.clear();
-        to_go.resize(n, f64::INFINITY);
+        if safety.is_some() {
+            acting.clear();
+            acting.resize(n, None);
+            to_go.clear();
+            to_go.resize(n, f64::INFINITY);
+        }
         for i in 0..n {
             if !still && !ring.alive(i) {
                 // Failed: no law, no filter; it rolls to a stop.
@@ -288,15 +290,19 @@ impl Pipeline {
             // A late or noisy command is brought back into the speed window
             // as it acts, on the true speed. (Without either, the command
             // saturated over its hold already keeps it: left as is.)
-            acting[i] = Some(match open_loop {
+            let command = match open_loop {
                 Some(controls) => limits.saturate(from_controls(controls[i]), speed, dt),
                 None if late_or_noisy => limits.saturate(*delay.acting(i), speed, dt),
                 None => *delay.acting(i),
-            });
+            };
             if safety.is_some() {
-                // How far from its task, for the filter's deadlock watch.
+                // Held for the filter, with how far the agent is from its
+                // task (for its deadlock watch).
+                acting[i] = Some(command);
                 let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
                 to_go[i] = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
+            } else {
+                actuate(plant, grip.as_ref(), limits, i, command, dt);
             }
         }
         // 6. The safety filter, the whole team's commands at once (an agent
@@ -304,20 +310,12 @@ impl Pipeline {
         // the limits on what it gives.
         if let Some(safety) = safety.as_mut() {
             safety.filter_team(time, acting, to_go, &plant.surroundings(alive, target));
-        }
-        for (i, command) in acting.iter().enumerate() {
-            let Some(mut command) = *command else { continue };
-            let speed = plant.agents().speed(i);
-            if safety.is_some() {
-                command = limits.saturate(command, speed, dt);
+            for (i, command) in acting.iter().enumerate() {
+                if let Some(command) = *command {
+                    let filtered = limits.saturate(command, plant.agents().speed(i), dt);
+                    actuate(plant, grip.as_ref(), limits, i, filtered, dt);
+                }
             }
-            // Within the tyres' grip, as the limits: every command, the
-            // law's or one given from outside.
-            if let Some(grip) = grip.as_ref() {
-                command = grip.saturate(command, speed, plant.agents().turn_rate(i), dt, limits.speed_min);
-            }
-            // 7. The actuators.
-            plant.actuate(i, &command);
         }
         if tick {
             delay.close_tick();
@@ -370,6 +368,18 @@ impl Pipeline {
 
 /// Keeps the law's formation error for agent `i`: exactly on VL1 (no
 /// error defined) the slot's whole distance and half a turn.
+/// The command onto the tyres' grip (`grip`, as the limits: every command,
+/// the law's or one given from outside), then stage 7, the actuators.
+fn actuate<P: Plant>(plant: &mut P, grip: Option<&Grip>, limits: &Limits, i: usize, command: Command, dt: f64) {
+    let command = match grip {
+        Some(grip) => {
+            grip.saturate(command, plant.agents().speed(i), plant.agents().turn_rate(i), dt, limits.speed_min)
+        }
+        None => command,
+    };
+    plant.actuate(i, &command);
+}
+
 fn keep_law_error<P: Plant>(plant: &mut P, i: usize, slot: &Slot, error: Option<crate::formation::FormationError>) {
     match error {
         Some(e) => plant.keep_error(i, e.distance, e.angle),

@@ -78,9 +78,12 @@ fn arrival_metrics_are_what_the_positions_show() {
     let dt = s.dt;
     let arrivals: Vec<f64> = last_out.iter().map(|t| t + dt).collect();
     let start = &poses.0[0].1;
-    let efficiency: f64 =
-        (0..goals.len()).map(|i| (goals[i].x - start[i].0).hypot(goals[i].y - start[i].1) / path[i]).sum::<f64>()
-            / goals.len() as f64;
+    // Straight over driven, at most 1: an agent can stop within tolerance
+    // having driven less than the straight line to the goal point.
+    let efficiency: f64 = (0..goals.len())
+        .map(|i| ((goals[i].x - start[i].0).hypot(goals[i].y - start[i].1) / path[i]).min(1.0))
+        .sum::<f64>()
+        / goals.len() as f64;
     let max = arrivals.iter().copied().fold(0.0, f64::max);
     let mean = arrivals.iter().sum::<f64>() / arrivals.len() as f64;
     assert_eq!(summary.success, Some(true));

@@ -4,6 +4,8 @@
 
 use std::fmt::Write;
 
+mod common;
+
 use vigil::sim::run::{NoObserver, PlantKind, run};
 
 /// The ring of `agents` at `radius` (m) around leaders moving at 0.3 m/s,
@@ -125,4 +127,44 @@ fn on_poor_grip_with_a_late_law_the_filter_keeps_the_margin_and_is_never_worse()
             assert!(with.0 >= without.0, "{with:?} against {without:?}");
         }
     }
+}
+
+/// Where feasibility is lost, the command line says so on stderr: how
+/// many agent-steps, and the first one's time, agent and place, which the
+/// trajectory confirms (its `filtered` column reads 2 there).
+#[test]
+fn a_lost_feasibility_is_located_on_stderr() {
+    let dir = common::cli::scratch("crowds", "infeasible");
+    let world = dir.join("crowd.toml");
+    std::fs::write(
+        &world,
+        format!("{}{FILTER}", jittered_swap(16, 1, 0.1, "").replace("dt = 0.1\n", "dt = 0.1\nrecord_every = 1\n")),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = common::cli::vigil(&["run", world.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let line = stderr.lines().find(|l| l.contains("no command meeting every barrier")).expect(&stderr);
+    println!("{line}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let count = summary["filter_infeasible"].as_u64().unwrap();
+    assert!(count > 0 && line.contains(&format!("on {count} agent-steps")), "{line}");
+    // "the first in the step to t = T s, agent A at (X, Y) m"
+    let tail = line.split("the first in the step to t = ").nth(1).unwrap();
+    let time: f64 = tail.split(' ').next().unwrap().parse().unwrap();
+    let agent: usize = tail.split("agent ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let first = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .find(|f| f.last() == Some(&"2"))
+        .expect("an infeasible row");
+    assert!((first[0].parse::<f64>().unwrap() - time).abs() < 0.006, "{first:?} against t = {time}");
+    assert_eq!(first[1].parse::<usize>().unwrap(), agent);
+    // Quiet runs say nothing.
+    let quiet = common::cli::vigil(&["run", world.to_str().unwrap(), "--quiet"]);
+    assert!(!String::from_utf8_lossy(&quiet.stderr).contains("barrier"));
 }

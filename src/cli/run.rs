@@ -129,6 +129,23 @@ pub(super) fn watch_signals() -> Result<Arc<AtomicUsize>, CliError> {
     Ok(signal)
 }
 
+/// Where the safety filter lost feasibility, if it did: how often, and the
+/// first time, agent and place (the margin may not hold there).
+fn infeasible_warning(summary: &crate::sim::Summary) -> Option<String> {
+    let count = summary.filter_infeasible.filter(|&n| n > 0)?;
+    let at = summary.filter_infeasible_first?;
+    Some(format!(
+        "the safety filter found no command meeting every barrier on {count} agent-step{} (the margin may not \
+         hold there; each brakes at its best turn and its partners take over); the first in the step to t = {:.2} s, \
+         agent {} at ({:.2}, {:.2}) m",
+        if count == 1 { "" } else { "s" },
+        at.time,
+        at.agent,
+        at.x,
+        at.y
+    ))
+}
+
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     // From the start: a signal before the first step still stops the run
     // and leaves no temporary file.
@@ -172,6 +189,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         }
         r => r.map_err(|e| CliError::Failed(format!("{}: the run failed: {e}", args.world.display())))?,
     };
+    if let Some(warning) = infeasible_warning(&summary).filter(|_| !args.quiet) {
+        super::warn(&format!("vigil: warning: {}: {warning}", args.world.display()));
+    }
     let checked = check_expectations(&summary, &scenario.expect);
     let document = summary_json(&summary, &scenario, plant, &checked);
     let text = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";

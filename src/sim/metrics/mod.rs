@@ -71,6 +71,7 @@ use coverage::CoverageMetrics;
 use driving::DrivingMetrics;
 use events::EventCoverage;
 use formation::FormationMetrics;
+pub use safety::InfeasibleAt;
 use safety::SafetyFilterCounts;
 use serde::Serialize;
 use std::time::Instant;
@@ -104,6 +105,10 @@ pub struct Summary {
     pub filter_active: Option<f64>,
     pub filter_active_settled: Option<f64>,
     pub filter_infeasible: Option<u64>,
+    /// Where the first of them was (not in summary.json: the command line
+    /// says it on stderr).
+    #[serde(skip)]
+    pub filter_infeasible_first: Option<InfeasibleAt>,
     pub filter_deadlocks: Option<u64>,
     /// A navigation task's (null for a formation, see `arrival.rs`).
     pub arrived: Option<u64>,
@@ -229,7 +234,8 @@ impl MetricsRecorder {
             };
             self.driving.live_agent(view.saturated[i], view.slip[i], view.ground_speed[i], view.speed[i]);
             if let Some((verdicts, counts)) = filter.as_mut() {
-                counts.agent(verdicts.get(i).copied().unwrap_or(0), settled);
+                let at = || InfeasibleAt { time: view.time, agent: i, x: view.x[i], y: view.y[i] };
+                counts.agent(verdicts.get(i).copied().unwrap_or(0), settled, at);
             }
         }
         if let Some((_, counts)) = filter {
@@ -283,6 +289,7 @@ impl MetricsRecorder {
             filter_active: self.safety.and_then(|f| f.filter_active(run.agent_steps)),
             filter_active_settled: self.safety.and_then(|f| f.filter_active_settled(samples)),
             filter_infeasible: self.safety.map(|f| f.filter_infeasible()),
+            filter_infeasible_first: self.safety.and_then(|f| f.first_infeasible()),
             filter_deadlocks: self.safety.map(|f| f.filter_deadlocks()),
             arrived: self.arrival.as_ref().map(ArrivalMetrics::arrived),
             success: self.arrival.as_ref().map(ArrivalMetrics::success),

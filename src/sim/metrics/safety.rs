@@ -10,7 +10,19 @@
 //! All four are null without `[safety]`: the recorder keeps these counts
 //! from the first view that carries verdicts.
 
+use serde::Serialize;
+
 use super::counts::share;
+
+/// Where the filter first found an agent with no feasible command: the
+/// time (s), the agent, and where it was (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InfeasibleAt {
+    pub time: f64,
+    pub agent: usize,
+    pub x: f64,
+    pub y: f64,
+}
 
 /// Verdict counts over live agent-steps.
 #[derive(Debug, Clone, Copy, Default)]
@@ -20,15 +32,19 @@ pub(super) struct SafetyFilterCounts {
     changed_settled: u64,
     /// Agent-steps with no feasible command.
     infeasible: u64,
+    first_infeasible: Option<InfeasibleAt>,
     deadlocks: u64,
 }
 
 impl SafetyFilterCounts {
-    /// Takes one live agent's verdict this step.
-    pub fn agent(&mut self, verdict: u8, settled: bool) {
+    /// Takes one live agent's verdict this step; `at` says where it is.
+    pub fn agent(&mut self, verdict: u8, settled: bool, at: impl FnOnce() -> InfeasibleAt) {
         self.changed += u64::from(verdict != 0);
         self.changed_settled += u64::from(verdict != 0 && settled);
-        self.infeasible += u64::from(verdict == 2);
+        if verdict == 2 {
+            self.infeasible += 1;
+            self.first_infeasible.get_or_insert_with(at);
+        }
     }
 
     /// Takes the deadlocks detected this step.
@@ -49,6 +65,11 @@ impl SafetyFilterCounts {
     /// `filter_infeasible`.
     pub fn filter_infeasible(&self) -> u64 {
         self.infeasible
+    }
+
+    /// Where the first agent-step of `filter_infeasible` was.
+    pub fn first_infeasible(&self) -> Option<InfeasibleAt> {
+        self.first_infeasible
     }
 
     /// `filter_deadlocks`.

@@ -107,8 +107,6 @@ pub struct SafetyLayer {
     calls: u32,
     /// Agents marked this step.
     marks: u32,
-    /// The commands handed to [`filter_team`](Self::filter_team), kept for its rounds.
-    wanted: Vec<Option<Command>>,
 }
 
 /// No filter call has found the agent without a feasible command this step.
@@ -127,6 +125,8 @@ struct Planned {
     /// How far it is from its slot point or goal, m.
     to_go: f64,
     decision: Decision,
+    /// The command handed to the filter, for [`SafetyLayer::filter_team`]'s rounds.
+    wanted: Command,
 }
 
 /// Everyone's state now, by agent index, as the filter reads it.
@@ -186,7 +186,6 @@ impl SafetyLayer {
             decided_at: Vec::new(),
             calls: 0,
             marks: 0,
-            wanted: Vec::new(),
         }
     }
 
@@ -379,9 +378,6 @@ impl SafetyLayer {
         to_go: &[f64],
         world: &Surroundings<'_>,
     ) {
-        let mut wanted = std::mem::take(&mut self.wanted);
-        wanted.clear();
-        wanted.extend_from_slice(commands);
         for (i, c) in commands.iter_mut().enumerate() {
             if let Some(c) = c {
                 *c = self.filter(time, i, *c, world, to_go[i]);
@@ -396,7 +392,8 @@ impl SafetyLayer {
             seen = self.marks;
             let mut again = false;
             for i in 0..commands.len() {
-                let Some(c) = wanted[i] else { continue };
+                // The command it was handed, before the filter.
+                let Some(c) = self.planned[i].map(|p| p.wanted) else { continue };
                 if self.marked_at[i] != NOT_MARKED {
                     continue;
                 }
@@ -414,7 +411,6 @@ impl SafetyLayer {
                 break;
             }
         }
-        self.wanted = wanted;
     }
 
     /// Agent `i`'s command `command` at `time` (s), filtered against its
@@ -465,7 +461,7 @@ impl SafetyLayer {
             decision.verdict = Verdict::Filtered;
         }
         let law_accel = law[1].clamp(bounds.accel[0], bounds.accel[1]);
-        self.planned[i] = Some(Planned { time, speed, law_accel, to_go, decision });
+        self.planned[i] = Some(Planned { time, speed, law_accel, to_go, decision, wanted: command });
         self.calls += 1;
         if let Some(at) = self.decided_at.get_mut(i) {
             *at = self.calls;

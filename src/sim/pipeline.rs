@@ -247,11 +247,11 @@ impl Pipeline {
                 continue;
             }
             let speed = plant.agents().speed(i);
+            let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
             // 4. The law: the true state's command only at a tick without
             // noise; otherwise the true state's error (for the metrics)
             // and, at a tick, the command for what the agent believes.
             if run_law {
-                let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
                 let offered = if let Some(goal_law) = goal_law {
                     // A navigation task: the slot point is the goal.
                     let goal = slot.point(leaders).position;
@@ -299,7 +299,6 @@ impl Pipeline {
                 // Held for the filter, with how far the agent is from its
                 // task (for its deadlock watch).
                 acting[i] = Some(command);
-                let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
                 to_go[i] = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
             } else {
                 actuate(plant, grip.as_ref(), limits, i, command, dt);
@@ -366,8 +365,6 @@ impl Pipeline {
     }
 }
 
-/// Keeps the law's formation error for agent `i`: exactly on VL1 (no
-/// error defined) the slot's whole distance and half a turn.
 /// The command onto the tyres' grip (`grip`, as the limits: every command,
 /// the law's or one given from outside), then stage 7, the actuators.
 fn actuate<P: Plant>(plant: &mut P, grip: Option<&Grip>, limits: &Limits, i: usize, command: Command, dt: f64) {
@@ -380,6 +377,8 @@ fn actuate<P: Plant>(plant: &mut P, grip: Option<&Grip>, limits: &Limits, i: usi
     plant.actuate(i, &command);
 }
 
+/// Keeps the law's formation error for agent `i`: exactly on VL1 (no
+/// error defined) the slot's whole distance and half a turn.
 fn keep_law_error<P: Plant>(plant: &mut P, i: usize, slot: &Slot, error: Option<crate::formation::FormationError>) {
     match error {
         Some(e) => plant.keep_error(i, e.distance, e.angle),

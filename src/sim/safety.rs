@@ -386,11 +386,11 @@ impl SafetyLayer {
         let mut seen = 0;
         for _ in 0..ROUNDS {
             if self.marks == seen {
-                // No one was found short since the last round began.
+                // No one was found short since the last round began (none
+                // decided again in it finds no one new).
                 break;
             }
             seen = self.marks;
-            let mut again = false;
             for i in 0..commands.len() {
                 // The command it was handed, before the filter.
                 let Some(c) = self.planned[i].map(|p| p.wanted) else { continue };
@@ -404,11 +404,7 @@ impl SafetyLayer {
                     m != NOT_MARKED && m > decided
                 }) {
                     commands[i] = Some(self.filter(time, i, c, world, to_go[i]));
-                    again = true;
                 }
-            }
-            if !again {
-                break;
             }
         }
     }

@@ -2,7 +2,7 @@
 //! barrier constraints ([`barrier`](super::barrier)) and its actuator
 //! limits, or, when none does, the braking fallback.
 //!
-//! size: 360 lines of code, then its unit tests (the file's last third),
+//! size: about 400 lines of code, then its unit tests (the file's last third),
 //! which check the steps below one by one.
 //!
 //! # The norm

@@ -11,6 +11,7 @@
 //! | [`formation`] | virtual leaders, slots, formation errors, the feedback-linearization law |
 //! | [`surveillance`] | sensor footprints, separation angle β, feasible regions, ring sizing |
 //! | [`navigation`] | navigation tasks: the go-to-goal law, generated antipodal and crossing tasks, start jitter |
+//! | [`control`] | controllers of your own: the `Controller` trait and the team's view it reads; the built-in laws as controllers |
 //! | [`safety`] | the safety filter: barrier constraints, the per-agent problem and its exact solver, deadlocks; its own obstacle shapes |
 //! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
@@ -28,6 +29,7 @@
 //! the sizes and the circles.
 
 pub mod cli;
+pub mod control;
 pub mod formation;
 pub mod fs;
 pub mod geometry;

@@ -132,12 +132,16 @@ fn agents_starting_at_rest_converge_driving_forwards() {
 
 #[test]
 fn a_seventh_agent_leaves_the_others_commands_bit_identical() {
-    let mut rng = Rng::new(3);
-    let mut six = KinematicPlant::new(moving_leaders(), Law::default(), Limits::NONE);
-    for slot in hexagon_slots(4.0) {
-        six.add_agent(slot, AgentState::new(rng.uniform(-9.0, 9.0), rng.uniform(-9.0, 9.0), rng.uniform(-PI, PI), 1.0));
-    }
-    let mut seven = six.clone();
+    let hexagon = || {
+        let mut rng = Rng::new(3);
+        let mut plant = KinematicPlant::new(moving_leaders(), Law::default(), Limits::NONE);
+        for slot in hexagon_slots(4.0) {
+            let (x, y) = (rng.uniform(-9.0, 9.0), rng.uniform(-9.0, 9.0));
+            plant.add_agent(slot, AgentState::new(x, y, rng.uniform(-PI, PI), 1.0));
+        }
+        plant
+    };
+    let (mut six, mut seven) = (hexagon(), hexagon());
     seven.add_agent(Slot::new(7.0, 0.5), AgentState::new(-3.0, 2.0, 1.0, 0.5));
     for _ in 0..3000 {
         six.step(0.01);

@@ -13,6 +13,7 @@
 //! | `run.rs`        | `vigil.run` and its result `vigil.Run`                      |
 //! | `recorder.rs`   | what a run keeps as it goes; its trajectory as NumPy arrays |
 //! | `simulation.rs` | `vigil.Simulation`: a world stepped from Python             |
+//! | `controller.rs` | a Python callable as the team's controller, its view as NumPy arrays |
 //! | `plan.rs`       | `vigil.plan` (`vigil plan --json`)                          |
 //! | `sweep.rs`      | `vigil.sweep` (`vigil sweep`) and runs.csv read back        |
 //! | `convert.rs`    | Python values ↔ TOML and JSON, columns as NumPy arrays      |
@@ -25,6 +26,7 @@
 //! `RunError` (PyO3 turns a panic into `PanicException`; every entry point
 //! here catches unwinds first).
 
+mod controller;
 mod convert;
 mod errors;
 mod plan;

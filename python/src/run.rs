@@ -8,15 +8,18 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 
+use vigil::control::Controller;
 use vigil::report::RUN_OUTPUTS;
 use vigil::report::atomic::{OutputDir, prepare};
 use vigil::report::csv::{Columns, TrajectoryCsv};
 use vigil::report::figure::render;
 use vigil::report::replay;
-use vigil::report::summary::{check_expectations, metrics_json, summary_json};
-use vigil::sim::RunError as CoreRunError;
-use vigil::sim::run::run as run_scenario;
+use vigil::report::summary::{BUILT_IN, check_expectations, metrics_json, summary_json_by};
+use vigil::sim::run::run_with;
+use vigil::sim::{PlantKind, RunError as CoreRunError, Summary};
+use vigil::world::Scenario;
 
+use crate::controller::{PyController, take_error};
 use crate::convert::plant_kind;
 use crate::errors::{guarded, run_error};
 use crate::recorder::Recorder;
@@ -30,7 +33,7 @@ pub(crate) struct Run {
     svg: String,
     replay: String,
     /// The trajectory's file, in a folder that lives as long as the run.
-    csv: Option<(tempfile::TempDir, PathBuf)>,
+    csv: TempTrajectory,
     trajectory: Py<PyAny>,
 }
 
@@ -97,40 +100,87 @@ impl Run {
     }
 }
 
-/// Runs a world on a plant ("physics" or "kinematic"), as `vigil run`, without the GIL.
+/// A temporary folder holding the trajectory's file being written, while
+/// a run goes (None without `trajectory`).
+pub(crate) type TempTrajectory = Option<(tempfile::TempDir, PathBuf)>;
+
+/// The recorder of a run of `scenario`: the trajectory to a temporary file
+/// with `trajectory`.
+pub(crate) fn start_recorder(scenario: &Scenario, trajectory: bool) -> PyResult<(Recorder, TempTrajectory)> {
+    let columns = Columns::of(scenario);
+    if !trajectory {
+        return Ok((Recorder::new(scenario, None, false, columns), None));
+    }
+    let dir = tempfile::Builder::new().prefix("vigil-run").tempdir().map_err(|e| run_error(e.to_string()))?;
+    let path = dir.path().join("trajectory.csv");
+    let writer = TrajectoryCsv::create(&path, columns).map_err(|e| run_error(e.to_string()))?;
+    Ok((Recorder::new(scenario, Some(writer), true, columns), Some((dir, path))))
+}
+
+/// The finished run as `Run`: summary.json's text (driven by `controller`),
+/// the trajectory sealed, the figure and the replay rendered.
+pub(crate) fn finish_run(
+    py: Python<'_>,
+    scenario: &Scenario,
+    kind: PlantKind,
+    summary: &Summary,
+    mut recorder: Recorder,
+    csv: TempTrajectory,
+    controller: &str,
+) -> PyResult<Run> {
+    let checked = check_expectations(summary, &scenario.expect);
+    let document = summary_json_by(summary, scenario, kind, &checked, controller);
+    let summary_text = serde_json::to_string_pretty(&document).map_err(|e| run_error(e.to_string()))? + "\n";
+    if let Some(w) = recorder.csv.take() {
+        let sealed = w.finish().map_err(|e| run_error(e.to_string()))?;
+        sealed.commit().map_err(|e| run_error(e.to_string()))?;
+    }
+    let svg = render(&recorder.figure.finish());
+    let replay = replay::render(&recorder.replay.finish(), kind.name(), &metrics_json(summary));
+    let trajectory = recorder.rows.into_trajectory(py, Columns::of(scenario))?;
+    Ok(Run { summary_text, svg, replay, csv, trajectory })
+}
+
+/// Runs a world on a plant ("physics" or "kinematic"), as `vigil run`,
+/// without the GIL; driven by `controller` (a Python callable) in place of
+/// the world's law when given.
 #[pyfunction]
-#[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None))]
+#[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None, controller = None))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn run(
     py: Python<'_>,
-    world: &World,
+    world: Bound<'_, World>,
     plant: &str,
     seed: Option<u64>,
     duration: Option<f64>,
     trajectory: bool,
     progress: Option<Py<PyAny>>,
+    controller: Option<Py<PyAny>>,
 ) -> PyResult<Run> {
     let kind = plant_kind(plant)?;
-    let scenario = world.with_overrides(py, seed, duration)?;
+    let w = world.get();
+    let scenario = w.with_overrides(py, seed, duration)?;
+    let (own, own_error) = match controller {
+        Some(c) => {
+            let (c, e) = PyController::new(py, c, world.as_any(), scenario.seed)?;
+            (Some(Box::new(c) as Box<dyn Controller>), Some(e))
+        }
+        None => (None, None),
+    };
+    let name = own.as_ref().map_or(BUILT_IN.to_owned(), |c| c.name().to_owned());
     guarded(|| {
-        let columns = Columns::of(&scenario);
-        let csv = if trajectory {
-            let dir = tempfile::Builder::new().prefix("vigil-run").tempdir().map_err(|e| run_error(e.to_string()))?;
-            let path = dir.path().join("trajectory.csv");
-            let writer = TrajectoryCsv::create(&path, columns).map_err(|e| run_error(e.to_string()))?;
-            Some((dir, path, writer))
-        } else {
-            None
-        };
-        let (csv_dir, writer) = match csv {
-            Some((dir, path, writer)) => (Some((dir, path)), Some(writer)),
-            None => (None, None),
-        };
-        let mut recorder = Recorder::new(&scenario, writer, trajectory, columns);
+        let (mut recorder, csv) = start_recorder(&scenario, trajectory)?;
         let mut interrupted: Option<PyErr> = None;
         let result = py.allow_threads(|| {
-            let mut tick = |f: f64| progress_check(&progress, f, &mut interrupted);
-            run_scenario(&scenario, kind, &mut recorder, &mut tick)
+            let mut tick = |f: f64| {
+                progress_check(&progress, f, &mut interrupted)
+                    && own_error.as_ref().is_none_or(|e| e.lock().map_or(true, |e| e.is_none()))
+            };
+            run_with(&scenario, kind, own, &mut recorder, &mut tick)
         });
+        if let Some(e) = take_error(&own_error) {
+            return Err(e);
+        }
         if let Some(e) = interrupted {
             return Err(e);
         }
@@ -138,20 +188,10 @@ pub(crate) fn run(
         let summary = match result {
             Ok(s) => s,
             Err(CoreRunError::Stopped { time }) => {
-                return Err(run_error(format!("{}: stopped by the progress callback at t = {time:.3} s", world.name)));
+                return Err(run_error(format!("{}: stopped by the progress callback at t = {time:.3} s", w.name)));
             }
-            Err(e) => return Err(run_error(format!("{}: the run failed: {e}", world.name))),
+            Err(e) => return Err(run_error(format!("{}: the run failed: {e}", w.name))),
         };
-        let checked = check_expectations(&summary, &scenario.expect);
-        let document = summary_json(&summary, &scenario, kind, &checked);
-        let summary_text = serde_json::to_string_pretty(&document).map_err(|e| run_error(e.to_string()))? + "\n";
-        if let Some(w) = recorder.csv.take() {
-            let sealed = w.finish().map_err(|e| run_error(e.to_string()))?;
-            sealed.commit().map_err(|e| run_error(e.to_string()))?;
-        }
-        let svg = render(&recorder.figure.finish());
-        let replay = replay::render(&recorder.replay.finish(), kind.name(), &metrics_json(&summary));
-        let trajectory_obj = recorder.rows.into_trajectory(py, columns)?;
-        Ok(Run { summary_text, svg, replay, csv: csv_dir, trajectory: trajectory_obj })
+        finish_run(py, &scenario, kind, &summary, recorder, csv, &name)
     })
 }

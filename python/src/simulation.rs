@@ -1,7 +1,9 @@
 //! `vigil.Simulation`: a world stepped from Python, for your own
-//! controllers. Each step is the paper's law (eq. 5) or the commands you
-//! pass, through the same limits, safety filter and actuators as
-//! `vigil.run`; the metrics are recorded as a run records them.
+//! controllers. Each step is the world's law (eq. 5, or the go-to-goal
+//! law), a controller of yours called at stage 4 (`controller=`), or the
+//! commands you pass to `step`, through the same limits, safety filter and
+//! actuators as `vigil.run`; the run is recorded as `vigil.run` records it,
+//! and `result()` gives the same `Run` (with `trajectory=True`, its files).
 //!
 //! The state and the law's commands cross as whole NumPy arrays, one per
 //! quantity (never a Python call per agent); `run` steps without the GIL,
@@ -13,14 +15,18 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use vigil::control::Controller;
 use vigil::formation::Controls;
-use vigil::report::summary::metrics_json;
-use vigil::sim::run::{kinematic_plant, physics_plant};
-use vigil::sim::{KinematicPlant, KinematicProbe, MetricsRecorder, PhysicsPlant, PlantKind};
+use vigil::report::summary::{BUILT_IN, metrics_json};
+use vigil::sim::run::{Observer, Recording, kinematic_plant_with, physics_plant_with};
+use vigil::sim::{KinematicPlant, KinematicProbe, PhysicsPlant, PlantKind, StepView};
 use vigil::world::Scenario;
 
+use crate::controller::{ControllerError, PyController, take_error};
 use crate::convert::{json_to_py, plant_kind, put};
 use crate::errors::{guarded, run_error};
+use crate::recorder::Recorder;
+use crate::run::{Run, TempTrajectory, finish_run, start_recorder};
 use crate::world::World;
 
 /// The plant a `Simulation` steps; the kinematic plant with its probe (which
@@ -30,17 +36,67 @@ enum Plant {
     Kinematic { plant: Box<KinematicPlant>, probe: Box<KinematicProbe> },
 }
 
+impl Plant {
+    /// Records the state now into `recording`'s observer only (t = 0, or
+    /// the last state of a run stopped between recorded steps).
+    fn observe_now(&mut self, recording: &mut Recording<Watch>) {
+        match self {
+            Plant::Physics { plant } => plant.record(&mut recording.observer_only()),
+            Plant::Kinematic { plant, probe } => (**probe).clone().record(plant, &mut recording.observer_only()),
+        }
+    }
+}
+
+/// What a `Simulation` keeps of its steps besides the metrics: the run's
+/// files (with `trajectory=True`), and the last step's coverage and
+/// contacts (for rewards).
+struct Watch {
+    files: Option<Recorder>,
+    /// Whether some footprint held the target after the last step (None:
+    /// no target or no sensor).
+    covered: Option<bool>,
+    /// Contacts that started in the last step.
+    contacts: u64,
+}
+
+impl Observer for Watch {
+    fn every_step(&mut self, v: &StepView<'_>) {
+        self.covered = v.sees_target.map(|s| (0..s.len()).any(|i| s[i] && v.active.is_none_or(|a| a[i])));
+        self.contacts = v.contacts_started;
+        if let Some(files) = self.files.as_mut() {
+            files.every_step(v);
+        }
+    }
+
+    fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
+        match self.files.as_mut() {
+            Some(files) => files.observe(v),
+            None => Ok(()),
+        }
+    }
+}
+
 /// A world stepped from Python.
 #[pyclass(module = "vigil._vigil")]
 pub(crate) struct Simulation {
     scenario: Scenario,
     kind: PlantKind,
     plant: Plant,
-    recorder: MetricsRecorder,
+    /// None once `result()` has finished the run.
+    recording: Option<Recording<Watch>>,
+    csv: TempTrajectory,
+    /// The error a Python controller raised, if one drives the run.
+    own_error: Option<ControllerError>,
+    /// Who has driven the run so far: the world's law, or "python" (a
+    /// controller, or commands that were not the law's).
+    driven_by: &'static str,
 }
 
 impl Simulation {
-    fn advance(&mut self, controls: Option<&[Controls]>) {
+    fn advance(&mut self, controls: Option<&[Controls]>) -> PyResult<()> {
+        let Some(recording) = self.recording.as_mut() else {
+            return Err(run_error("this simulation has ended: result() was called"));
+        };
         let dt = self.scenario.dt;
         match &mut self.plant {
             Plant::Physics { plant } => {
@@ -48,16 +104,26 @@ impl Simulation {
                     None => plant.step(),
                     Some(c) => plant.step_with_controls(c),
                 }
-                plant.record(&mut self.recorder);
+                plant.record(recording);
             }
             Plant::Kinematic { plant, probe } => {
                 match controls {
                     None => plant.step(dt),
                     Some(c) => plant.step_with_controls(dt, c),
                 }
-                probe.record(plant, &mut self.recorder);
+                probe.record(plant, recording);
             }
         }
+        if let Some(e) = take_error(&self.own_error) {
+            return Err(e);
+        }
+        if let Some(e) = recording.take_error() {
+            return Err(run_error(e));
+        }
+        if !recording.finite() {
+            return Err(run_error(format!("the simulation diverged (non-finite state) at t = {:.3} s", self.now())));
+        }
+        Ok(())
     }
 
     fn len(&self) -> usize {
@@ -66,41 +132,88 @@ impl Simulation {
             Plant::Kinematic { plant, .. } => plant.len(),
         }
     }
-}
 
-fn recorder_for(s: &Scenario) -> MetricsRecorder {
-    vigil::sim::run::recorder(s)
+    fn now(&self) -> f64 {
+        match &self.plant {
+            Plant::Physics { plant } => plant.time(),
+            Plant::Kinematic { plant, .. } => plant.time(),
+        }
+    }
+
+    fn law_controls(&self) -> Vec<Controls> {
+        match &self.plant {
+            Plant::Physics { plant } => plant.law_commands(),
+            Plant::Kinematic { plant, .. } => plant.law_commands(),
+        }
+    }
+
+    fn watch(&self) -> PyResult<&Watch> {
+        match self.recording.as_ref() {
+            Some(r) => Ok(r.observer()),
+            None => Err(run_error("this simulation has ended: result() was called")),
+        }
+    }
 }
 
 #[pymethods]
 impl Simulation {
     #[new]
-    #[pyo3(signature = (world, plant = "physics"))]
-    fn new(world: &World, plant: &str) -> PyResult<Self> {
+    #[pyo3(signature = (world, plant = "physics", trajectory = false, controller = None))]
+    fn new(world: Bound<'_, World>, plant: &str, trajectory: bool, controller: Option<Py<PyAny>>) -> PyResult<Self> {
+        let py = world.py();
         let kind = plant_kind(plant)?;
-        let scenario = world.scenario.clone();
+        let scenario = world.get().scenario.clone();
+        let (own, own_error) = match controller {
+            Some(c) => {
+                let (c, e) = PyController::new(py, c, world.as_any(), scenario.seed)?;
+                (Some(Box::new(c) as Box<dyn Controller>), Some(e))
+            }
+            None => (None, None),
+        };
+        let driven_by = if own.is_some() { "python" } else { BUILT_IN };
         guarded(|| {
-            let plant = match kind {
+            let mut plant = match kind {
                 PlantKind::Physics => Plant::Physics {
                     plant: Box::new(
-                        physics_plant(&scenario).map_err(|e| run_error(format!("cannot build the plant: {e}")))?,
+                        physics_plant_with(&scenario, own)
+                            .map_err(|e| run_error(format!("cannot build the plant: {e}")))?,
                     ),
                 },
                 PlantKind::Kinematic => {
-                    let (plant, probe) = kinematic_plant(&scenario);
+                    let (plant, probe) = kinematic_plant_with(&scenario, own);
                     Plant::Kinematic { plant: Box::new(plant), probe: Box::new(probe) }
                 }
             };
-            Ok(Self { recorder: recorder_for(&scenario), scenario, kind, plant })
+            if let Some(e) = take_error(&own_error) {
+                return Err(e);
+            }
+            let (files, csv) =
+                if trajectory { start_recorder(&scenario, true).map(|(r, c)| (Some(r), c))? } else { (None, None) };
+            let mut recording = Recording::new(&scenario, Watch { files, covered: None, contacts: 0 });
+            plant.observe_now(&mut recording);
+            if let Some(e) = recording.take_error() {
+                return Err(run_error(e));
+            }
+            Ok(Self { scenario, kind, plant, recording: Some(recording), csv, own_error, driven_by })
         })
     }
 
     #[getter]
     fn time(&self) -> f64 {
-        match &self.plant {
-            Plant::Physics { plant } => plant.time(),
-            Plant::Kinematic { plant, .. } => plant.time(),
-        }
+        self.now()
+    }
+
+    /// Whether some footprint held the target after the last step (None:
+    /// no target or no sensor, or no step yet).
+    #[getter]
+    fn covered(&self) -> PyResult<Option<bool>> {
+        Ok(self.watch()?.covered)
+    }
+
+    /// Contacts that started in the last step.
+    #[getter]
+    fn contacts(&self) -> PyResult<u64> {
+        Ok(self.watch()?.contacts)
     }
 
     #[getter]
@@ -179,12 +292,7 @@ impl Simulation {
 
     /// The paper's law (eq. 5) for every agent now: an (N, 2) array of (ω rad/s, u m/s²).
     fn law_commands<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let commands = guarded(|| {
-            Ok(match &self.plant {
-                Plant::Physics { plant } => plant.law_commands(),
-                Plant::Kinematic { plant, .. } => plant.law_commands(),
-            })
-        })?;
+        let commands = guarded(|| Ok(self.law_controls()))?;
         let flat: Vec<f64> = commands.iter().flat_map(|c| [c.turn_rate, c.accel]).collect();
         // An (N, 2) array that owns its buffer (not a view of a flat one).
         let array = numpy::ndarray::Array2::from_shape_vec((commands.len(), 2), flat)
@@ -228,8 +336,13 @@ impl Simulation {
             }
         };
         guarded(|| {
-            self.advance(controls.as_deref());
-            Ok(())
+            if let Some(c) = &controls {
+                // Commands that are not the law's make this a run of yours.
+                if self.driven_by == BUILT_IN && *c != self.law_controls() {
+                    self.driven_by = "python";
+                }
+            }
+            self.advance(controls.as_deref())
         })
     }
 
@@ -239,23 +352,48 @@ impl Simulation {
         let mut done = 0;
         while done < steps {
             let chunk = every.min(steps - done);
-            py.allow_threads(|| {
-                guarded(|| {
-                    for _ in 0..chunk {
-                        self.advance(None);
-                    }
-                    Ok(())
-                })
-            })?;
+            if self.own_error.is_some() {
+                // A Python controller takes the GIL at its ticks.
+                guarded(|| (0..chunk).try_for_each(|_| self.advance(None)))?;
+            } else {
+                py.allow_threads(|| guarded(|| (0..chunk).try_for_each(|_| self.advance(None))))?;
+            }
             done += chunk;
             py.check_signals()?;
         }
         Ok(())
     }
 
+    /// The metrics so far (summary.json's metric keys).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let _ = self.kind;
-        let value = guarded(|| Ok(serde_json::Value::Object(metrics_json(&self.recorder.summary()))))?;
+        let Some(recording) = self.recording.as_ref() else {
+            return Err(run_error("this simulation has ended: result() was called"));
+        };
+        let value = guarded(|| Ok(serde_json::Value::Object(metrics_json(&recording.summary()))))?;
         json_to_py(py, &value)
+    }
+
+    /// Ends the run and returns it as `vigil.run` does: a `Run` with the
+    /// summary (its `controller` "law", or "python" when a controller of
+    /// yours or commands other than the law's drove it), the figure, the
+    /// replay and, with `trajectory=True`, the trajectory and `write(dir)`.
+    /// Stepped with the law to the world's duration, its files equal
+    /// `vigil run --out`'s byte for byte.
+    fn result(&mut self, py: Python<'_>) -> PyResult<Run> {
+        let Some(mut recording) = self.recording.take() else {
+            return Err(run_error("this simulation has ended: result() was called"));
+        };
+        guarded(|| {
+            if !recording.observed() {
+                self.plant.observe_now(&mut recording);
+            }
+            let summary = recording.summary();
+            let (_, watch) = recording.into_parts();
+            let (recorder, csv) = match watch.files {
+                Some(files) => (files, self.csv.take()),
+                None => start_recorder(&self.scenario, false)?,
+            };
+            finish_run(py, &self.scenario, self.kind, &summary, recorder, csv, self.driven_by)
+        })
     }
 }

@@ -38,7 +38,7 @@ STUDIES = REPO / "studies"
 #: Keys of summary.json that measure the machine, not the run.
 TIMING_KEYS = frozenset({"wall_s", "agent_steps_per_s"})
 #: Keys of summary.json that are not metrics (Simulation.summary() has none).
-META_KEYS = frozenset({"version", "plant", "expectations", "scenario"})
+META_KEYS = frozenset({"version", "plant", "controller", "expectations", "scenario"})
 
 #: Columns of trajectory.csv that are floats in every agent row.
 FLOAT_COLUMNS = (

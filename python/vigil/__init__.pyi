@@ -95,6 +95,32 @@ class Run:
         sealed before any is renamed into place. Raises RunError when
         another run holds the folder or something stands in a file's way."""
 
+#: What a controller is given at each of its ticks (``[controller]
+#: period``): a dict of what the team may know. Per agent, float64 arrays of
+#: shape (N,): ``x``, ``y`` (m), ``theta`` (rad), ``v`` (m/s) as each agent
+#: reads itself (truth plus ``[agent] noise``), ``omega`` (rad/s, its gyro),
+#: ``alive`` (bool; a failed agent's command is ignored), ``slot_x``,
+#: ``slot_y``, ``slot_vx``, ``slot_vy``: its slot point and the point's
+#: velocity (a navigation task's goal). Team-wide: ``time`` and ``hold``
+#: (s: how long the commands are held), ``target`` (a dict ``x``, ``y``,
+#: ``vx``, ``vy``, ``heading``, ``speed``: the team's estimate with
+#: ``[tracking]``, otherwise the truth; None without a target),
+#: ``leaders`` (``x1``, ``y1``, ``x2``, ``y2``, ``frame_angle``),
+#: ``sensing_range`` (m: the sensor's far range, inf without a sensor) and
+#: ``neighbours``: for each agent an int64 array of the live agents within
+#: ``sensing_range`` of it, in index order (None when the range is
+#: infinite: everyone sees everyone). Agent i should use row i, the target,
+#: the leaders and its neighbours' rows only.
+ControllerView = dict
+
+#: A controller: any callable ``view -> (N, 2)`` array of (ω rad/s, u m/s²),
+#: or an object with ``reset(world, seed)`` (called once before the run)
+#: and ``__call__(view)``. Its commands go through the world's period,
+#: latency, safety filter, limits, grip and actuators as the law's do. An
+#: exception it raises, or a result of another shape or not finite, stops
+#: the run and is raised by the call that stepped.
+Controller = Callable[[ControllerView], npt.ArrayLike]
+
 def run(
     world: World,
     plant: str = "physics",
@@ -102,16 +128,30 @@ def run(
     duration: Optional[float] = None,
     trajectory: bool = True,
     progress: Optional[Callable[[float], Optional[bool]]] = None,
+    controller: Optional[Controller] = None,
 ) -> Run:
     """Runs ``world`` on ``plant`` (``"physics"`` or ``"kinematic"``), as
-    ``vigil run``. The GIL is released while it runs; ``progress`` is called
-    with the fraction done every 64 steps (return False to stop: RunError);
-    Ctrl-C raises KeyboardInterrupt within 64 steps."""
+    ``vigil run``, driven by ``controller`` in place of the world's law when
+    given (summary ``controller``: ``"python"``; ``"law"`` otherwise). The
+    GIL is released while it runs (a controller takes it back at its
+    ticks); ``progress`` is called with the fraction done every 64 steps
+    (return False to stop: RunError); Ctrl-C raises KeyboardInterrupt within
+    64 steps."""
 
 class Simulation:
     """A world stepped from Python, for your own controllers."""
 
-    def __init__(self, world: World, plant: str = "physics") -> None: ...
+    def __init__(
+        self,
+        world: World,
+        plant: str = "physics",
+        trajectory: bool = False,
+        controller: Optional[Controller] = None,
+    ) -> None:
+        """``controller`` drives every ``step()`` without commands and
+        ``run()`` in place of the world's law. With ``trajectory=True`` the
+        run keeps its files for ``result()`` (trajectory, figure, replay);
+        without, only its metrics (cheapest, e.g. for learning)."""
     @property
     def time(self) -> float:
         """Simulated time, s."""
@@ -138,6 +178,23 @@ class Simulation:
         """``steps`` steps under the law, without the GIL."""
     def summary(self) -> dict[str, Any]:
         """The metrics so far (summary.json's metric keys)."""
+    @property
+    def covered(self) -> Optional[bool]:
+        """Whether some footprint held the target after the last step (None:
+        no target or no sensor)."""
+    @property
+    def contacts(self) -> int:
+        """Contacts that started in the last step."""
+    def result(self) -> Run:
+        """Ends the run (no step after it) and returns it as ``vigil.run``
+        does: ``summary`` (``controller``: ``"law"``, or ``"python"`` once a
+        controller of yours or commands other than ``law_commands()`` drove
+        a step), ``figure_svg()``, ``replay_html()`` and, with
+        ``trajectory=True``, ``trajectory`` and ``write(dir)``. Stepped to
+        the world's duration with the law (or ``law_commands()`` passed
+        back, in worlds without period, latency or noise) its files equal
+        ``vigil run --out``'s byte for byte, the timing keys of summary.json
+        aside."""
 
 def plan(
     world: Optional[World] = None,

@@ -9,15 +9,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
 use crate::report::RUN_OUTPUTS;
-use crate::report::atomic::{OutputDir, OutputDirError, prepare};
-use crate::report::csv::{Columns, TrajectoryCsv};
-use crate::report::figure::render;
-use crate::report::figure_recorder::FigureRecorder;
-use crate::report::replay::{self, ReplayRecorder};
+use crate::report::atomic::{OutputDir, OutputDirError};
+use crate::report::run_files::{FileError, RunFiles};
 use crate::report::summary::{check_expectations, metrics_json, summary_json};
+use crate::sim::PlantKind;
 use crate::sim::run::RunError;
 use crate::sim::run::run as run_scenario;
-use crate::sim::{Observer, PlantKind, StepView};
 use crate::world::{self, Overrides};
 use signal_hook::consts::{SIGINT, SIGTERM};
 use std::sync::Arc;
@@ -31,25 +28,6 @@ pub struct RunArgs {
     pub duration: Option<f64>,
     pub json: bool,
     pub quiet: bool,
-}
-
-/// The files of `--out`, filled while the run goes.
-struct Outputs {
-    csv: TrajectoryCsv,
-    figure: FigureRecorder,
-    replay: ReplayRecorder,
-}
-
-impl Observer for Outputs {
-    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
-        self.csv.observe(view)?;
-        self.figure.observe(view)?;
-        self.replay.observe(view)
-    }
-
-    fn every_step(&mut self, view: &StepView<'_>) {
-        self.replay.every_step(view);
-    }
 }
 
 /// Draws a progress bar on stderr once a run has taken more than a second,
@@ -105,6 +83,10 @@ fn lock_output_dir(dir: &Path) -> Result<OutputDir, CliError> {
     let locked = OutputDir::lock(dir).map_err(|e| output_dir_error(dir, e))?;
     locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
     Ok(locked)
+}
+
+fn file_error(e: FileError) -> CliError {
+    CliError::Failed(e.to_string())
 }
 
 pub(super) fn io_error(what: &str, path: &Path, e: std::io::Error) -> CliError {
@@ -164,12 +146,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         None => None,
     };
     let mut outputs = match &out_dir {
-        Some(dir) => {
-            let path = dir.path().join("trajectory.csv");
-            let csv = TrajectoryCsv::create(&path, Columns::of(&scenario))
-                .map_err(|e| io_error("the trajectory", &path, e))?;
-            Some(Outputs { csv, figure: FigureRecorder::new(&scenario), replay: ReplayRecorder::new(&scenario) })
-        }
+        Some(dir) => Some(RunFiles::create(dir, &scenario).map_err(file_error)?),
         None => None,
     };
     let mut progress = Progress::new(!args.quiet);
@@ -204,22 +181,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
         let dir = out_dir.path();
         out_dir.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
-        // All four are written and synced before any is renamed into place,
-        // summary.json last. (Four renames are not one atomic step: a rename
-        // failing midway is reported, exit 1, and leaves no temporary file; a
-        // signal from here on lets the renames finish.)
-        let svg = render(&o.figure.finish());
-        let (plot_path, summary_path) = (dir.join("plot.svg"), dir.join("summary.json"));
-        let plot = prepare(&plot_path, svg.as_bytes()).map_err(|e| io_error("the figure", &plot_path, e))?;
-        let page = replay::render(&o.replay.finish(), plant.name(), &metrics_json(&summary));
-        let replay_path = dir.join("replay.html");
-        let replay = prepare(&replay_path, page.as_bytes()).map_err(|e| io_error("the replay", &replay_path, e))?;
-        let summary = prepare(&summary_path, text.as_bytes()).map_err(|e| io_error("the summary", &summary_path, e))?;
-        let trajectory = o.csv.finish().map_err(|e| io_error("the trajectory", &dir.join("trajectory.csv"), e))?;
-        for file in [trajectory, plot, replay, summary] {
-            let path = file.path().to_owned();
-            file.commit().map_err(|e| io_error("the output", &path, e))?;
-        }
+        // All four are written and synced before any is renamed into
+        // place, summary.json last; a signal from here on lets the renames
+        // finish.
+        o.commit(out_dir, plant, &summary, &text).map_err(file_error)?;
     }
     // A reader that closed standard output does not hide the outcome.
     let printed = if args.json {

@@ -35,12 +35,20 @@ impl AgentState {
 /// θ: what the law reads. A rigid body's rotation gives h directly, so the
 /// physics plant never needs θ to plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct HeadingVectorState {
+pub struct HeadingVectorState {
     pub position: Vec2,
     /// v, m/s.
     pub speed: f64,
     /// (sin θ, cos θ)
     pub sin_cos: (f64, f64),
+}
+
+impl HeadingVectorState {
+    /// θ, rad, in (−π, π].
+    #[must_use]
+    pub fn heading(&self) -> f64 {
+        self.sin_cos.0.atan2(self.sin_cos.1)
+    }
 }
 
 impl From<&AgentState> for HeadingVectorState {

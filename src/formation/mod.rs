@@ -35,7 +35,7 @@ pub mod path;
 pub mod respace;
 pub mod slot;
 
-pub use agent::AgentState;
+pub use agent::{AgentState, HeadingVectorState};
 pub use command::{Command, Controls, LawCase, Saturation};
 pub use error::{ErrorTerms, FormationError, error_terms, formation_error, slot_error_terms};
 pub use grip::Grip;

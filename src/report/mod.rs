@@ -11,6 +11,7 @@ pub mod csv;
 pub mod figure;
 pub mod figure_recorder;
 pub mod replay;
+pub mod run_files;
 pub mod scenario;
 pub mod study;
 pub mod study_figure;

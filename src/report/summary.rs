@@ -66,9 +66,27 @@ pub fn check_expectations(summary: &Summary, expect: &[Expectation]) -> Vec<Chec
 /// The whole of `summary.json`.
 #[must_use]
 pub fn summary_json(summary: &Summary, scenario: &Scenario, plant: PlantKind, checked: &[Checked]) -> Value {
+    summary_json_by(summary, scenario, plant, checked, BUILT_IN)
+}
+
+/// `controller`'s value for a run the world's own law drove (eq. 5, or the
+/// go-to-goal law of a navigation task).
+pub const BUILT_IN: &str = "law";
+
+/// [`summary_json`] for a run driven by `controller` (a
+/// [`Controller::name`](crate::control::Controller::name), or [`BUILT_IN`]).
+#[must_use]
+pub fn summary_json_by(
+    summary: &Summary,
+    scenario: &Scenario,
+    plant: PlantKind,
+    checked: &[Checked],
+    controller: &str,
+) -> Value {
     let mut map = metrics_json(summary);
     map.insert("version".into(), json!(env!("CARGO_PKG_VERSION")));
     map.insert("plant".into(), json!(plant.name()));
+    map.insert("controller".into(), json!(controller));
     map.insert(
         "expectations".into(),
         Value::Array(

@@ -2,11 +2,13 @@
 //!
 //! | module | holds |
 //! | --- | --- |
+//! | `agent_view` | what the law and a controller read of a plant's agents |
 //! | [`pipeline`] | the one control pipeline both plants run: events → sensing → law → period and latency → safety → limits → actuators |
 //! | [`kinematic`] | eq. (1) integrated exactly (RK4), the ground truth |
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
+//! | `own_controller` | a controller of the user's own at stage 4: the team's view gathered at a tick, its commands held |
 //! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
 //! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
@@ -17,12 +19,14 @@
 //! | [`constants`] | physical constants the plants and the ring share |
 //! | [`run`] | a scenario run on either plant, with an observer for outputs |
 
+mod agent_view;
 pub mod coast;
 pub mod constants;
 pub mod drive;
 pub mod kinematic;
 pub mod metrics;
 pub mod noise;
+mod own_controller;
 pub mod physics;
 pub mod pipeline;
 pub mod rate_loop;

@@ -40,40 +40,20 @@
 //! (the physics plant, which planned ahead): then `Stages::AfterLaw`
 //! starts at stage 5.
 
+pub(crate) use super::agent_view::AgentView;
 use super::coast::coast;
-use super::noise::{Errors, NoiseStreams};
+use super::noise::NoiseStreams;
+use super::own_controller::{OwnController, TickContext};
 use super::ring::LiveRing;
 use super::safety::{SafetyLayer, Surroundings};
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::CommandDelay;
-use crate::formation::agent::HeadingVectorState;
 use crate::formation::{
     AgentState, Command, Controls, Grip, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
 };
 use crate::geometry::Vec2;
 use crate::navigation::GoalLaw;
 use crate::world::EventKind;
-
-/// What the law reads of a plant's agents.
-pub(crate) trait AgentView {
-    /// Number of agents.
-    fn agent_count(&self) -> usize;
-
-    /// Agent `i`'s slot as built (or as it joined).
-    fn fixed_slot(&self, i: usize) -> Slot;
-
-    /// Agent `i`'s true state as the law reads it.
-    fn law_state(&self, i: usize) -> HeadingVectorState;
-
-    /// Agent `i`'s state as it believes it, off by `errors`.
-    fn believed_state(&self, i: usize, errors: &Errors) -> HeadingVectorState;
-
-    /// Agent `i`'s true speed v, m/s.
-    fn speed(&self, i: usize) -> f64;
-
-    /// Agent `i`'s turn rate ω now, rad/s.
-    fn turn_rate(&self, i: usize) -> f64;
-}
 
 /// What a plant supplies to the pipeline: its agents, its read-back and
 /// detections, what the safety filter reads, and its actuators.
@@ -141,7 +121,7 @@ pub(crate) enum Stages {
 /// The state the stages carry from step to step: the law and its leaders,
 /// the controller's clock, noise, sensing, the ring under events, and the
 /// safety filter.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub(crate) struct Pipeline {
     pub leaders: Leaders,
     pub law: Law,
@@ -151,6 +131,11 @@ pub(crate) struct Pipeline {
     /// A navigation task's law: each agent to its slot point, its goal
     /// (None: the formation law).
     pub goal_law: Option<GoalLaw>,
+    /// A controller of the user's own in place of either law (stage 4).
+    pub own: Option<OwnController>,
+    /// The team's estimate of the target at the last observation, with
+    /// `[tracking]`, for the user's controller.
+    pub estimate_now: Option<PointState>,
     /// The law's commands between its ticks and the actuators.
     pub delay: CommandDelay,
     /// What each law reads of its agent, besides the truth.
@@ -176,6 +161,7 @@ impl Pipeline {
         self.apply_events(plant, clock);
         plant.read_back(&self.ring);
         let estimate = self.sensing.as_mut().and_then(|s| plant.detect(s, &self.ring, clock.step, clock.time));
+        self.estimate_now = estimate;
         self.leader_now = match estimate {
             Some(estimate) => self.leaders.around(estimate, clock.time),
             None => self.leaders.at(clock.time),
@@ -211,7 +197,21 @@ impl Pipeline {
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
         let Self {
-            law, limits, grip, goal_law, delay, noise, leader_now: leaders, ring, safety, acting, to_go, ..
+            law,
+            limits,
+            grip,
+            goal_law,
+            own,
+            estimate_now,
+            sensing,
+            delay,
+            noise,
+            leader_now: leaders,
+            ring,
+            safety,
+            acting,
+            to_go,
+            ..
         } = self;
         let run_law = stages == Stages::FromLaw;
         let timing = delay.timing();
@@ -226,6 +226,16 @@ impl Pipeline {
         let target = if safety.is_some() { plant.target(time) } else { None };
         if let Some(safety) = safety.as_mut() {
             safety.prepare(&plant.surroundings(alive, target), limits, dt);
+        }
+        if let (true, Some(own)) = (tick, own.as_mut()) {
+            // The target as the team knows it: its estimate (before the
+            // first observation, the tracker's prior), or the truth.
+            let target = match sensing {
+                Some(s) => Some(estimate_now.unwrap_or_else(|| s.view().point)),
+                None => plant.target(time),
+            };
+            let at = TickContext { ring, still, leaders, target, time, hold };
+            own.call(plant.agents(), noise, &at);
         }
         let n = plant.agents().agent_count();
         if safety.is_some() {
@@ -252,7 +262,22 @@ impl Pipeline {
             // noise; otherwise the true state's error (for the metrics)
             // and, at a tick, the command for what the agent believes.
             if run_law {
-                let offered = if let Some(goal_law) = goal_law {
+                let offered = if let Some(own) = own.as_ref() {
+                    // The user's controller: its command from this tick's
+                    // view; the task's error for the metrics.
+                    if P::KEEPS_ERRORS {
+                        let at = plant.agents().law_state(i);
+                        if goal_law.is_some() {
+                            plant.keep_error(i, (slot.point(leaders).position - at.position).norm(), 0.0);
+                        } else {
+                            keep_law_error(plant, i, &slot, law.error(&slot, &at, leaders));
+                        }
+                    }
+                    tick.then(|| {
+                        let (controls, read_speed) = own.command(i);
+                        limits.saturate(from_controls(controls), read_speed, hold)
+                    })
+                } else if let Some(goal_law) = goal_law {
                     // A navigation task: the slot point is the goal.
                     let goal = slot.point(leaders).position;
                     if P::KEEPS_ERRORS {

@@ -16,6 +16,7 @@ use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summar
 use super::noise::SelfNoise;
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
 use super::timing::ControlTiming;
+use crate::control::Controller;
 use crate::formation::grip::Tyres;
 use crate::formation::{Grip, Path};
 use crate::navigation::GoalLaw;
@@ -87,18 +88,92 @@ impl fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-/// Forwards each step to the recorder, and every k-th to the observer.
-struct Fanout<'a> {
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+        (**self).observe(view)
+    }
+
+    fn every_step(&mut self, view: &StepView<'_>) {
+        (**self).every_step(view);
+    }
+}
+
+/// What a run records of its steps: every step to the metrics, and every
+/// `record_every`-th step and the scenario's last to the observer (with
+/// every step to its `every_step`). A plant records into it
+/// (`PhysicsPlant::record`, `KinematicProbe::record`).
+pub struct Recording<O> {
     recorder: MetricsRecorder,
-    observer: &'a mut dyn Observer,
+    observer: O,
     every: u64,
     step: u64,
     last: u64,
+    /// Whether the observer has seen the state after the latest step.
+    observed: bool,
     error: Option<String>,
     finite: bool,
 }
 
-impl StepSink for Fanout<'_> {
+impl<O: Observer> Recording<O> {
+    /// A recording of `scenario`'s run into `observer`.
+    pub fn new(scenario: &Scenario, observer: O) -> Self {
+        Self {
+            recorder: recorder(scenario),
+            observer,
+            every: scenario.record_every.max(1) as u64,
+            step: 0,
+            last: step_count(scenario),
+            observed: true,
+            error: None,
+            finite: true,
+        }
+    }
+
+    /// The observer's first error, taken (the run stops on it).
+    pub fn take_error(&mut self) -> Option<String> {
+        self.error.take()
+    }
+
+    /// Whether every state recorded so far was finite.
+    #[must_use]
+    pub fn finite(&self) -> bool {
+        self.finite
+    }
+
+    /// Whether the observer has seen the state after the latest step.
+    #[must_use]
+    pub fn observed(&self) -> bool {
+        self.observed
+    }
+
+    /// The summary of the steps recorded so far.
+    #[must_use]
+    pub fn summary(&self) -> Summary {
+        self.recorder.summary()
+    }
+
+    #[must_use]
+    pub fn observer(&self) -> &O {
+        &self.observer
+    }
+
+    pub fn observer_mut(&mut self) -> &mut O {
+        &mut self.observer
+    }
+
+    /// The metrics and the observer.
+    pub fn into_parts(self) -> (MetricsRecorder, O) {
+        (self.recorder, self.observer)
+    }
+
+    /// A sink that hands one view to the observer only (the metrics never
+    /// see it): the state at t = 0, or a last state not yet observed.
+    pub fn observer_only(&mut self) -> impl StepSink + '_ {
+        ObserveOnly { observer: &mut self.observer, error: &mut self.error, observed: &mut self.observed }
+    }
+}
+
+impl<O: Observer> StepSink for Recording<O> {
     fn record(&mut self, view: &StepView<'_>) {
         self.step += 1;
         self.recorder.record(view);
@@ -107,22 +182,29 @@ impl StepSink for Fanout<'_> {
         if self.error.is_none() {
             self.observer.every_step(view);
         }
-        if self.error.is_none() && (self.step.is_multiple_of(self.every) || self.step == self.last) {
+        self.observed = self.step.is_multiple_of(self.every) || self.step == self.last;
+        if self.error.is_none() && self.observed {
             self.error = self.observer.observe(view).err();
         }
     }
 }
 
-/// Hands one view to the observer only (the metrics never see it): the
-/// state at t = 0, before the first step.
-struct ObserveOnly<'a, 'b> {
-    observer: &'a mut &'b mut dyn Observer,
-    error: Option<String>,
+/// A run's recording into its observer.
+type Sink<'a> = Recording<&'a mut dyn Observer>;
+
+/// Hands one view to the observer only.
+struct ObserveOnly<'a, O> {
+    observer: &'a mut O,
+    error: &'a mut Option<String>,
+    observed: &'a mut bool,
 }
 
-impl StepSink for ObserveOnly<'_, '_> {
+impl<O: Observer> StepSink for ObserveOnly<'_, O> {
     fn record(&mut self, view: &StepView<'_>) {
-        self.error = self.observer.observe(view).err();
+        if self.error.is_none() {
+            *self.error = self.observer.observe(view).err();
+        }
+        *self.observed = true;
     }
 }
 
@@ -180,8 +262,21 @@ pub fn goal_law(s: &Scenario) -> Option<GoalLaw> {
     s.navigation.as_ref().map(|n| GoalLaw::new(s.agent.limits.speed_max, s.agent.limits.accel_max, n.tolerance))
 }
 
+/// How far a controller of the user's own lets an agent see its
+/// neighbours in `s`, m: the sensor's far range (+∞ without a sensor).
+#[must_use]
+pub fn sensing_range(s: &Scenario) -> f64 {
+    s.agent.sensor.map_or(f64::INFINITY, |sensor| sensor.range_max)
+}
+
 /// The physics plant for a scenario.
 pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
+    physics_plant_with(s, None)
+}
+
+/// The physics plant for a scenario, driven by `controller` in place of
+/// the scenario's law when given.
+pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>) -> Result<PhysicsPlant, BuildError> {
     let a = &s.agent;
     let mut builder = PhysicsPlant::builder(s.leaders.clone(), s.law, a.limits)
         .body(AgentBody {
@@ -220,12 +315,22 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
     if let Some(settings) = s.safety {
         builder = builder.safety(settings);
     }
+    if let Some(controller) = controller {
+        builder = builder.controller(controller, sensing_range(s));
+    }
     builder.build()
 }
 
 /// The kinematic plant for a scenario, with the probe that measures it.
 #[must_use]
 pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
+    kinematic_plant_with(s, None)
+}
+
+/// The kinematic plant for a scenario, driven by `controller` in place of
+/// the scenario's law when given, with the probe that measures it.
+#[must_use]
+pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>) -> (KinematicPlant, KinematicProbe) {
     let a = &s.agent;
     let train = DriveTrain {
         kind: a.drive,
@@ -244,6 +349,10 @@ pub fn kinematic_plant(s: &Scenario) -> (KinematicPlant, KinematicProbe) {
         .goal_law(goal_law(s))
         .timing(timing(s))
         .noise(noise(s), s.seed);
+    if let Some(controller) = controller {
+        let target = s.target.as_ref().map(|t| Path::Unicycle(t.track.clone()));
+        plant = plant.controller(controller, sensing_range(s), target);
+    }
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);
     }
@@ -311,23 +420,25 @@ pub fn run(
     observer: &mut dyn Observer,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Summary, RunError> {
+    run_with(scenario, kind, None, observer, progress)
+}
+
+/// [`run`] with `controller` in place of the scenario's law when given.
+pub fn run_with(
+    scenario: &Scenario,
+    kind: PlantKind,
+    controller: Option<Box<dyn Controller>>,
+    observer: &mut dyn Observer,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Summary, RunError> {
     let steps = step_count(scenario);
-    let mut sink = Fanout {
-        recorder: recorder(scenario),
-        observer,
-        every: scenario.record_every.max(1) as u64,
-        step: 0,
-        last: steps,
-        error: None,
-        finite: true,
-    };
+    let mut sink = Recording::new(scenario, observer);
     let tick = PROGRESS_EVERY;
-    let mut step_once: Box<dyn FnMut(&mut Fanout<'_>)> = match kind {
+    let mut step_once: Box<dyn FnMut(&mut Sink<'_>)> = match kind {
         PlantKind::Physics => {
-            let mut plant = physics_plant(scenario).map_err(RunError::Build)?;
-            let mut initial = ObserveOnly { observer: &mut sink.observer, error: None };
-            plant.record(&mut initial);
-            if let Some(e) = initial.error {
+            let mut plant = physics_plant_with(scenario, controller).map_err(RunError::Build)?;
+            plant.record(&mut sink.observer_only());
+            if let Some(e) = sink.take_error() {
                 return Err(RunError::Observer(e));
             }
             Box::new(move |sink| {
@@ -336,12 +447,11 @@ pub fn run(
             })
         }
         PlantKind::Kinematic => {
-            let (mut plant, mut probe) = kinematic_plant(scenario);
+            let (mut plant, mut probe) = kinematic_plant_with(scenario, controller);
             // A copy records t = 0, so the probe's own contact bookkeeping
             // starts with the first step, as the physics plant's does.
-            let mut initial = ObserveOnly { observer: &mut sink.observer, error: None };
-            probe.clone().record(&plant, &mut initial);
-            if let Some(e) = initial.error {
+            probe.clone().record(&plant, &mut sink.observer_only());
+            if let Some(e) = sink.take_error() {
                 return Err(RunError::Observer(e));
             }
             let dt = scenario.dt;
@@ -353,15 +463,15 @@ pub fn run(
     };
     for k in 1..=steps {
         step_once(&mut sink);
-        if let Some(e) = sink.error.take() {
+        if let Some(e) = sink.take_error() {
             return Err(RunError::Observer(e));
         }
-        if !sink.finite {
+        if !sink.finite() {
             return Err(RunError::Diverged { time: k as f64 * scenario.dt });
         }
         if (k % tick == 0 || k == steps) && !progress(k as f64 / steps as f64) {
             return Err(RunError::Stopped { time: k as f64 * scenario.dt });
         }
     }
-    Ok(sink.recorder.summary())
+    Ok(sink.summary())
 }

@@ -112,7 +112,7 @@ pub(super) struct States<'a> {
     /// The agents that see the target, by pose (reused each step).
     pub seen: &'a mut Vec<(Vec2, (f64, f64))>,
     pub safety_state: &'a Snapshot,
-    pub safety_target: Option<&'a Path>,
+    pub target_path: Option<&'a Path>,
 }
 
 impl Plant for States<'_> {
@@ -146,7 +146,7 @@ impl Plant for States<'_> {
     }
 
     fn target(&self, time: f64) -> Option<PointState> {
-        self.safety_target.map(|p| p.at(time))
+        self.target_path.map(|p| p.at(time))
     }
 
     fn surroundings<'s>(&'s self, alive: Option<&'s [bool]>, target: Option<PointState>) -> Surroundings<'s> {

@@ -33,11 +33,13 @@ mod integrator;
 
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
+use super::own_controller::OwnController;
 use super::pipeline::{Clock, Pipeline, Stages};
 use super::ring::LiveRing;
 use super::safety::SafetyLayer;
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
+use crate::control::Controller;
 use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Leaders, Limits, Path, Slot};
 use crate::geometry::Vec2;
 use crate::navigation::GoalLaw;
@@ -48,7 +50,7 @@ use crate::world::{Event, FailurePolicy, Obstacle};
 use integrator::{Agents, Snapshot, States, integrate};
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct KinematicPlant {
     pipeline: Pipeline,
     agents: Agents,
@@ -65,7 +67,7 @@ pub struct KinematicPlant {
     /// updates the agents in place), which the filter reads, and the
     /// target's path.
     safety_state: Snapshot,
-    safety_target: Option<Path>,
+    target_path: Option<Path>,
 }
 
 impl KinematicPlant {
@@ -80,6 +82,8 @@ impl KinematicPlant {
                 limits,
                 grip: None,
                 goal_law: None,
+                own: None,
+                estimate_now: None,
                 delay: CommandDelay::new(ControlTiming::default(), 0),
                 noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
                 sensing: None,
@@ -97,7 +101,7 @@ impl KinematicPlant {
             event_dt: 0.01,
             seen: Vec::new(),
             safety_state: Snapshot::default(),
-            safety_target: None,
+            target_path: None,
         }
     }
 
@@ -108,7 +112,7 @@ impl KinematicPlant {
         let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
         self.pipeline.safety =
             Some(SafetyLayer::new(settings, radius, self.train.turn_accel_max, obstacles, target_radius));
-        self.safety_target = target;
+        self.target_path = target;
     }
 
     /// What the safety filter did to each agent's command in the last step
@@ -164,6 +168,18 @@ impl KinematicPlant {
         self
     }
 
+    /// A controller of your own in place of either law (default: none),
+    /// its agents seeing their neighbours within `sensing_range` (m); it
+    /// knows the target on `target` (its estimate instead with `track`).
+    #[must_use]
+    pub fn controller(mut self, controller: Box<dyn Controller>, sensing_range: f64, target: Option<Path>) -> Self {
+        self.pipeline.own = Some(OwnController::new(controller, sensing_range));
+        if self.target_path.is_none() {
+            self.target_path = target;
+        }
+        self
+    }
+
     /// The agents' drive train (default [`DriveTrain::IDEAL`]: eq. 1).
     #[must_use]
     pub fn drive_train(mut self, train: DriveTrain) -> Self {
@@ -210,7 +226,7 @@ impl KinematicPlant {
             agents: &mut self.agents,
             seen: &mut self.seen,
             safety_state: &self.safety_state,
-            safety_target: self.safety_target.as_ref(),
+            target_path: self.target_path.as_ref(),
         };
         (&mut self.pipeline, plant)
     }

@@ -11,6 +11,7 @@ use super::contacts::ContactCounter;
 use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
+use crate::control::Controller;
 use crate::formation::{AgentState, Grip, Law, Leaders, Limits, Path, Slot};
 use crate::navigation::GoalLaw;
 use crate::safety::Settings;
@@ -18,6 +19,7 @@ use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
 use crate::sim::noise::NoiseStreams;
 use crate::sim::noise::SelfNoise;
+use crate::sim::own_controller::OwnController;
 use crate::sim::pipeline::Pipeline;
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::SafetyLayer;
@@ -77,7 +79,7 @@ impl std::error::Error for BuildError {}
 /// plant.step();
 /// assert!((plant.time() - 0.01).abs() < 1e-15);
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 #[must_use]
 pub struct PhysicsPlantBuilder {
     pub(super) leaders: Leaders,
@@ -85,6 +87,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) limits: Limits,
     pub(super) grip: Option<Grip>,
     pub(super) goal_law: Option<GoalLaw>,
+    pub(super) own: Option<OwnController>,
     pub(super) body: AgentBody,
     pub(super) no_slip: NoSlip,
     pub(super) sensor: Option<Sensor>,
@@ -113,6 +116,7 @@ impl PhysicsPlantBuilder {
             limits,
             grip: None,
             goal_law: None,
+            own: None,
             body: AgentBody::default(),
             no_slip: NoSlip::Ideal,
             sensor: None,
@@ -150,6 +154,13 @@ impl PhysicsPlantBuilder {
     /// navigation task; default: the formation law).
     pub fn goal_law(mut self, law: Option<GoalLaw>) -> Self {
         self.goal_law = law;
+        self
+    }
+
+    /// A controller of your own in place of either law (default: none),
+    /// its agents seeing their neighbours within `sensing_range` (m).
+    pub fn controller(mut self, controller: Box<dyn Controller>, sensing_range: f64) -> Self {
+        self.own = Some(OwnController::new(controller, sensing_range));
         self
     }
 
@@ -386,6 +397,8 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             limits: b.limits,
             grip: b.grip,
             goal_law: b.goal_law,
+            own: b.own,
+            estimate_now: None,
             delay: CommandDelay::new(b.timing, b.agents.len()),
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
             sensing,

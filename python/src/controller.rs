@@ -115,7 +115,7 @@ pub(crate) fn take_error(error: &Option<ControllerError>) -> Option<PyErr> {
 }
 
 /// The view as a dict of NumPy arrays.
-fn view_dict<'py>(py: Python<'py>, v: &TeamView<'_>) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn view_dict<'py>(py: Python<'py>, v: &TeamView<'_>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("time", v.time)?;
     d.set_item("hold", v.hold)?;

@@ -14,6 +14,8 @@
 //! | `recorder.rs`   | what a run keeps as it goes; its trajectory as NumPy arrays |
 //! | `simulation.rs` | `vigil.Simulation`: a world stepped from Python             |
 //! | `controller.rs` | a Python callable as the team's controller, its view as NumPy arrays |
+//! | `plant.rs`     | either core plant behind one interface, for the stepping classes |
+//! | `vector.rs`     | `VectorSimulation`: M copies of a world stepped on every core, for `vigil.env` |
 //! | `plan.rs`       | `vigil.plan` (`vigil plan --json`)                          |
 //! | `sweep.rs`      | `vigil.sweep` (`vigil sweep`) and runs.csv read back        |
 //! | `convert.rs`    | Python values ↔ TOML and JSON, columns as NumPy arrays      |
@@ -30,11 +32,13 @@ mod controller;
 mod convert;
 mod errors;
 mod plan;
+mod plant;
 mod recorder;
 mod run;
 mod signals;
 mod simulation;
 mod sweep;
+mod vector;
 mod world;
 
 use numpy::IntoPyArray;
@@ -54,6 +58,7 @@ fn _vigil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<world::World>()?;
     m.add_class::<run::Run>()?;
     m.add_class::<simulation::Simulation>()?;
+    m.add_class::<vector::VectorSimulation>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -16,36 +16,20 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use vigil::control::Controller;
+use vigil::control::observation::{team_reward, width};
 use vigil::formation::Controls;
 use vigil::report::summary::{BUILT_IN, metrics_json};
-use vigil::sim::run::{Observer, Recording, kinematic_plant_with, physics_plant_with};
-use vigil::sim::{KinematicPlant, KinematicProbe, PhysicsPlant, PlantKind, StepView};
+use vigil::sim::run::{Observer, Recording, sensing_range};
+use vigil::sim::{PlantKind, StepView};
 use vigil::world::Scenario;
 
-use crate::controller::{ControllerError, PyController, take_error};
+use crate::controller::{ControllerError, PyController, take_error, view_dict};
 use crate::convert::{json_to_py, plant_kind, put};
 use crate::errors::{guarded, run_error};
+use crate::plant::Plant;
 use crate::recorder::Recorder;
 use crate::run::{Run, TempTrajectory, finish_run, start_recorder};
 use crate::world::World;
-
-/// The plant a `Simulation` steps; the kinematic plant with its probe (which
-/// counts overlaps as contacts, as the physics plant counts touches).
-enum Plant {
-    Physics { plant: Box<PhysicsPlant> },
-    Kinematic { plant: Box<KinematicPlant>, probe: Box<KinematicProbe> },
-}
-
-impl Plant {
-    /// Records the state now into `recording`'s observer only (t = 0, or
-    /// the last state of a run stopped between recorded steps).
-    fn observe_now(&mut self, recording: &mut Recording<Watch>) {
-        match self {
-            Plant::Physics { plant } => plant.record(&mut recording.observer_only()),
-            Plant::Kinematic { plant, probe } => (**probe).clone().record(plant, &mut recording.observer_only()),
-        }
-    }
-}
 
 /// What a `Simulation` keeps of its steps besides the metrics: the run's
 /// files (with `trajectory=True`), and the last step's coverage and
@@ -61,7 +45,7 @@ struct Watch {
 
 impl Observer for Watch {
     fn every_step(&mut self, v: &StepView<'_>) {
-        self.covered = v.sees_target.map(|s| (0..s.len()).any(|i| s[i] && v.active.is_none_or(|a| a[i])));
+        self.covered = v.covered();
         self.contacts = v.contacts_started;
         if let Some(files) = self.files.as_mut() {
             files.every_step(v);
@@ -90,6 +74,8 @@ pub(crate) struct Simulation {
     /// Who has driven the run so far: the world's law, or "python" (a
     /// controller, or commands that were not the law's).
     driven_by: &'static str,
+    /// Scratch for `observe`.
+    observer: vigil::control::observation::Observer,
 }
 
 impl Simulation {
@@ -97,23 +83,7 @@ impl Simulation {
         let Some(recording) = self.recording.as_mut() else {
             return Err(run_error("this simulation has ended: result() was called"));
         };
-        let dt = self.scenario.dt;
-        match &mut self.plant {
-            Plant::Physics { plant } => {
-                match controls {
-                    None => plant.step(),
-                    Some(c) => plant.step_with_controls(c),
-                }
-                plant.record(recording);
-            }
-            Plant::Kinematic { plant, probe } => {
-                match controls {
-                    None => plant.step(dt),
-                    Some(c) => plant.step_with_controls(dt, c),
-                }
-                probe.record(plant, recording);
-            }
-        }
+        self.plant.step(controls, recording);
         if let Some(e) = take_error(&self.own_error) {
             return Err(e);
         }
@@ -127,24 +97,15 @@ impl Simulation {
     }
 
     fn len(&self) -> usize {
-        match &self.plant {
-            Plant::Physics { plant } => plant.len(),
-            Plant::Kinematic { plant, .. } => plant.len(),
-        }
+        self.plant.len()
     }
 
     fn now(&self) -> f64 {
-        match &self.plant {
-            Plant::Physics { plant } => plant.time(),
-            Plant::Kinematic { plant, .. } => plant.time(),
-        }
+        self.plant.time()
     }
 
     fn law_controls(&self) -> Vec<Controls> {
-        match &self.plant {
-            Plant::Physics { plant } => plant.law_commands(),
-            Plant::Kinematic { plant, .. } => plant.law_commands(),
-        }
+        self.plant.law_controls()
     }
 
     fn watch(&self) -> PyResult<&Watch> {
@@ -172,29 +133,27 @@ impl Simulation {
         };
         let driven_by = if own.is_some() { "python" } else { BUILT_IN };
         guarded(|| {
-            let mut plant = match kind {
-                PlantKind::Physics => Plant::Physics {
-                    plant: Box::new(
-                        physics_plant_with(&scenario, own)
-                            .map_err(|e| run_error(format!("cannot build the plant: {e}")))?,
-                    ),
-                },
-                PlantKind::Kinematic => {
-                    let (plant, probe) = kinematic_plant_with(&scenario, own);
-                    Plant::Kinematic { plant: Box::new(plant), probe: Box::new(probe) }
-                }
-            };
+            let mut plant = Plant::build(&scenario, kind, own).map_err(run_error)?;
             if let Some(e) = take_error(&own_error) {
                 return Err(e);
             }
             let (files, csv) =
                 if trajectory { start_recorder(&scenario, true).map(|(r, c)| (Some(r), c))? } else { (None, None) };
             let mut recording = Recording::new(&scenario, Watch { files, covered: None, contacts: 0 });
-            plant.observe_now(&mut recording);
+            plant.record_now(&mut recording.observer_only());
             if let Some(e) = recording.take_error() {
                 return Err(run_error(e));
             }
-            Ok(Self { scenario, kind, plant, recording: Some(recording), csv, own_error, driven_by })
+            Ok(Self {
+                scenario,
+                kind,
+                plant,
+                recording: Some(recording),
+                csv,
+                own_error,
+                driven_by,
+                observer: Default::default(),
+            })
         })
     }
 
@@ -210,6 +169,13 @@ impl Simulation {
         Ok(self.watch()?.covered)
     }
 
+    /// Which agents are alive now (bool array of shape (N,)).
+    #[getter]
+    fn alive<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<bool>> {
+        let range = sensing_range(&self.scenario);
+        self.plant.team_view(range, |v| v.alive.to_vec()).into_pyarray(py)
+    }
+
     /// Contacts that started in the last step.
     #[getter]
     fn contacts(&self) -> PyResult<u64> {
@@ -218,10 +184,7 @@ impl Simulation {
 
     #[getter]
     fn steps(&self) -> u64 {
-        match &self.plant {
-            Plant::Physics { plant } => plant.steps(),
-            Plant::Kinematic { plant, .. } => (plant.time() / self.scenario.dt).round() as u64,
-        }
+        self.plant.steps()
     }
 
     fn __len__(&self) -> usize {
@@ -238,31 +201,15 @@ impl Simulation {
             Vec::with_capacity(n),
             Vec::with_capacity(n),
         );
-        let mut read = |agent: &dyn Fn(usize) -> vigil::formation::AgentState, rate: &dyn Fn(usize) -> f64| {
-            for i in 0..n {
-                let z = agent(i);
-                x.push(z.x);
-                y.push(z.y);
-                theta.push(z.heading);
-                v.push(z.speed);
-                omega.push(rate(i));
-            }
-        };
-        let (target, leaders) = match &self.plant {
-            Plant::Physics { plant } => {
-                read(&|i| plant.agent(i), &|i| plant.turn_rate(i));
-                (plant.target_state(), plant.leader_state())
-            }
-            Plant::Kinematic { plant, .. } => {
-                read(&|i| plant.agent(i), &|i| plant.turn_rate(i));
-                let target = self
-                    .scenario
-                    .target
-                    .as_ref()
-                    .map(|t| vigil::formation::Path::Unicycle(t.track.clone()).at(plant.time()));
-                (target, plant.leader_state())
-            }
-        };
+        for i in 0..n {
+            let (z, rate) = self.plant.agent(i);
+            x.push(z.x);
+            y.push(z.y);
+            theta.push(z.heading);
+            v.push(z.speed);
+            omega.push(rate);
+        }
+        let (target, leaders) = (self.plant.target_state(), self.plant.leader_state());
         let d = PyDict::new(py);
         put(py, &d, "x", x)?;
         put(py, &d, "y", y)?;
@@ -288,6 +235,38 @@ impl Simulation {
         ld.set_item("frame_angle", leaders.frame_angle())?;
         d.set_item("leaders", ld)?;
         Ok(d)
+    }
+
+    /// What a controller of yours would be given now (the truth, no noise
+    /// drawn): the dict `vigil.run(controller=…)` passes at each tick.
+    fn view<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let range = sensing_range(&self.scenario);
+        self.plant.team_view(range, |v| view_dict(py, v))
+    }
+
+    /// Every agent's observation now with `neighbours` neighbours: an
+    /// (N, 11 + 5·neighbours) float32 array (`vigil.env`'s layout).
+    #[pyo3(signature = (neighbours = 4))]
+    fn observe<'py>(&mut self, py: Python<'py>, neighbours: usize) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let range = sensing_range(&self.scenario);
+        let n = self.len();
+        let mut out = vec![0.0_f32; n * width(neighbours)];
+        let observer = &mut self.observer;
+        self.plant.team_view(range, |v| observer.observe(v, neighbours, &mut out));
+        let array = numpy::ndarray::Array2::from_shape_vec((n, width(neighbours)), out)
+            .map_err(|e| run_error(format!("internal error (a bug in vigil): {e}")))?;
+        Ok(array.into_pyarray(py))
+    }
+
+    /// The team's reward for the last step (`vigil.env`'s): 1 when some
+    /// footprint held the target after it (0 otherwise), or without a
+    /// target and sensors minus the live agents' mean distance to their
+    /// slot points (m); less `contact_penalty` per contact started in it.
+    #[pyo3(signature = (contact_penalty = 1.0))]
+    fn reward(&self, contact_penalty: f64) -> PyResult<f64> {
+        let watch = self.watch()?;
+        let range = sensing_range(&self.scenario);
+        Ok(self.plant.team_view(range, |v| team_reward(v, watch.covered, watch.contacts, contact_penalty)))
     }
 
     /// The paper's law (eq. 5) for every agent now: an (N, 2) array of (ω rad/s, u m/s²).
@@ -385,7 +364,7 @@ impl Simulation {
         };
         guarded(|| {
             if !recording.observed() {
-                self.plant.observe_now(&mut recording);
+                self.plant.record_now(&mut recording.observer_only());
             }
             let summary = recording.summary();
             let (_, watch) = recording.into_parts();

@@ -40,6 +40,11 @@ impl World {
         Ok(Self { text, name, scenario })
     }
 
+    /// The scenario again with world seed `seed` (no Python needed).
+    pub(crate) fn reseeded(&self, seed: u64) -> Result<Scenario, String> {
+        world::parse(&self.text, &self.name, Overrides { seed: Some(seed), duration: None }).map_err(|e| e.to_string())
+    }
+
     pub(crate) fn with_overrides(
         &self,
         py: Python<'_>,

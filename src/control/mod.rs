@@ -13,6 +13,8 @@
 //! | `mod.rs` | [`Controller`], [`TeamView`] |
 //! | [`paper`] | [`PaperLaw`]: the paper's law (eq. 5) as a controller |
 //! | [`goal`] | [`GoalSeeking`]: the go-to-goal law as a controller |
+//! | [`observation`] | a fixed-shape observation per agent and the team's reward, for learning code |
+//! | [`nearest`] | each agent's k nearest live neighbours, by a grid |
 //!
 //! The pipeline runs the two built-in laws inline, fused with the error
 //! the metrics keep (one evaluation serves both); [`PaperLaw`] and
@@ -21,6 +23,8 @@
 //! the files).
 
 pub mod goal;
+pub mod nearest;
+pub mod observation;
 pub mod paper;
 
 pub use goal::GoalSeeking;

@@ -43,11 +43,12 @@
 pub(crate) use super::agent_view::AgentView;
 use super::coast::coast;
 use super::noise::NoiseStreams;
-use super::own_controller::{OwnController, TickContext};
+use super::own_controller::{OwnController, TickContext, ViewBuffers};
 use super::ring::LiveRing;
 use super::safety::{SafetyLayer, Surroundings};
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::CommandDelay;
+use crate::control::TeamView;
 use crate::formation::{
     AgentState, Command, Controls, Grip, Law, LawCase, LeaderState, Leaders, Limits, PointState, Saturation, Slot,
 };
@@ -230,10 +231,7 @@ impl Pipeline {
         if let (true, Some(own)) = (tick, own.as_mut()) {
             // The target as the team knows it: its estimate (before the
             // first observation, the tracker's prior), or the truth.
-            let target = match sensing {
-                Some(s) => Some(estimate_now.unwrap_or_else(|| s.view().point)),
-                None => plant.target(time),
-            };
+            let target = known_target(sensing.as_ref(), *estimate_now, || plant.target(time));
             let at = TickContext { ring, still, leaders, target, time, hold };
             own.call(plant.agents(), noise, &at);
         }
@@ -355,6 +353,32 @@ impl Pipeline {
         }
     }
 
+    /// The team's view now, as a controller of the user's own reads it at
+    /// a tick but from the truth (no noise drawn): for observations. The
+    /// target's truth is `truth`; the step is `dt` (s).
+    pub fn team_view<A: AgentView, R>(
+        &self,
+        agents: &A,
+        truth: Option<PointState>,
+        Clock { time, dt, .. }: Clock,
+        sensing_range: f64,
+        f: impl FnOnce(&TeamView<'_>) -> R,
+    ) -> R {
+        let target = known_target(self.sensing.as_ref(), self.estimate_now, || truth);
+        let hold = self.delay.timing().period_steps as f64 * dt;
+        let at = TickContext {
+            ring: &self.ring,
+            still: self.ring.is_still(),
+            leaders: &self.leader_now,
+            target,
+            time,
+            hold,
+        };
+        let mut buffers = ViewBuffers::default();
+        buffers.gather(agents, None, &at);
+        f(&buffers.view(&at, sensing_range))
+    }
+
     /// The team's estimate of the target now, with `[tracking]`.
     pub fn estimate(&self) -> Option<EstimateView> {
         self.sensing.as_ref().map(TargetSensing::view)
@@ -387,6 +411,19 @@ impl Pipeline {
                 Controls { turn_rate: c.turn_rate, accel: c.accel }
             })
             .collect()
+    }
+}
+
+/// The target as the team knows it: its estimate with `[tracking]` (the
+/// tracker's prior before the first observation), otherwise the truth.
+fn known_target(
+    sensing: Option<&TargetSensing>,
+    estimate: Option<PointState>,
+    truth: impl FnOnce() -> Option<PointState>,
+) -> Option<PointState> {
+    match sensing {
+        Some(s) => Some(estimate.unwrap_or_else(|| s.view().point)),
+        None => truth(),
     }
 }
 

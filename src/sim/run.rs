@@ -349,9 +349,11 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         .goal_law(goal_law(s))
         .timing(timing(s))
         .noise(noise(s), s.seed);
+    if let Some(t) = &s.target {
+        plant = plant.target(Path::Unicycle(t.track.clone()));
+    }
     if let Some(controller) = controller {
-        let target = s.target.as_ref().map(|t| Path::Unicycle(t.track.clone()));
-        plant = plant.controller(controller, sensing_range(s), target);
+        plant = plant.controller(controller, sensing_range(s));
     }
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         plant.add_agent(*slot, *state);

@@ -169,14 +169,18 @@ impl KinematicPlant {
     }
 
     /// A controller of your own in place of either law (default: none),
-    /// its agents seeing their neighbours within `sensing_range` (m); it
-    /// knows the target on `target` (its estimate instead with `track`).
+    /// its agents seeing their neighbours within `sensing_range` (m).
     #[must_use]
-    pub fn controller(mut self, controller: Box<dyn Controller>, sensing_range: f64, target: Option<Path>) -> Self {
+    pub fn controller(mut self, controller: Box<dyn Controller>, sensing_range: f64) -> Self {
         self.pipeline.own = Some(OwnController::new(controller, sensing_range));
-        if self.target_path.is_none() {
-            self.target_path = target;
-        }
+        self
+    }
+
+    /// The target moves on `path` (what the safety filter, a controller of
+    /// your own and the team's view know of it without `[tracking]`).
+    #[must_use]
+    pub fn target(mut self, path: Path) -> Self {
+        self.target_path = Some(path);
         self
     }
 
@@ -324,6 +328,21 @@ impl KinematicPlant {
     #[must_use]
     pub fn commands(&self) -> &[Command] {
         &self.agents.commands
+    }
+
+    /// The target's true state now (None without a target).
+    #[must_use]
+    pub fn target_state(&self) -> Option<crate::formation::PointState> {
+        self.target_path.as_ref().map(|p| p.at(self.time))
+    }
+
+    /// The team's view now, as a controller of your own reads it at a tick
+    /// but from the truth (see [`crate::control::TeamView`]), agents seeing
+    /// their neighbours within `sensing_range` (m).
+    pub fn team_view<R>(&self, sensing_range: f64, f: impl FnOnce(&crate::control::TeamView<'_>) -> R) -> R {
+        let clock = Clock { step: self.steps, time: self.time, dt: self.event_dt };
+        let truth = self.target_path.as_ref().map(|p| p.at(self.time));
+        self.pipeline.team_view(&self.agents, truth, clock, sensing_range, f)
     }
 
     /// The leaders' state now, as the next step's law reads them.

@@ -26,15 +26,14 @@ pub(super) struct CoverageMetrics {
 }
 
 impl CoverageMetrics {
-    /// Takes one step's footprint hits (None without a target); returns
-    /// whether any footprint held the target.
-    pub fn record(&mut self, sees_target: Option<&[bool]>, settled: bool) -> bool {
-        let Some(sees) = sees_target else {
+    /// Takes whether some footprint held the target this step (None
+    /// without a target); returns it.
+    pub fn record(&mut self, covered: Option<bool>, settled: bool) -> bool {
+        let Some(covered) = covered else {
             self.settled_steps += u64::from(settled);
             return false;
         };
         self.has_target = true;
-        let covered = sees.iter().any(|&s| s);
         self.covered += u64::from(covered);
         if settled {
             self.settled_steps += 1;

@@ -210,7 +210,7 @@ impl MetricsRecorder {
         self.run.steps += 1;
         self.run.agents = n;
         let settled = view.time >= self.settle_time - 1e-9 * self.dt;
-        let covered = self.coverage.record(view.sees_target, settled);
+        let covered = self.coverage.record(view.covered(), settled);
         self.events.record(covered, self.run.steps);
         let mut all_within = true;
         let mut live_agents = 0u64;

@@ -78,6 +78,13 @@ impl StepView<'_> {
             None => leaders.at(self.time),
         }
     }
+
+    /// Whether some footprint holds the target (`coverage`'s test; None
+    /// without a target or sensors).
+    #[must_use]
+    pub fn covered(&self) -> Option<bool> {
+        self.sees_target.map(|s| s.iter().any(|&seen| seen))
+    }
 }
 
 /// The agents' headings θ in the form the plant keeps them.

@@ -133,6 +133,14 @@ impl PhysicsPlant {
         self.target.as_ref().map(|t| t.radius)
     }
 
+    /// The team's view now, as a controller of your own reads it at a tick
+    /// but from the truth (see [`crate::control::TeamView`]), agents seeing
+    /// their neighbours within `sensing_range` (m).
+    pub fn team_view<R>(&self, sensing_range: f64, f: impl FnOnce(&crate::control::TeamView<'_>) -> R) -> R {
+        let clock = crate::sim::pipeline::Clock { step: self.steps, time: self.time, dt: self.dt };
+        self.pipeline.team_view(&self.agents, self.target_state(), clock, sensing_range, f)
+    }
+
     /// The leaders' state now, as the law sees them: on their path, or
     /// around the team's estimate of the target.
     #[must_use]

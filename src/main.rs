@@ -71,6 +71,13 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Drive every run by this Python controller (module:callable, importable
+        /// by PYTHON) instead of the world's law, on --jobs worker processes.
+        #[arg(long, value_name = "MODULE:CALLABLE")]
+        controller: Option<String>,
+        /// The Python interpreter of --controller [$VIGIL_PYTHON, else python3].
+        #[arg(long, value_name = "PYTHON", requires = "controller")]
+        python: Option<PathBuf>,
     },
     /// Validate a world and print the resolved scenario.
     Check {
@@ -190,12 +197,25 @@ fn main() -> ExitCode {
         Command::Sweep { merge: Some(SweepCommand::Merge { shards, out, quiet }), .. } => {
             cli::sweep::merge(&shards, &out, quiet)
         }
-        Command::Sweep { merge: None, study, out, jobs, shard, resume, strict, quiet } => match (study, out) {
-            (Some(study), Some(out)) => {
-                cli::sweep::sweep(&cli::sweep::SweepArgs { study, out, jobs, shard, resume, quiet, strict })
+        Command::Sweep { merge: None, study, out, jobs, shard, resume, strict, quiet, controller, python } => {
+            match (study, out) {
+                (Some(study), Some(out)) => {
+                    let controller =
+                        controller.map(|spec| cli::sweep_workers::ControllerSpec::importable(spec, python));
+                    cli::sweep::sweep(&cli::sweep::SweepArgs {
+                        study,
+                        out,
+                        jobs,
+                        shard,
+                        resume,
+                        quiet,
+                        strict,
+                        controller,
+                    })
+                }
+                _ => Err(cli::CliError::Input("sweep needs a study file and --out DIR".into())),
             }
-            _ => Err(cli::CliError::Input("sweep needs a study file and --out DIR".into())),
-        },
+        }
         Command::Plan { world, fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed, json } => {
             let flags =
                 cli::plan::PlanFlags { fov_deg, speed_min, speed_max, axis_deg, radius, spin_deg_s, target_speed };

@@ -10,6 +10,7 @@
 //! (the agents get zero commands until the run checks it, at the next
 //! step's end) and raised by the call that stepped.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use numpy::PyReadonlyArray2;
@@ -30,6 +31,8 @@ pub(crate) type ControllerError = Arc<Mutex<Option<PyErr>>>;
 pub(crate) struct PyController {
     callable: Py<PyAny>,
     error: ControllerError,
+    /// Raised on an error, to end the run at its next check.
+    stop: Option<Arc<AtomicBool>>,
 }
 
 impl PyController {
@@ -53,7 +56,13 @@ impl PyController {
             c.call_method1("reset", (world, seed))?;
         }
         let error = ControllerError::default();
-        Ok((Self { callable: controller, error: error.clone() }, error))
+        Ok((Self { callable: controller, error: error.clone(), stop: None }, error))
+    }
+
+    /// Raises `stop` when the controller fails.
+    pub(crate) fn stopping(mut self, stop: Arc<AtomicBool>) -> Self {
+        self.stop = Some(stop);
+        self
     }
 
     /// The controller's commands for `view`.
@@ -100,6 +109,9 @@ impl Controller for PyController {
             if let Err(e) = self.call(py, view, out) {
                 *kept = Some(e);
                 out.fill(Controls::default());
+                if let Some(stop) = &self.stop {
+                    stop.store(true, Ordering::Relaxed);
+                }
             }
         });
     }

@@ -17,6 +17,7 @@
 //! | `plant.rs`     | either core plant behind one interface, for the stepping classes |
 //! | `vector.rs`     | `VectorSimulation`: M copies of a world stepped on every core, for `vigil.env` |
 //! | `plan.rs`       | `vigil.plan` (`vigil plan --json`)                          |
+//! | `study_worker.rs` | a sweep's worker process: runs by index with a Python controller |
 //! | `sweep.rs`      | `vigil.sweep` (`vigil sweep`) and runs.csv read back        |
 //! | `convert.rs`    | Python values ↔ TOML and JSON, columns as NumPy arrays      |
 //! | `errors.rs`     | `WorldError`, `RunError`, and the panic guards              |
@@ -37,6 +38,7 @@ mod recorder;
 mod run;
 mod signals;
 mod simulation;
+mod study_worker;
 mod sweep;
 mod vector;
 mod world;
@@ -59,6 +61,7 @@ fn _vigil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::Run>()?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<vector::VectorSimulation>()?;
+    m.add_class::<study_worker::StudyWorker>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -11,17 +11,24 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use vigil::cli::sweep_workers::ControllerSpec;
+
 use crate::errors::{guarded, run_error, world_error};
 use crate::signals::on_worker_watching_signals;
 
-/// `vigil sweep`: runs.csv as a dict of NumPy arrays (a DataFrame with pandas).
+/// `vigil sweep`: runs.csv as a dict of NumPy arrays (a DataFrame with
+/// pandas); with `controller`, every run driven by it on `jobs` worker
+/// processes (`vigil sweep --controller`).
 #[pyfunction]
-#[pyo3(signature = (study, out = None, jobs = None))]
+#[pyo3(signature = (study, out = None, jobs = None, controller = None, resume = false, shard = None))]
 pub(crate) fn sweep<'py>(
     py: Python<'py>,
     study: PathBuf,
     out: Option<PathBuf>,
     jobs: Option<usize>,
+    controller: Option<Py<PyAny>>,
+    resume: bool,
+    shard: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let temp = match &out {
         Some(_) => None,
@@ -31,14 +38,35 @@ pub(crate) fn sweep<'py>(
     // Study files name their base relative to themselves: loaded first, so
     // that a bad study is a WorldError like a bad world.
     vigil::study::load(&study).map_err(|e| world_error(py, &e))?;
+    // A controller reaches the workers by name or as a pickle (kept in a
+    // folder that lives as long as the sweep).
+    let pickles =
+        tempfile::Builder::new().prefix("vigil-controller").tempdir().map_err(|e| run_error(e.to_string()))?;
+    let controller = match controller {
+        None => None,
+        Some(c) => {
+            let folder = pickles.path().display().to_string();
+            let (spec, identity): (String, String) =
+                py.import("vigil.worker")?.call_method1("spec_for", (c, folder))?.extract()?;
+            let sys = py.import("sys")?;
+            let python: PathBuf = sys.getattr("executable")?.extract()?;
+            let path: Vec<String> = sys.getattr("path")?.extract()?;
+            let joined = std::env::join_paths(path.iter().filter(|p| !p.is_empty()))
+                .map_err(|e| run_error(e.to_string()))?
+                .to_string_lossy()
+                .into_owned();
+            Some(ControllerSpec { spec, identity, python, env: vec![("PYTHONPATH".to_owned(), joined)] })
+        }
+    };
     let args = vigil::cli::sweep::SweepArgs {
         study: study.clone(),
         out: dir.clone(),
         jobs,
-        shard: None,
-        resume: false,
+        shard,
+        resume,
         quiet: true,
         strict: false,
+        controller,
     };
     // On a worker, Ctrl-C raising the sweep's stop flag (not the CLI's
     // signal handlers, see `crate::signals`): runs in flight end at their
@@ -54,6 +82,10 @@ pub(crate) fn sweep<'py>(
         Ok(Err(vigil::cli::CliError::Input(m))) => return Err(PyValueError::new_err(m)),
         Ok(Err(e)) => return Err(run_error(format!("{e:?}"))),
         Err(m) => return Err(run_error(m)),
+    }
+    if args.shard.is_some() {
+        // A shard writes its journal only (`vigil sweep merge` joins them).
+        return Ok(py.None().into_bound(py));
     }
     guarded(|| read_runs(py, &dir.join("runs.csv")))
 }

@@ -34,7 +34,7 @@ impl World {
 
     /// As `parse`, for text the package wrote (from a dict, or with values
     /// set): its lines are no one's, so errors name the key only.
-    fn parse_generated(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
+    pub(crate) fn parse_generated(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
         let scenario = world::parse(&text, &name, Overrides::default())
             .map_err(|e| world_error(py, &CoreWorldError { line: 0, column: 0, ..e }))?;
         Ok(Self { text, name, scenario })

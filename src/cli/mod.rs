@@ -5,6 +5,7 @@ pub mod check_study;
 pub mod plan;
 pub mod run;
 pub mod sweep;
+pub mod sweep_workers;
 
 use std::fmt;
 use std::io::{self, Write};

@@ -10,12 +10,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
 use super::run::{io_error, output_dir_error, watch_signals};
+use super::sweep_workers::{ControllerSpec, ProcessWorkers};
 use crate::report::atomic::{OutputDir, prepare};
 use crate::report::study::{aggregate_csv, fingerprint, runs_csv, study_document, timing_csv};
 use crate::report::study_figure::{agent_marks, render};
 use crate::report::study_run::StudyRunOutputs;
 use crate::study::journal::{self, Header, JournalError};
-use crate::study::runner::{Execution, Stop, execute, shard_indices};
+use crate::study::runner::{Execution, RunWorker, Stop, execute, shard_indices};
 use crate::study::{self, Journal, RunRecord, Status, Study};
 
 pub struct SweepArgs {
@@ -27,6 +28,9 @@ pub struct SweepArgs {
     pub resume: bool,
     pub quiet: bool,
     pub strict: bool,
+    /// A Python controller in place of the world's law, run by worker
+    /// processes.
+    pub controller: Option<ControllerSpec>,
 }
 
 /// The files a whole sweep writes.
@@ -98,8 +102,9 @@ fn progress(total: usize, done: usize, quiet: bool) -> Option<ProgressBar> {
     Some(bar)
 }
 
-fn header(study: &Study, shard: Option<(usize, usize)>) -> Header {
+fn header(study: &Study, shard: Option<(usize, usize)>, controller: Option<&ControllerSpec>) -> Header {
     Header {
+        controller: controller.map(|c| c.identity.clone()),
         study: fingerprint(study),
         file: study.file.clone(),
         runs: study.runs(),
@@ -186,8 +191,8 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
     if shard.is_none() {
         locked.check_replaceable(&STUDY_FILES).map_err(|e| output_dir_error(&dir, e))?;
     }
-    let (journal, resumed) =
-        Journal::open(&dir, &header(&study, shard), args.resume).map_err(|e| journal_error(&dir, e))?;
+    let (journal, resumed) = Journal::open(&dir, &header(&study, shard, args.controller.as_ref()), args.resume)
+        .map_err(|e| journal_error(&dir, e))?;
     // --strict holds for the runs already in the journal too, before any more run.
     if args.strict
         && let Some(r) = resumed.iter().find(|r| r.status != Status::Ok)
@@ -203,6 +208,12 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
     let mine = shard_indices(study.runs(), shard);
     let have: std::collections::BTreeSet<usize> = resumed.iter().map(|r| r.index).collect();
     let todo: Vec<usize> = mine.iter().copied().filter(|i| !have.contains(i)).collect();
+    // A Python controller's runs go to its worker processes, the first
+    // started (and its controller loaded) before any run.
+    let workers = match (&args.controller, todo.is_empty()) {
+        (Some(spec), false) => Some(ProcessWorkers::start(&args.study, spec.clone())?),
+        _ => None,
+    };
     let bar = progress(mine.len(), mine.len() - todo.len(), args.quiet);
     let stop = AtomicBool::new(false);
     // The signal flag, seen by the runs through `stop`.
@@ -230,6 +241,7 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
             strict: args.strict,
             stop: &stop,
             outputs: &StudyRunOutputs,
+            worker: workers.as_ref().map(|w| w as &dyn RunWorker),
         };
         let outcome = execute(&execution, &todo, &done);
         watcher_done.store(true, Ordering::Relaxed);
@@ -312,6 +324,16 @@ pub fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> Result<ExitCode, Cl
                     h.file,
                     shards[0].display(),
                     f.file
+                )));
+            }
+            if f.controller != h.controller {
+                let show = |c: &Option<String>| c.clone().unwrap_or_else(|| "the world's law".into());
+                return Err(CliError::Input(format!(
+                    "{}: a shard run by {}, {} was run by {}",
+                    dir.display(),
+                    show(&h.controller),
+                    shards[0].display(),
+                    show(&f.controller)
                 )));
             }
             if f.shard.map(|s| s.1) != Some(n) {

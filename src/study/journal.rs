@@ -61,6 +61,10 @@ pub struct RunRecord {
 pub struct Header {
     /// Fingerprint of the study (see the module docs), hex.
     pub study: String,
+    /// The controller of the user's own that drives the runs (None: the
+    /// world's law; the key is absent then).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<String>,
     /// The study file, as named when the journal was started.
     pub file: String,
     pub runs: usize,
@@ -150,6 +154,17 @@ impl Journal {
                     dir.display(),
                     found.file,
                     found.runs
+                )));
+            }
+            if found.controller != header.controller {
+                let show =
+                    |c: &Option<String>| c.as_ref().map_or("the world's law".to_owned(), |c| format!("controller {c}"));
+                return Err(JournalError::Other(format!(
+                    "{} holds the journal of this study run by {}, not by {}: use another folder, or remove it to \
+                     start over",
+                    dir.display(),
+                    show(&found.controller),
+                    show(&header.controller)
                 )));
             }
             if found.shard != header.shard {

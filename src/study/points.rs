@@ -85,13 +85,20 @@ pub fn world(study: &Study, point: usize) -> Result<Scenario, WorldError> {
     run_world(study, point * study.seeds as usize)
 }
 
+/// Run `index`'s world file text: the base with its point's values and
+/// its seed (named [`Study::base_name`]).
+pub fn run_text(study: &Study, index: usize) -> Result<String, WorldError> {
+    let (point, seed) = study.run_at(index);
+    text(study, point, seed)
+}
+
 /// Run `index`'s world: its point's values and its seed. An error a
 /// varied value caused is located at that value in the study file, with
 /// its axis; any other names the key and the point's values (no line: the
 /// text is the point's, not a file's).
 pub fn run_world(study: &Study, index: usize) -> Result<Scenario, WorldError> {
-    let (point, seed) = study.run_at(index);
-    let text = text(study, point, seed)?;
+    let (point, _) = study.run_at(index);
+    let text = run_text(study, index)?;
     crate::world::parse(&text, &study.base_name, Overrides::default()).map_err(|e| locate(study, point, e))
 }
 

@@ -5,6 +5,10 @@
 //! are independent and each is deterministic, so the records do not depend
 //! on the number of threads or their order.
 //!
+//! A run driven by a controller of the user's own runs where that
+//! controller lives: a [`RunWorker`] (the CLI's pool of Python worker
+//! processes) takes the run index and hands back its record.
+//!
 //! A run's trajectory and its metrics are written by the layer above
 //! (`report`), reached through [`RunOutputs`]
 //! in [`Execution::outputs`]: see `outputs.rs` for why.
@@ -20,7 +24,9 @@ use super::journal::{Journal, RunRecord, Status};
 use super::outputs::RunOutputs;
 use super::points;
 use super::resolved::Study;
-use crate::sim::run::{NoObserver, RunError, run};
+use crate::control::Controller;
+use crate::sim::run::{NoObserver, RunError, run_with};
+use crate::world::Scenario;
 
 /// The run indices of shard `k` of `n`: those ≡ k (mod n). Interleaved
 /// rather than in blocks, so that each shard gets every part of the grid
@@ -50,13 +56,28 @@ pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("runs").join(format!("run-{index:06}.csv"))
 }
 
-/// One run, or None if it was stopped.
-fn run_one(
+/// Makes the controller of a run of a scenario: None for the world's own
+/// law (eq. 5, or the go-to-goal law), an error to fail the run.
+pub type ControllerFactory<'a> = dyn FnMut(&Scenario) -> Result<Option<Box<dyn Controller>>, String> + 'a;
+
+/// Runs a study's runs somewhere other than this thread (a Python
+/// controller's worker processes): one run, its trajectory to
+/// `trajectory` when given, or None if `stop` ended it first.
+pub trait RunWorker: Sync {
+    fn run(&self, index: usize, trajectory: Option<&Path>, stop: &AtomicBool) -> Result<Option<RunRecord>, String>;
+}
+
+/// Run `index` of `study` on this thread, driven by what `controller`
+/// makes for its world, its trajectory to `trajectory` when given; None
+/// if `stop` ended it first. An error is one the sweep cannot go on from
+/// (a trajectory that cannot be written).
+pub fn run_index(
     study: &Study,
     outputs: &dyn RunOutputs,
     index: usize,
-    keep: Option<&Path>,
+    trajectory: Option<&Path>,
     stop: &AtomicBool,
+    controller: &mut ControllerFactory<'_>,
 ) -> Result<Option<RunRecord>, String> {
     let started = Instant::now();
     let record = |status, error, metrics, sim_s| RunRecord {
@@ -71,22 +92,25 @@ fn run_one(
         Ok(s) => s,
         Err(e) => return Ok(Some(record(Status::Invalid, Some(e.to_string()), None, 0.0))),
     };
+    let controller = match controller(&scenario) {
+        Ok(c) => c,
+        Err(e) => return Ok(Some(record(Status::Failed, Some(e), None, 0.0))),
+    };
     let sim = Instant::now();
     let mut keep_going = |_: f64| !stop.load(Ordering::Relaxed);
-    let (result, trajectory) = match keep {
-        Some(dir) => {
-            let path = trajectory_path(dir, index);
-            let mut trajectory =
-                outputs.trajectory(&scenario, &path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-            (run(&scenario, study.plant, &mut *trajectory, &mut keep_going), Some((trajectory, path)))
+    let (result, file) = match trajectory {
+        Some(path) => {
+            let mut file =
+                outputs.trajectory(&scenario, path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            (run_with(&scenario, study.plant, controller, &mut *file, &mut keep_going), Some((file, path)))
         }
-        None => (run(&scenario, study.plant, &mut NoObserver, &mut keep_going), None),
+        None => (run_with(&scenario, study.plant, controller, &mut NoObserver, &mut keep_going), None),
     };
     let sim_s = sim.elapsed().as_secs_f64();
     match result {
         Ok(summary) => {
-            if let Some((trajectory, path)) = trajectory {
-                trajectory.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            if let Some((file, path)) = file {
+                file.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             }
             Ok(Some(record(Status::Ok, None, Some(outputs.metrics(&summary)), sim_s)))
         }
@@ -109,12 +133,15 @@ pub struct Execution<'a> {
     pub stop: &'a AtomicBool,
     /// Writes each run's trajectory and gives its metrics.
     pub outputs: &'a dyn RunOutputs,
+    /// Where the runs run: None on this process's threads with the
+    /// world's law; a [`RunWorker`] for a controller of the user's own.
+    pub worker: Option<&'a dyn RunWorker>,
 }
 
 /// Runs `todo`, appending each record to the journal before `done` is
 /// told of it; returns the new records, by index.
 pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + Sync)) -> Result<Vec<RunRecord>, Stop> {
-    let Execution { study, jobs, journal, out, strict, stop, outputs } = *e;
+    let Execution { study, jobs, journal, out, strict, stop, outputs, worker } = *e;
     let keep = study.keep_trajectory.then_some(out);
     if let Some(dir) = keep {
         std::fs::create_dir_all(dir.join("runs"))
@@ -162,7 +189,11 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
                 }
                 // A run that panics is a failed run, not the end of the sweep.
                 let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    run_one(study, outputs, index, keep, stop)
+                    let trajectory = keep.map(|dir| trajectory_path(dir, index));
+                    match worker {
+                        Some(w) => w.run(index, trajectory.as_deref(), stop),
+                        None => run_index(study, outputs, index, trajectory.as_deref(), stop, &mut |_| Ok(None)),
+                    }
                 }))
                 .unwrap_or_else(|panic| {
                     let why = panic

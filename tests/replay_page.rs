@@ -266,7 +266,7 @@ fn large_runs_are_decimated_to_the_cap() {
     assert_eq!(views.len(), 1101);
     assert_eq!(data.frame_every, 2);
     assert!(data.frames * 1000 <= MAX_AGENT_FRAMES + 1000);
-    let page = vigil::report::replay::render(&data, "kinematic", &serde_json::Map::new());
+    let page = vigil::report::replay::render(&data, "kinematic", "law", &serde_json::Map::new());
     let dir = std::env::temp_dir().join(format!("vigil-replay-cap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("replay.html"), page).unwrap();

@@ -136,7 +136,7 @@ pub(crate) fn finish_run(
         sealed.commit().map_err(|e| run_error(e.to_string()))?;
     }
     let svg = render(&recorder.figure.finish());
-    let replay = replay::render(&recorder.replay.finish(), kind.name(), &metrics_json(summary));
+    let replay = replay::render(&recorder.replay.finish(), kind.name(), controller, &metrics_json(summary));
     let trajectory = recorder.rows.into_trajectory(py, Columns::of(scenario))?;
     Ok(Run { summary_text, svg, replay, csv, trajectory })
 }

@@ -104,7 +104,23 @@ def test_commands_not_the_laws_make_a_python_run_and_are_recorded():
         last = tr["t"] == tr["t"][-1]
         assert np.allclose(tr["turn_rate_deg_s"][last], math.degrees(0.5), atol=1e-9)
         assert np.allclose(tr["accel"][last], 0.25, atol=1e-9)
-        assert '"controller"' not in run.replay_html() or "python" in run.replay_html()
+        assert _replay_data(run)["controller"] == "python"
+
+
+def _replay_data(run) -> dict:
+    import json
+
+    page = run.replay_html()
+    start = page.index('<script type="application/json" id="vigil-data">') + len(
+        '<script type="application/json" id="vigil-data">'
+    )
+    return json.loads(page[start : page.index("</script>", start)])
+
+
+def test_a_laws_replay_names_no_controller():
+    w = vigil.World.load(world_path("hexagon.toml")).with_values({"world.duration": 1.0, "world.settle_time": 0.5})
+    assert "controller" not in _replay_data(vigil.run(w, "kinematic"))
+    assert _replay_data(vigil.run(w, "kinematic", controller=proportional))["controller"] == "python"
 
 
 # The Rust example's controller (examples/own_controller.rs), in Python.

@@ -10,7 +10,7 @@ Five lines::
     x = run.trajectory["x"]          # NumPy float64, one entry per agent row
 """
 
-from typing import Any, Callable, Mapping, Optional, Sequence
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -185,6 +185,16 @@ class Simulation:
     @property
     def contacts(self) -> int:
         """Contacts that started in the last step."""
+    def view(self) -> ControllerView:
+        """What a controller would be given now (the truth, no noise)."""
+    def observe(self, neighbours: int = 4) -> npt.NDArray[np.float32]:
+        """Every agent's observation now: (N, 11 + 5·neighbours) float32,
+        ``vigil.env``'s layout."""
+    def reward(self, contact_penalty: float = 1.0) -> float:
+        """The team's reward for the last step (``vigil.env``'s)."""
+    @property
+    def alive(self) -> npt.NDArray[np.bool_]:
+        """Which agents are alive now."""
     def result(self) -> Run:
         """Ends the run (no step after it) and returns it as ``vigil.run``
         does: ``summary`` (``controller``: ``"law"``, or ``"python"`` once a
@@ -210,10 +220,22 @@ def plan(
     """``vigil plan --json``: from a world, or from the flags given (the
     CLI's ``--fov-deg``, ``--speed-min``, … with ``_`` for ``-``)."""
 
-def sweep(study: str, out: Optional[str] = None, jobs: Optional[int] = None) -> Any:
+def sweep(
+    study: str,
+    out: Optional[str] = None,
+    jobs: Optional[int] = None,
+    controller: Optional[Union[Controller, str]] = None,
+    resume: bool = False,
+    shard: Optional[str] = None,
+) -> Any:
     """``vigil sweep STUDY --out OUT``: runs.csv as a dict of NumPy arrays
     (float64 for numbers, str for text; a pandas DataFrame when pandas is
-    installed). Without ``out`` the files go to a temporary folder. The
+    installed); None for a ``shard`` ("K/N": its journal only, in
+    OUT/shard-K). Without ``out`` the files go to a temporary folder. The
     sweep runs without the GIL; Ctrl-C stops it within a run's next check
-    (its journal keeps the finished runs: ``vigil sweep --resume`` goes on)
-    and raises KeyboardInterrupt."""
+    (its journal keeps the finished runs: ``resume=True`` goes on) and
+    raises KeyboardInterrupt. With ``controller`` (a callable, an object
+    with ``reset``, or ``"module:callable"``) every run is driven by it on
+    ``jobs`` worker processes (``python -m vigil.worker``); it must be
+    importable by name or picklable (ValueError otherwise, before any
+    run), and the journal names it."""

@@ -184,7 +184,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         // All four are written and synced before any is renamed into
         // place, summary.json last; a signal from here on lets the renames
         // finish.
-        o.commit(out_dir, plant, &summary, &text).map_err(file_error)?;
+        o.commit(out_dir, plant, crate::report::summary::BUILT_IN, &summary, &text).map_err(file_error)?;
     }
     // A reader that closed standard output does not hide the outcome.
     let printed = if args.json {

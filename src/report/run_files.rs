@@ -69,12 +69,13 @@ impl RunFiles {
         Ok(Self { csv, figure: FigureRecorder::new(scenario), replay: ReplayRecorder::new(scenario) })
     }
 
-    /// Puts the four files in place: the run on `plant` with `summary`,
-    /// summary.json's text `summary_text`.
+    /// Puts the four files in place: the run on `plant` driven by
+    /// `controller` with `summary`, summary.json's text `summary_text`.
     pub fn commit(
         self,
         dir: &OutputDir,
         plant: PlantKind,
+        controller: &str,
         summary: &Summary,
         summary_text: &str,
     ) -> Result<(), FileError> {
@@ -84,7 +85,7 @@ impl RunFiles {
             prepare(&path, contents).map_err(|source| FileError { what, path, source })
         };
         let plot = file("the figure", "plot.svg", render(&self.figure.finish()).as_bytes())?;
-        let page = replay::render(&self.replay.finish(), plant.name(), &metrics_json(summary));
+        let page = replay::render(&self.replay.finish(), plant.name(), controller, &metrics_json(summary));
         let replay = file("the replay", "replay.html", page.as_bytes())?;
         let summary = file("the summary", "summary.json", summary_text.as_bytes())?;
         let trajectory = self.csv.finish().map_err(|source| FileError {
@@ -120,6 +121,6 @@ pub fn run_into(
     let document = summary_json_by(&summary, scenario, plant, &checked, &name);
     let text = serde_json::to_string_pretty(&document).map_err(|e| e.to_string())? + "\n";
     locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| cannot(&e))?;
-    files.commit(&locked, plant, &summary, &text).map_err(|e| e.to_string())?;
+    files.commit(&locked, plant, &name, &summary, &text).map_err(|e| e.to_string())?;
     Ok((summary, text))
 }

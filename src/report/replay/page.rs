@@ -48,7 +48,7 @@ fn html_escape(text: &str) -> String {
 /// The embedded document: the run's constants, its summary metrics (but
 /// the timing ones, so equal runs give equal pages), and the streams.
 #[must_use]
-pub fn document(d: &ReplayData, plant: &str, metrics: &Map<String, Value>) -> Value {
+pub fn document(d: &ReplayData, plant: &str, controller: &str, metrics: &Map<String, Value>) -> Value {
     let obstacles: Vec<Value> = d
         .obstacles
         .iter()
@@ -103,7 +103,7 @@ pub fn document(d: &ReplayData, plant: &str, metrics: &Map<String, Value>) -> Va
         streams.insert("ellipse_minor".into(), b64(&e.minor.bytes));
         streams.insert("ellipse_angle".into(), b64(&e.angle.bytes));
     }
-    json!({
+    let mut doc = json!({
         "format": 1,
         "name": d.name,
         "plant": plant,
@@ -135,13 +135,18 @@ pub fn document(d: &ReplayData, plant: &str, metrics: &Map<String, Value>) -> Va
         "contacts_unplaced": d.contacts_unplaced,
         "summary": metrics.iter().filter(|(k, _)| !TIMING_KEYS.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.clone())).collect::<Map<_, _>>(),
         "streams": streams,
-    })
+    });
+    // Who drove the run, when not the world's own law (whose pages stay as they were).
+    if controller != crate::report::summary::BUILT_IN {
+        doc["controller"] = json!(controller);
+    }
+    doc
 }
 
 /// The whole page.
 #[must_use]
-pub fn render(d: &ReplayData, plant: &str, metrics: &Map<String, Value>) -> String {
-    let data = script_safe(&document(d, plant, metrics).to_string());
+pub fn render(d: &ReplayData, plant: &str, controller: &str, metrics: &Map<String, Value>) -> String {
+    let data = script_safe(&document(d, plant, controller, metrics).to_string());
     let title = html_escape(&format!("{} — Vigil replay", d.name));
     let mut page = String::with_capacity(PAGE.len() + STYLE.len() + APP.len() + data.len() + title.len());
     let mut rest = PAGE;

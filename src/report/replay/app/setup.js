@@ -9,6 +9,7 @@
     const facts = el("facts");
     const m = DATA.summary || {};
     const items = [["plant", DATA.plant], ["agents", String(maxAgents)], ["duration", `${fmt(duration, 1)} s`]];
+    if (DATA.controller) items.splice(1, 0, ["controller", DATA.controller]);
     const show = [["coverage_settled", "coverage settled", 3], ["coverage", "coverage", 3], ["contacts", "contacts", 0],
       ["min_separation", "min separation (m)", 3],
       DATA.navigation ? ["arrival_time_max", "all arrived at (s)", 1] : ["converged_at_s", "formed at (s)", 1],

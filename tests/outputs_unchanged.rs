@@ -13,28 +13,35 @@
 
 use std::process::Command;
 
+// Round-off, issue 28 (2026-12-22): the law's angle error is atan2(b × r̃, b·r̃)
+// from the slot's direction b (by the series where small) instead of
+// wrap(∠r̃ − φ − α), and the kinematic plant carries each heading's (sin, cos),
+// rotated by the series, instead of taking sin_cos of θ. Against the hashes
+// before, over these 20 s: positions within 7e-14 m on every world but two —
+// ring-paper-real (noise and latency) 1.5e-8 m, and skid (μ = 0.1, its grip
+// saturation switching) 6.8 cm, its coverage 0.8347 → 0.8340 (physics).
 const GOLDEN: [(&str, &str, u64); 14] = [
-    ("hexagon", "physics", 0xd1f1_71cf_d34b_210d),
-    ("hexagon", "kinematic", 0x20ce_09c1_046d_e772),
+    ("hexagon", "physics", 0xff1c_61ad_401a_8761),
+    ("hexagon", "kinematic", 0xbfab_2772_feb1_8730),
     // Friction worlds: since issue 24 the unicycle's tyre carries force and yaw moment
     // on one ellipse, and the law saturates onto it (`[controller] grip = "aware"`,
     // the default with friction; on both plants, so the kinematic runs change too).
-    ("obstacles", "physics", 0x71a7_d25f_a144_3265),
-    ("obstacles", "kinematic", 0x63dc_b54a_c763_2a06),
-    ("ring-naive", "physics", 0xfe17_6d92_574b_750a),
-    ("ring-naive", "kinematic", 0xc207_8449_2ae2_70cf),
-    ("ring-paper", "physics", 0xafef_adf8_7d91_8f30),
-    ("ring-paper", "kinematic", 0x286d_f896_f187_9cca),
+    ("obstacles", "physics", 0xd57a_f531_9c86_1863),
+    ("obstacles", "kinematic", 0x736d_ed13_e169_a541),
+    ("ring-naive", "physics", 0xbd9e_716d_f092_4d8f),
+    ("ring-naive", "kinematic", 0x1ae4_b3ab_c6f5_0f65),
+    ("ring-paper", "physics", 0x0386_fe9e_18be_a4e1),
+    ("ring-paper", "kinematic", 0xa06e_b077_ced1_ef38),
     // Friction: changed by issue 24, as obstacles.
-    ("ring-paper-real", "physics", 0xeed0_08b6_3c95_71c9),
-    ("ring-paper-real", "kinematic", 0x4816_9d26_c38f_897b),
+    ("ring-paper-real", "physics", 0x9398_c849_17f4_0ae0),
+    ("ring-paper-real", "kinematic", 0x0ffa_81c1_e821_33bd),
     // Two agents touch while forming: since issue 24 the drive does not
     // push an agent on into another it touches (0x7cac_83be_782a_e143 before).
-    ("ring-slow-target", "physics", 0xacb5_022e_d404_2fc9),
-    ("ring-slow-target", "kinematic", 0x65f4_e2e8_f43f_1f78),
+    ("ring-slow-target", "physics", 0x4a0a_8644_1a6b_4e0f),
+    ("ring-slow-target", "kinematic", 0xabd9_9a84_4d63_9bed),
     // Friction: changed by issue 24, as obstacles.
-    ("skid", "physics", 0x6b01_55be_82d9_dd05),
-    ("skid", "kinematic", 0xb0ec_eeb6_ef34_a9af),
+    ("skid", "physics", 0xb1c3_6b95_1b17_8b6e),
+    ("skid", "kinematic", 0x6841_f2fc_0c7b_7108),
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {

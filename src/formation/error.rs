@@ -31,7 +31,7 @@
 use super::agent::{AgentState, HeadingVectorState};
 use super::leaders::LeaderState;
 use super::slot::Slot;
-use crate::geometry::{UndefinedAngle, Vec2, cross, wrap_angle};
+use crate::geometry::{UndefinedAngle, Vec2, cross};
 
 /// Eq. (3) and its time derivative for one agent.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,14 +87,17 @@ impl Relative {
             return Err(UndefinedAngle);
         }
         let inv_range_sq = 1.0 / range_sq;
-        let bearing = rel.y.atan2(rel.x);
+        // e_θ = ∠r̃ − φ_B − αᵢ, wrapped: the angle of r̃ seen from the slot's
+        // direction b = e(φ_B + αᵢ), atan2(b × r̃, b·r̃).
+        let b = slot.direction(leaders.frame_sin_cos());
+        let angle = angle_from(b.dot(&rel), cross(b, rel));
         let angular_momentum = cross(rel, rel_vel); // N = x̃ỹ' − ỹx̃'
         let range_sq_rate = 2.0 * rel.dot(&rel_vel); // R' = ė_l
         let accel1 = leaders.first.acceleration;
         let d = slot.distance;
         let mut error = FormationError {
             distance_sq: range_sq - d * d,
-            angle: wrap_angle(bearing - leaders.frame_angle() - slot.alpha),
+            angle,
             distance_sq_rate: range_sq_rate,
             angle_rate: angular_momentum * inv_range_sq - leaders.frame_rate(),
             distance: range_sq.sqrt() - d,
@@ -115,6 +118,18 @@ impl Relative {
     }
 }
 
+/// atan2(y, x) in (−π, π]: by the series of `small_angle` where the
+/// angle is small (a formation near its slots), the library otherwise.
+#[inline]
+fn angle_from(x: f64, y: f64) -> f64 {
+    if x > 0.0 && y.abs() <= crate::small_angle::SMALL * x {
+        return crate::small_angle::atan(y / x);
+    }
+    let a = y.atan2(x);
+    // atan2 gives −π for (x < 0, y = −0.0); the range is (−π, π].
+    if a == -std::f64::consts::PI { std::f64::consts::PI } else { a }
+}
+
 /// Eq. (3): agent i's formation error and its rate.
 pub fn formation_error(
     slot: &Slot,
@@ -122,6 +137,16 @@ pub fn formation_error(
     leaders: &LeaderState,
 ) -> Result<FormationError, UndefinedAngle> {
     Relative::new(slot, &agent.into(), leaders).map(|r| r.error)
+}
+
+/// Eq. (3) for a state whose heading is given as (sin θ, cos θ): what a
+/// plant that carries its headings' unit vectors measures.
+pub fn formation_error_at(
+    slot: &Slot,
+    agent: &HeadingVectorState,
+    leaders: &LeaderState,
+) -> Result<FormationError, UndefinedAngle> {
+    Relative::new(slot, agent, leaders).map(|r| r.error)
 }
 
 /// Eq. (4), corrected: the drift and control terms of ë_l and ë_θ, for a

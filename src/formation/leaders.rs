@@ -27,6 +27,8 @@ pub struct LeaderState {
     /// VL2, on the frame's x axis.
     pub second: PointState,
     frame_angle: f64,
+    /// (sin, cos) of `frame_angle`.
+    frame_sin_cos: (f64, f64),
     frame_rate: f64,
     frame_accel: f64,
 }
@@ -45,13 +47,21 @@ impl LeaderState {
         let rate = n / range_sq;
         // d²/dt² ∠ = N'/R − N·R'/R², with N' = x̃ỹ'' − ỹx̃'' and R' = 2 r̃·r̃'
         let accel = cross(rel, rel_acc) / range_sq - n * 2.0 * rel.dot(&rel_vel) / (range_sq * range_sq);
-        Ok(Self { first, second, frame_angle: angle, frame_rate: rate, frame_accel: accel })
+        let range = range_sq.sqrt();
+        let frame_sin_cos = (rel.y / range, rel.x / range);
+        Ok(Self { first, second, frame_angle: angle, frame_sin_cos, frame_rate: rate, frame_accel: accel })
     }
 
     /// ∠(r_v2 − r_v1), rad, in (−π, π].
     #[must_use]
     pub fn frame_angle(&self) -> f64 {
         self.frame_angle
+    }
+
+    /// (sin, cos) of ∠(r_v2 − r_v1): the frame's x axis.
+    #[must_use]
+    pub fn frame_sin_cos(&self) -> (f64, f64) {
+        self.frame_sin_cos
     }
 
     /// d/dt ∠(r_v2 − r_v1), rad/s.
@@ -101,7 +111,14 @@ impl Leaders {
             heading: velocity.y.atan2(velocity.x),
         };
         // The frame's direction is φ itself: exact, and defined even for b1 = 0.
-        LeaderState { first, second, frame_angle: wrap_angle(phi), frame_rate: self.spin, frame_accel: 0.0 }
+        LeaderState {
+            first,
+            second,
+            frame_angle: wrap_angle(phi),
+            frame_sin_cos: (axis.y, axis.x),
+            frame_rate: self.spin,
+            frame_accel: 0.0,
+        }
     }
 
     /// φ(t), rad (not wrapped).

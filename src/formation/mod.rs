@@ -37,7 +37,7 @@ pub mod slot;
 
 pub use agent::{AgentState, HeadingVectorState};
 pub use command::{Command, Controls, LawCase, Saturation};
-pub use error::{ErrorTerms, FormationError, error_terms, formation_error, slot_error_terms};
+pub use error::{ErrorTerms, FormationError, error_terms, formation_error, formation_error_at, slot_error_terms};
 pub use grip::Grip;
 pub use law::{Gains, Law};
 pub use leaders::{LeaderState, Leaders};

@@ -18,19 +18,35 @@ pub struct Slot {
     pub alpha_rate: f64,
     /// α̈, rad/s² (0 for a fixed slot).
     pub alpha_accel: f64,
+    /// (sin α, cos α), taken once when the slot is made.
+    alpha_sin_cos: (f64, f64),
 }
 
 impl Slot {
     /// A fixed slot.
     #[must_use]
     pub fn new(distance: f64, alpha: f64) -> Self {
-        Self { distance, alpha, alpha_rate: 0.0, alpha_accel: 0.0 }
+        Self::moving(distance, alpha, 0.0, 0.0)
     }
 
     /// A slot whose angle moves at α̇ (rad/s), accelerating at α̈ (rad/s²).
     #[must_use]
     pub fn moving(distance: f64, alpha: f64, alpha_rate: f64, alpha_accel: f64) -> Self {
-        Self { distance, alpha, alpha_rate, alpha_accel }
+        Self { distance, alpha, alpha_rate, alpha_accel, alpha_sin_cos: alpha.sin_cos() }
+    }
+
+    /// (sin α, cos α).
+    #[must_use]
+    pub fn alpha_sin_cos(&self) -> (f64, f64) {
+        self.alpha_sin_cos
+    }
+
+    /// The unit vector from VL1 towards the slot, e(φ_B + αᵢ), for a frame
+    /// at (sin φ_B, cos φ_B): the two angles added by rotation.
+    #[must_use]
+    pub fn direction(&self, frame_sin_cos: (f64, f64)) -> Vec2 {
+        let ((sf, cf), (sa, ca)) = (frame_sin_cos, self.alpha_sin_cos);
+        Vec2::new(cf * ca - sf * sa, sf * ca + cf * sa)
     }
 
     /// Whether the angle moves now.
@@ -55,7 +71,7 @@ impl Slot {
         } else {
             (leaders.frame_rate(), leaders.frame_accel())
         };
-        let radial = unit(leaders.frame_angle() + self.alpha);
+        let radial = self.direction(leaders.frame_sin_cos());
         let tangent = perp(radial);
         let (d, first) = (self.distance, &leaders.first);
         let velocity = first.velocity + d * rate * tangent;

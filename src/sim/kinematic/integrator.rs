@@ -18,6 +18,7 @@ use crate::sim::ring::LiveRing;
 use crate::sim::safety::Surroundings;
 use crate::sim::sensing::TargetSensing;
 use crate::sim::timing::IDLE;
+use crate::small_angle;
 
 /// Every agent's state, by agent index.
 #[derive(Debug, Clone, Default)]
@@ -25,6 +26,10 @@ pub(super) struct Agents {
     pub slots: Vec<Slot>,
     /// z = (x, y, θ, v), eq. (1).
     pub state: Vec<AgentState>,
+    /// (sin θ, cos θ) of each heading, carried with θ: rotated by each
+    /// step's turn (the small-angle series), so no step takes a `sin_cos`
+    /// of θ itself.
+    pub trig: Vec<(f64, f64)>,
     /// ω, rad/s, at the end of the last step.
     pub turn_rate: Vec<f64>,
     /// The commands applied over the last step, u as the drive delivered
@@ -39,6 +44,7 @@ impl Agents {
     pub fn push(&mut self, slot: Slot, state: AgentState) {
         self.slots.push(slot);
         self.state.push(state);
+        self.trig.push(state.heading.sin_cos());
         self.turn_rate.push(0.0);
         self.actuator.push(ActuatorSaturation::default());
         self.commands.push(IDLE);
@@ -56,7 +62,8 @@ impl AgentView for Agents {
 
     #[inline]
     fn law_state(&self, i: usize) -> HeadingVectorState {
-        (&self.state[i]).into()
+        let z = &self.state[i];
+        HeadingVectorState { position: Vec2::new(z.x, z.y), speed: z.speed, sin_cos: self.trig[i] }
     }
 
     fn believed_state(&self, i: usize, e: &Errors) -> HeadingVectorState {
@@ -98,7 +105,7 @@ impl Snapshot {
         self.speed.clear();
         self.speed.extend(z.iter().map(|z| z.speed));
         self.trig.clear();
-        self.trig.extend(z.iter().map(|z| z.heading.sin_cos()));
+        self.trig.extend_from_slice(&agents.trig);
         self.turn_rate.clear();
         self.turn_rate.extend_from_slice(&agents.turn_rate);
         self.velocity.clear();
@@ -136,8 +143,8 @@ impl Plant for States<'_> {
         let target = sensing.target_position(time);
         let seen = &mut *self.seen;
         seen.clear();
-        for (i, z) in self.agents.state.iter().enumerate() {
-            let (p, trig) = (z.position(), z.heading.sin_cos());
+        for (i, (z, &trig)) in self.agents.state.iter().zip(&self.agents.trig).enumerate() {
+            let p = z.position();
             if (i >= ring.len() || ring.can_see(i)) && sensing.sees(p, trig, target) {
                 seen.push((p, trig));
             }
@@ -174,8 +181,9 @@ impl Plant for States<'_> {
 /// over, then RK4 of eq. (1) over the step of `dt` (s).
 pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
     let half = 0.5 * dt;
-    let Agents { state, turn_rate, commands, actuator, .. } = agents;
-    for (((z, rate), command), saturation) in state.iter_mut().zip(turn_rate).zip(commands).zip(actuator) {
+    let Agents { state, trig, turn_rate, commands, actuator, .. } = agents;
+    let each = state.iter_mut().zip(trig).zip(turn_rate).zip(commands).zip(actuator);
+    for ((((z, trig), rate), command), saturation) in each {
         let (heading, speed) = (z.heading, z.speed);
         let drive = train.step(command, speed, *rate, dt);
         *command = Command { accel: drive.accel, ..*command };
@@ -185,13 +193,18 @@ pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
         let turn = drive.turn;
         let first = turn.half_angle;
         *rate = turn.rate;
-        // Headings at the start, middle and end of the step.
-        let (s0, c0) = heading.sin_cos();
-        let (sh, ch) = first.sin_cos();
+        // Headings at the start, middle and end of the step: the start's
+        // carried, the turns' by the series.
+        let (s0, c0) = *trig;
+        let (sh, ch) = small_angle::sin_cos(first);
         let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
         let second = turn.angle - first;
-        let (sh, ch) = if second == first { (sh, ch) } else { second.sin_cos() };
+        let (sh, ch) = if second == first { (sh, ch) } else { small_angle::sin_cos(second) };
         let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
+        // Back onto the unit circle (one Newton step on 1/‖h‖): round-off
+        // does not build up over the steps.
+        let back = 1.5 - 0.5 * (s2 * s2 + c2 * c2);
+        *trig = (s2 * back, c2 * back);
         let (v0, v1, v2) = (speed, speed + u * half, speed + u * dt);
         // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
         z.x += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);

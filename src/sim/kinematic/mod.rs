@@ -299,6 +299,12 @@ impl KinematicPlant {
         self.agents.state[i]
     }
 
+    /// Agent `i`'s heading as (sin θ, cos θ), as the plant carries it.
+    #[must_use]
+    pub fn heading_trig(&self, i: usize) -> (f64, f64) {
+        self.agents.trig[i]
+    }
+
     /// The slots, by agent index.
     #[must_use]
     pub fn slots(&self) -> &[Slot] {

@@ -11,7 +11,7 @@
 
 use super::clearance::surface_clearances;
 use super::view::{Headings, StepSink, StepView};
-use crate::formation::{AgentState, Path, formation_error};
+use crate::formation::{AgentState, HeadingVectorState, Path, formation_error_at};
 use crate::geometry::Vec2;
 use crate::sim::kinematic::KinematicPlant;
 use crate::sim::physics::proximity::Proximity;
@@ -175,9 +175,11 @@ impl KinematicProbe {
         let still = ring.is_still();
         for i in 0..n {
             let z: AgentState = plant.agent(i);
+            let trig = plant.heading_trig(i);
+            let reading = HeadingVectorState { position: Vec2::new(z.x, z.y), speed: z.speed, sin_cos: trig };
             let slot = plant.slot_now(i);
             let command = plant.commands()[i];
-            let (d, e) = match formation_error(&slot, &z, &leaders) {
+            let (d, e) = match formation_error_at(&slot, &reading, &leaders) {
                 _ if !still && !ring.alive(i) => (0.0, 0.0),
                 // A navigation task: the distance to the goal, its slot point.
                 _ if self.navigation => ((slot.point(&leaders).position - Vec2::new(z.x, z.y)).norm(), 0.0),
@@ -197,9 +199,7 @@ impl KinematicProbe {
             self.accel[i] = command.accel;
             self.saturated[i] = command.saturation.any() || plant.actuator_saturation(i).any();
             self.sees_target[i] = match (&self.sensor, &target) {
-                (Some(s), Some(t)) => {
-                    (still || plant.can_see(i)) && s.contains(t.position - Vec2::new(z.x, z.y), z.heading.sin_cos())
-                }
+                (Some(s), Some(t)) => (still || plant.can_see(i)) && s.contains(t.position - Vec2::new(z.x, z.y), trig),
                 _ => false,
             };
         }

@@ -1,5 +1,8 @@
-//! The formation law and the kinematic plant: one law evaluation, and the
-//! plant's throughput in agent-steps per second for N = 10 … 10,000.
+//! The formation law and the kinematic plant: one law evaluation, the
+//! plant's throughput in agent-steps per second for N = 10 … 10,000, and
+//! its whole step as a run takes it (`kinematic_run`: the step, the
+//! probe's measurements — errors, footprints, proximity, contacts — and
+//! every metric) on worlds/swarm-1000.toml.
 
 mod common;
 
@@ -28,5 +31,22 @@ fn kinematic_plant(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, law_evaluation, kinematic_plant);
+fn kinematic_run(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/swarm-1000.toml");
+    let scenario = vigil::world::load(&path).expect("the shipped world");
+    let (mut plant, mut probe) = vigil::sim::run::kinematic_plant(&scenario);
+    let mut recorder = vigil::sim::run::recorder(&scenario);
+    let n = scenario.initial.len();
+    let mut group = c.benchmark_group("kinematic_run");
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_with_input(BenchmarkId::new("step_with_metrics", n), &n, |b, _| {
+        b.iter(|| {
+            plant.step(black_box(scenario.dt));
+            probe.record(&plant, &mut recorder);
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, law_evaluation, kinematic_plant, kinematic_run);
 criterion_main!(benches);

@@ -21,7 +21,7 @@ use pyo3::types::{PyDict, PyList};
 use vigil::control::{Controller, TeamView};
 use vigil::formation::Controls;
 
-use crate::convert::put;
+use crate::convert::{leaders_dict, point_dict, put};
 
 /// The first error a Python controller raised, shared with the call that
 /// steps the run.
@@ -144,25 +144,10 @@ pub(crate) fn view_dict<'py>(py: Python<'py>, v: &TeamView<'_>) -> PyResult<Boun
     put(py, &d, "slot_vx", points.iter().map(|p| p.velocity.x).collect())?;
     put(py, &d, "slot_vy", points.iter().map(|p| p.velocity.y).collect())?;
     match v.target {
-        Some(t) => {
-            let td = PyDict::new(py);
-            td.set_item("x", t.position.x)?;
-            td.set_item("y", t.position.y)?;
-            td.set_item("vx", t.velocity.x)?;
-            td.set_item("vy", t.velocity.y)?;
-            td.set_item("heading", t.heading)?;
-            td.set_item("speed", t.velocity.norm())?;
-            d.set_item("target", td)?;
-        }
+        Some(t) => d.set_item("target", point_dict(py, &t)?)?,
         None => d.set_item("target", py.None())?,
     }
-    let ld = PyDict::new(py);
-    ld.set_item("x1", v.leaders.first.position.x)?;
-    ld.set_item("y1", v.leaders.first.position.y)?;
-    ld.set_item("x2", v.leaders.second.position.x)?;
-    ld.set_item("y2", v.leaders.second.position.y)?;
-    ld.set_item("frame_angle", v.leaders.frame_angle())?;
-    d.set_item("leaders", ld)?;
+    d.set_item("leaders", leaders_dict(py, v.leaders)?)?;
     d.set_item("sensing_range", v.sensing_range)?;
     if v.sensing_range.is_finite() {
         let lists = PyList::empty(py);

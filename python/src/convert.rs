@@ -11,6 +11,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
+use vigil::formation::{LeaderState, PointState};
 use vigil::sim::PlantKind;
 
 use crate::errors::run_error;
@@ -171,4 +172,28 @@ pub(crate) fn put<'py, T: numpy::Element>(
     v: Vec<T>,
 ) -> PyResult<()> {
     d.set_item(key, v.into_pyarray(py))
+}
+
+/// A point's state as a dict: `x`, `y`, `vx`, `vy` (m, m/s), `heading`
+/// (rad), `speed` (m/s).
+pub(crate) fn point_dict<'py>(py: Python<'py>, p: &PointState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("x", p.position.x)?;
+    d.set_item("y", p.position.y)?;
+    d.set_item("vx", p.velocity.x)?;
+    d.set_item("vy", p.velocity.y)?;
+    d.set_item("heading", p.heading)?;
+    d.set_item("speed", p.velocity.norm())?;
+    Ok(d)
+}
+
+/// The leaders as a dict: `x1`, `y1`, `x2`, `y2` (m), `frame_angle` (rad).
+pub(crate) fn leaders_dict<'py>(py: Python<'py>, l: &LeaderState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("x1", l.first.position.x)?;
+    d.set_item("y1", l.first.position.y)?;
+    d.set_item("x2", l.second.position.x)?;
+    d.set_item("y2", l.second.position.y)?;
+    d.set_item("frame_angle", l.frame_angle())?;
+    Ok(d)
 }

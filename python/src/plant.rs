@@ -6,8 +6,25 @@
 use vigil::control::{Controller, TeamView};
 use vigil::formation::{AgentState, Controls, LeaderState, PointState};
 use vigil::sim::run::{kinematic_plant_with, physics_plant_with};
-use vigil::sim::{KinematicPlant, KinematicProbe, PhysicsPlant, PlantKind, StepSink};
+use vigil::sim::{KinematicPlant, KinematicProbe, PhysicsPlant, PlantKind, StepSink, StepView};
 use vigil::world::Scenario;
+
+/// The last step's coverage and contacts, for rewards.
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct LastStep {
+    /// Whether some footprint held the target after it (None: no target
+    /// or no sensor).
+    pub covered: Option<bool>,
+    /// Contacts that started in it.
+    pub contacts: u64,
+}
+
+impl StepSink for LastStep {
+    fn record(&mut self, v: &StepView<'_>) {
+        self.covered = v.covered();
+        self.contacts = v.contacts_started;
+    }
+}
 
 pub(crate) enum Plant {
     Physics { plant: Box<PhysicsPlant> },

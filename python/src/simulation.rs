@@ -20,13 +20,13 @@ use vigil::control::observation::{team_reward, width};
 use vigil::formation::Controls;
 use vigil::report::summary::{BUILT_IN, metrics_json};
 use vigil::sim::run::{Observer, Recording, sensing_range};
-use vigil::sim::{PlantKind, StepView};
+use vigil::sim::{PlantKind, StepSink, StepView};
 use vigil::world::Scenario;
 
 use crate::controller::{ControllerError, PyController, take_error, view_dict};
-use crate::convert::{json_to_py, plant_kind, put};
+use crate::convert::{json_to_py, leaders_dict, plant_kind, point_dict, put};
 use crate::errors::{guarded, run_error};
-use crate::plant::Plant;
+use crate::plant::{LastStep, Plant};
 use crate::recorder::Recorder;
 use crate::run::{Run, TempTrajectory, finish_run, start_recorder};
 use crate::world::World;
@@ -36,17 +36,12 @@ use crate::world::World;
 /// contacts (for rewards).
 struct Watch {
     files: Option<Recorder>,
-    /// Whether some footprint held the target after the last step (None:
-    /// no target or no sensor).
-    covered: Option<bool>,
-    /// Contacts that started in the last step.
-    contacts: u64,
+    last: LastStep,
 }
 
 impl Observer for Watch {
     fn every_step(&mut self, v: &StepView<'_>) {
-        self.covered = v.covered();
-        self.contacts = v.contacts_started;
+        self.last.record(v);
         if let Some(files) = self.files.as_mut() {
             files.every_step(v);
         }
@@ -139,7 +134,7 @@ impl Simulation {
             }
             let (files, csv) =
                 if trajectory { start_recorder(&scenario, true).map(|(r, c)| (Some(r), c))? } else { (None, None) };
-            let mut recording = Recording::new(&scenario, Watch { files, covered: None, contacts: 0 });
+            let mut recording = Recording::new(&scenario, Watch { files, last: LastStep::default() });
             plant.record_now(&mut recording.observer_only());
             if let Some(e) = recording.take_error() {
                 return Err(run_error(e));
@@ -166,7 +161,7 @@ impl Simulation {
     /// no target or no sensor, or no step yet).
     #[getter]
     fn covered(&self) -> PyResult<Option<bool>> {
-        Ok(self.watch()?.covered)
+        Ok(self.watch()?.last.covered)
     }
 
     /// Which agents are alive now (bool array of shape (N,)).
@@ -179,7 +174,7 @@ impl Simulation {
     /// Contacts that started in the last step.
     #[getter]
     fn contacts(&self) -> PyResult<u64> {
-        Ok(self.watch()?.contacts)
+        Ok(self.watch()?.last.contacts)
     }
 
     #[getter]
@@ -217,23 +212,10 @@ impl Simulation {
         put(py, &d, "v", v)?;
         put(py, &d, "omega", omega)?;
         match target {
-            Some(t) => {
-                let td = PyDict::new(py);
-                td.set_item("x", t.position.x)?;
-                td.set_item("y", t.position.y)?;
-                td.set_item("heading", t.heading)?;
-                td.set_item("speed", t.velocity.norm())?;
-                d.set_item("target", td)?;
-            }
+            Some(t) => d.set_item("target", point_dict(py, &t)?)?,
             None => d.set_item("target", py.None())?,
         }
-        let ld = PyDict::new(py);
-        ld.set_item("x1", leaders.first.position.x)?;
-        ld.set_item("y1", leaders.first.position.y)?;
-        ld.set_item("x2", leaders.second.position.x)?;
-        ld.set_item("y2", leaders.second.position.y)?;
-        ld.set_item("frame_angle", leaders.frame_angle())?;
-        d.set_item("leaders", ld)?;
+        d.set_item("leaders", leaders_dict(py, &leaders)?)?;
         Ok(d)
     }
 
@@ -266,7 +248,7 @@ impl Simulation {
     fn reward(&self, contact_penalty: f64) -> PyResult<f64> {
         let watch = self.watch()?;
         let range = sensing_range(&self.scenario);
-        Ok(self.plant.team_view(range, |v| team_reward(v, watch.covered, watch.contacts, contact_penalty)))
+        Ok(self.plant.team_view(range, |v| team_reward(v, watch.last.covered, watch.last.contacts, contact_penalty)))
     }
 
     /// The paper's law (eq. 5) for every agent now: an (N, 2) array of (ω rad/s, u m/s²).

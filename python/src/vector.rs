@@ -17,28 +17,14 @@ use rayon::prelude::*;
 
 use vigil::control::observation::{Observer, team_reward, width};
 use vigil::formation::Controls;
+use vigil::sim::PlantKind;
 use vigil::sim::run::{sensing_range, step_count};
-use vigil::sim::{PlantKind, StepSink, StepView};
 use vigil::world::Scenario;
 
 use crate::convert::plant_kind;
 use crate::errors::{guarded, run_error};
-use crate::plant::Plant;
+use crate::plant::{LastStep, Plant};
 use crate::world::World;
-
-/// The last step's coverage and contacts, for the reward.
-#[derive(Default)]
-struct LastStep {
-    covered: Option<bool>,
-    contacts: u64,
-}
-
-impl StepSink for LastStep {
-    fn record(&mut self, v: &StepView<'_>) {
-        self.covered = v.covered();
-        self.contacts = v.contacts_started;
-    }
-}
 
 /// One copy of the world.
 struct Copy {

@@ -162,7 +162,7 @@ class Simulation:
     def state(self) -> dict[str, Any]:
         """Now: ``x``, ``y``, ``theta`` (rad), ``v`` (m/s), ``omega``
         (rad/s) as float64 arrays of shape (N,); ``target``: a dict
-        (``x``, ``y``, ``heading``, ``speed``) or None; ``leaders``: a dict
+        (``x``, ``y``, ``vx``, ``vy``, ``heading``, ``speed``) or None; ``leaders``: a dict
         (``x1``, ``y1``, ``x2``, ``y2``, ``frame_angle``)."""
     def law_commands(self) -> npt.NDArray[np.float64]:
         """The paper's law (eq. 5) for every agent now, before the limits:

@@ -107,7 +107,36 @@ def _picture(state: dict, size: int = 320) -> np.ndarray:
     return image
 
 
-class SurveillanceEnv(ParallelEnv):
+class _Episodes:
+    """What both single-world environments keep: the world, the plant, the
+    render mode, the observation's neighbours, the contact penalty, the
+    actions' scale, the episode's length and the default seed."""
+
+    def _configure(self, world, plant, render_mode, neighbours, contact_penalty) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        self.world = _world(world)
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.world.dt)}
+        self.plant = plant
+        self.render_mode = render_mode
+        self.neighbours = neighbours
+        self.contact_penalty = contact_penalty
+        self._scale = np.array(_limits(self.world))
+        self._steps = round(self.world.duration / self.world.dt)
+        self._seed = self.world.check()["seed"]
+        self._sim: Optional[Simulation] = None
+
+    def _start(self, seed: Optional[int]) -> None:
+        seed = self._seed if seed is None else int(seed)
+        self._sim = Simulation(self.world.with_values({"world.seed": seed}), self.plant)
+
+    def render(self):
+        if self.render_mode is None or self._sim is None:
+            return None
+        return _picture(self._sim.state())
+
+
+class SurveillanceEnv(_Episodes, ParallelEnv):
     """A world as a PettingZoo ``ParallelEnv``: agents ``robot_0`` …
     ``robot_{N-1}``, the observation, action and reward of the module
     docs."""
@@ -122,21 +151,10 @@ class SurveillanceEnv(ParallelEnv):
         neighbours: int = 4,
         contact_penalty: float = 1.0,
     ):
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.world = _world(world)
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.world.dt)}
-        self.plant = plant
-        self.render_mode = render_mode
-        self.neighbours = neighbours
-        self.contact_penalty = contact_penalty
-        self._scale = np.array(_limits(self.world))
-        self._steps = round(self.world.duration / self.world.dt)
-        self._seed = self.world.check()["seed"]
+        self._configure(world, plant, render_mode, neighbours, contact_penalty)
         self.possible_agents = [f"robot_{i}" for i in range(self.world.agents)]
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self.agents: list[str] = []
-        self._sim: Optional[Simulation] = None
         self._observation_space = spaces.Box(-np.inf, np.inf, (_width(neighbours),), np.float32)
         self._action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
 
@@ -155,8 +173,7 @@ class SurveillanceEnv(ParallelEnv):
         return {a: obs[self._index[a]] for a in self.agents}
 
     def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
-        seed = self._seed if seed is None else int(seed)
-        self._sim = Simulation(self.world.with_values({"world.seed": seed}), self.plant)
+        self._start(seed)
         self.agents = [a for a, alive in zip(self.possible_agents, self._sim.alive) if alive]
         return self._observations(), {a: {} for a in self.agents}
 
@@ -184,16 +201,11 @@ class SurveillanceEnv(ParallelEnv):
         self.agents = [] if truncated else [a for a in acting if not terminations[a]]
         return obs, rewards, terminations, truncations, infos
 
-    def render(self):
-        if self.render_mode is None or self._sim is None:
-            return None
-        return _picture(self._sim.state())
-
     def close(self):
         self._sim = None
 
 
-class SingleAgentEnv(gymnasium.Env):
+class SingleAgentEnv(_Episodes, gymnasium.Env):
     """One robot of a world as a Gymnasium ``Env``; the others follow the
     world's law. Observation, action and reward as in the module docs."""
 
@@ -208,28 +220,16 @@ class SingleAgentEnv(gymnasium.Env):
         neighbours: int = 4,
         contact_penalty: float = 1.0,
     ):
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.world = _world(world)
+        self._configure(world, plant, render_mode, neighbours, contact_penalty)
         if not 0 <= agent < self.world.agents:
             raise ValueError(f"agent: expected 0 … {self.world.agents - 1}, got {agent}")
         self.agent = agent
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.world.dt)}
-        self.plant = plant
-        self.render_mode = render_mode
-        self.neighbours = neighbours
-        self.contact_penalty = contact_penalty
-        self._scale = np.array(_limits(self.world))
-        self._steps = round(self.world.duration / self.world.dt)
-        self._seed = self.world.check()["seed"]
         self.observation_space = spaces.Box(-np.inf, np.inf, (_width(neighbours),), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
-        self._sim: Optional[Simulation] = None
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         super().reset(seed=seed)
-        seed = self._seed if seed is None else int(seed)
-        self._sim = Simulation(self.world.with_values({"world.seed": seed}), self.plant)
+        self._start(seed)
         return self._sim.observe(self.neighbours)[self.agent], {}
 
     def step(self, action):
@@ -243,11 +243,6 @@ class SingleAgentEnv(gymnasium.Env):
         terminated = not bool(self._sim.alive[self.agent])
         truncated = self._sim.steps >= self._steps
         return obs, reward, terminated, truncated, {}
-
-    def render(self):
-        if self.render_mode is None or self._sim is None:
-            return None
-        return _picture(self._sim.state())
 
 
 class VectorEnv(gymnasium.vector.VectorEnv):

@@ -7,8 +7,9 @@
 //! The view is a dict of NumPy arrays, one per quantity (see
 //! `vigil/__init__.pyi`, `ControllerView`). An exception in the controller,
 //! or a result of the wrong shape, stops the run: the error is kept here
-//! (the agents get zero commands until the run checks it, at the next
-//! step's end) and raised by the call that stepped.
+//! (the agents get zero commands until the run checks it: after each step
+//! of a `Simulation`, within 64 steps in `vigil.run`, and a sweep's worker
+//! stops its run at once) and raised by the call that stepped.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};

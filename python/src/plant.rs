@@ -116,7 +116,7 @@ impl Plant {
     pub(crate) fn team_view<R>(&self, sensing_range: f64, f: impl FnOnce(&TeamView<'_>) -> R) -> R {
         match self {
             Plant::Physics { plant } => plant.team_view(sensing_range, f),
-            Plant::Kinematic { plant, .. } => plant.team_view(sensing_range, f),
+            Plant::Kinematic { plant, dt, .. } => plant.team_view(sensing_range, *dt, f),
         }
     }
 

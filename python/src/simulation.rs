@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use vigil::control::Controller;
-use vigil::control::observation::{team_reward, width};
+use vigil::control::observation::{Observations, team_reward, width};
 use vigil::formation::Controls;
 use vigil::report::summary::{BUILT_IN, metrics_json};
 use vigil::sim::run::{Observer, Recording, sensing_range};
@@ -70,7 +70,7 @@ pub(crate) struct Simulation {
     /// controller, or commands that were not the law's).
     driven_by: &'static str,
     /// Scratch for `observe`.
-    observer: vigil::control::observation::Observer,
+    observer: Observations,
 }
 
 impl Simulation {

@@ -15,7 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use vigil::control::observation::{Observer, team_reward, width};
+use vigil::control::observation::{Observations, team_reward, width};
 use vigil::formation::Controls;
 use vigil::sim::PlantKind;
 use vigil::sim::run::{sensing_range, step_count};
@@ -31,7 +31,7 @@ struct Copy {
     plant: Plant,
     last: LastStep,
     steps: u64,
-    observer: Observer,
+    observer: Observations,
     controls: Vec<Controls>,
 }
 
@@ -66,7 +66,7 @@ fn start(scenario: &Scenario, kind: PlantKind) -> Result<Copy, String> {
     let mut plant = Plant::build(scenario, kind, None)?;
     let mut last = LastStep::default();
     plant.record_now(&mut last);
-    Ok(Copy { plant, last, steps: 0, observer: Observer::default(), controls: Vec::new() })
+    Ok(Copy { plant, last, steps: 0, observer: Observations::default(), controls: Vec::new() })
 }
 
 impl VectorSimulation {

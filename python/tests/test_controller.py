@@ -117,6 +117,15 @@ def _replay_data(run) -> dict:
     return json.loads(page[start : page.index("</script>", start)])
 
 
+def test_a_views_hold_is_the_controllers_period_on_both_plants():
+    # ring-paper-real: a 0.05 s period; at dt 0.02 it is 3 steps (0.06 s).
+    w = vigil.World.load(world_path("ring-paper-real.toml"))
+    for dt, hold in [(0.01, 0.05), (0.025, 0.05)]:
+        v = w.with_values({"world.dt": dt})
+        for plant in PLANTS:
+            assert vigil.Simulation(v, plant).view()["hold"] == pytest.approx(hold), (dt, plant)
+
+
 def test_a_laws_replay_names_no_controller():
     w = vigil.World.load(world_path("hexagon.toml")).with_values({"world.duration": 1.0, "world.settle_time": 0.5})
     assert "controller" not in _replay_data(vigil.run(w, "kinematic"))

@@ -39,6 +39,10 @@ def proportional(view):
     along = ex * np.cos(th) + ey * np.sin(th)
     return np.stack([2.0 * bearing, 1.5 * (speed + 0.5 * along - view["v"])], axis=1)
 
+def chatty(view):
+    print("a controller that prints", view["time"])
+    return proportional(view)
+
 def slow(view):
     time.sleep(0.002)
     return proportional(view)
@@ -107,6 +111,16 @@ def test_jobs_1_and_2_give_the_same_runs_and_the_runs_are_the_controllers(setup,
     law = vigil.sweep(str(study), out=str(tmp_path / "law"), jobs=2)
     lrows = law if isinstance(law, dict) else {k: law[k].to_numpy() for k in law.columns}
     assert not np.array_equal(lrows["distance_error_rms"], rows["distance_error_rms"])
+
+
+def test_a_controller_that_prints_does_not_break_the_workers(setup, tmp_path):
+    _, study = setup
+    quiet = vigil.sweep(str(study), out=str(tmp_path / "quiet"), jobs=2, controller="my_controllers:proportional")
+    loud = vigil.sweep(str(study), out=str(tmp_path / "loud"), jobs=2, controller="my_controllers:chatty")
+    status = loud["status"] if isinstance(loud, dict) else loud["status"].to_numpy()
+    assert list(status) == ["ok"] * 6
+    assert (tmp_path / "quiet" / "runs.csv").read_bytes() == (tmp_path / "loud" / "runs.csv").read_bytes()
+    del quiet
 
 
 def test_a_controller_object_is_pickled_and_reset_per_run(setup, tmp_path):

@@ -149,7 +149,9 @@ class Simulation:
         controller: Optional[Controller] = None,
     ) -> None:
         """``controller`` drives every ``step()`` without commands and
-        ``run()`` in place of the world's law. With ``trajectory=True`` the
+        ``run()`` in place of the world's law (a ``step(commands)`` still
+        calls it at its ticks, as the law's stage still runs, and uses your
+        commands). With ``trajectory=True`` the
         run keeps its files for ``result()`` (trajectory, figure, replay);
         without, only its metrics (cheapest, e.g. for learning)."""
     @property
@@ -175,7 +177,8 @@ class Simulation:
         those, the law's clock and noise sit between the law and the plant,
         and your commands replace that whole chain."""
     def run(self, steps: int) -> None:
-        """``steps`` steps under the law, without the GIL."""
+        """``steps`` steps under the law (or your controller), without the
+        GIL (a Python controller holds it)."""
     def summary(self) -> dict[str, Any]:
         """The metrics so far (summary.json's metric keys)."""
     @property

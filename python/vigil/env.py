@@ -207,7 +207,10 @@ class SurveillanceEnv(_Episodes, ParallelEnv):
 
 class SingleAgentEnv(_Episodes, gymnasium.Env):
     """One robot of a world as a Gymnasium ``Env``; the others follow the
-    world's law. Observation, action and reward as in the module docs."""
+    paper's law (eq. 5) on their true states, every step, through the
+    world's limits, safety filter and actuators (not a navigation task's
+    go-to-goal law, nor the controller's period, latency or noise).
+    Observation, action and reward as in the module docs."""
 
     metadata = {"render_modes": ["rgb_array"]}
 

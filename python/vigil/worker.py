@@ -5,7 +5,9 @@
 or ``pickle:PATH``. The worker loads the controller and the study once,
 says it is ready, then answers each request line ``{"index": i,
 "trajectory": path | null}`` with run i's journal record as one JSON line,
-until its input ends (see ``vigil::cli::sweep_workers`` for the pool).
+until its input ends (see ``vigil::cli::sweep_workers`` for the pool). It
+ignores Ctrl-C (the parent stops it), and what the controller prints goes
+to standard error, not into the protocol.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import importlib
 import json
 import os
 import pickle
+import signal
 import sys
 from typing import Any
 
@@ -71,8 +74,20 @@ def spec_for(controller: Any, folder: str) -> tuple[str, str]:
 
 
 def main(argv: list[str]) -> int:
+    # The sweep's parent owns Ctrl-C: it stops the workers itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # The protocol keeps the real standard output; whatever the controller
+    # prints goes to standard error instead of into the protocol.
+    protocol = os.fdopen(os.dup(1), "w", buffering=1)
+    os.dup2(2, 1)
+    sys.stdout = sys.stderr
+
+    def say(message: str) -> None:
+        protocol.write(message + "\n")
+        protocol.flush()
+
     if len(argv) != 2:
-        print(json.dumps({"error": "usage: python -m vigil.worker STUDY SPEC"}), flush=True)
+        say(json.dumps({"error": "usage: python -m vigil.worker STUDY SPEC"}))
         return 2
     study, spec = argv
     try:
@@ -81,12 +96,12 @@ def main(argv: list[str]) -> int:
         controller = load(spec)
         worker = _vigil.StudyWorker(study)
     except Exception as e:  # noqa: BLE001 - the parent reports it
-        print(json.dumps({"error": f"{type(e).__name__}: {e}"}), flush=True)
+        say(json.dumps({"error": f"{type(e).__name__}: {e}"}))
         return 2
-    print(json.dumps({"ready": True}), flush=True)
+    say(json.dumps({"ready": True}))
     for line in sys.stdin:
         request = json.loads(line)
-        print(worker.run(request["index"], controller, request.get("trajectory")), flush=True)
+        say(worker.run(request["index"], controller, request.get("trajectory")))
     return 0
 
 

@@ -15,6 +15,7 @@
 //! mid-run fails that run, and the next run gets a new worker.
 
 use std::io::{BufRead, BufReader, Write};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::Mutex;
@@ -94,6 +95,9 @@ impl ProcessWorkers {
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
+            // Its own process group: a Ctrl-C at the terminal reaches the
+            // sweep, which stops the workers, not the workers mid-run.
+            .process_group(0)
             .spawn()
             .map_err(|e| format!("cannot start the controller's worker ({}): {e}", what()))?;
         let (stdin, stdout) = match (child.stdin.take(), child.stdout.take()) {
@@ -159,8 +163,13 @@ impl RunWorker for ProcessWorkers {
         loop {
             match worker.lines.recv_timeout(Duration::from_millis(50)) {
                 Ok(line) => {
-                    let record: RunRecord = serde_json::from_str(&line)
-                        .map_err(|e| format!("the controller's worker answered {line:?}: {e}"))?;
+                    let record = match serde_json::from_str::<RunRecord>(&line) {
+                        Ok(record) => record,
+                        Err(e) => {
+                            worker.kill();
+                            return Err(format!("the controller's worker answered {line:?}: {e}"));
+                        }
+                    };
                     self.idle.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push(worker);
                     return Ok(Some(record));
                 }
@@ -172,6 +181,10 @@ impl RunWorker for ProcessWorkers {
                 }
                 Err(RecvTimeoutError::Disconnected) => {
                     let status = worker.child.wait().map(|s| s.to_string()).unwrap_or_default();
+                    if stop.load(Ordering::Relaxed) {
+                        // Stopped: the run is not recorded.
+                        return Ok(None);
+                    }
                     return Ok(Some(failed(format!("the controller's worker exited during the run ({status})"))));
                 }
             }

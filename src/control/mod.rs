@@ -93,7 +93,11 @@ impl TeamView<'_> {
 
 /// A controller of the whole team: called at each controller tick with the
 /// team's view, it writes one (ω rad/s, u m/s²) per agent into `out`
-/// (`out.len() == view.len()`; a failed agent's entry is ignored).
+/// (`out.len() == view.len()`; a failed agent's entry is ignored). A
+/// command that is not finite makes the state so: the run stops with
+/// `RunError::Diverged`. The physics plant plans each step as soon as the
+/// last has ended, so it calls the controller once at its start and once
+/// after its final step too.
 pub trait Controller: Send {
     fn commands(&mut self, view: &TeamView<'_>, out: &mut [Controls]);
 

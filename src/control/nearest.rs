@@ -1,5 +1,5 @@
 //! The k nearest live agents of each agent, by a uniform grid rebuilt per
-//! call: cells about two agents wide on average, searched ring by ring
+//! call: cells holding about two agents each on average, searched ring by ring
 //! outwards until the k-th nearest found is closer than any unsearched
 //! cell can be. Ties are broken by index, so the order is the same
 //! whatever the grid.
@@ -34,7 +34,7 @@ impl NearestGrid {
             return;
         }
         let (w, h) = ((hi.0 - lo.0).max(1e-9), (hi.1 - lo.1).max(1e-9));
-        // About two agents per cell, and at most ~4·N cells in all.
+        // About two agents per cell; at most 4N + 1 cells a side.
         self.cell = (2.0 * w * h / count as f64).sqrt().max(w.max(h) / (4.0 * count as f64)).max(1e-9);
         self.origin = lo;
         // cell ≥ max(w, h)/4N: at most 4N + 1 cells a side.

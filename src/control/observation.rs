@@ -31,14 +31,14 @@ pub const fn width(neighbours: usize) -> usize {
 
 /// Scratch the observations reuse from call to call.
 #[derive(Debug, Default, Clone)]
-pub struct Observer {
+pub struct Observations {
     grid: NearestGrid,
     x: Vec<f64>,
     y: Vec<f64>,
     near: Vec<(f64, usize)>,
 }
 
-impl Observer {
+impl Observations {
     /// Every agent's observation with `neighbours` neighbours, row by row
     /// into `out` (`view.len() × width(neighbours)` values).
     pub fn observe(&mut self, view: &TeamView<'_>, neighbours: usize, out: &mut [f32]) {
@@ -132,7 +132,7 @@ mod tests {
             sensing_range: 10.0,
         };
         let mut out = vec![0.0_f32; 3 * width(2)];
-        Observer::default().observe(&view, 2, &mut out);
+        Observations::default().observe(&view, 2, &mut out);
         let row = &out[..width(2)];
         let close = |got: &[f32], want: &[f32]| got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-6);
         assert!(close(&row[0..3], &[2.0, 0.5, 1.0]));

@@ -344,9 +344,10 @@ impl KinematicPlant {
 
     /// The team's view now, as a controller of your own reads it at a tick
     /// but from the truth (see [`crate::control::TeamView`]), agents seeing
-    /// their neighbours within `sensing_range` (m).
-    pub fn team_view<R>(&self, sensing_range: f64, f: impl FnOnce(&crate::control::TeamView<'_>) -> R) -> R {
-        let clock = Clock { step: self.steps, time: self.time, dt: self.event_dt };
+    /// their neighbours within `sensing_range` (m), for steps of `dt` (s:
+    /// the plant's step is its caller's).
+    pub fn team_view<R>(&self, sensing_range: f64, dt: f64, f: impl FnOnce(&crate::control::TeamView<'_>) -> R) -> R {
+        let clock = Clock { step: self.steps, time: self.time, dt };
         let truth = self.target_path.as_ref().map(|p| p.at(self.time));
         self.pipeline.team_view(&self.agents, truth, clock, sensing_range, f)
     }

@@ -206,3 +206,86 @@ fn a_tracker_that_can_never_see_is_warned_about() {
         assert!(s.warnings().is_empty(), "{name}: {:?}", s.warnings());
     }
 }
+
+/// A line-led formation of `rings` with `initial`.
+fn rings_world(rings: &str, initial: &str) -> String {
+    format!(
+        "[world]\nduration = 5.0\ndt = 0.02\nseed = 4\n[agent]\nspeed_max = 3.0\n\
+         [formation]\nleader = \"path\"\nb1 = 2.0\n{rings}\n\
+         [formation.path]\nkind = \"line\"\nstart = [1.0, -2.0]\nvelocity = [1.0, 0.5]\n{initial}"
+    )
+}
+
+#[test]
+fn rings_lay_out_their_slots_and_at_slots_starts_each_agent_on_its_own() {
+    let text =
+        rings_world("rings = { count = 3, per_ring = 4, radius = 5.0, spacing = 1.5 }", "[initial]\nat_slots = true\n");
+    let s = world::parse(&text, "rings.toml", Overrides::default()).unwrap();
+    assert_eq!(s.slots.len(), 12);
+    for (k, slot) in s.slots.iter().enumerate() {
+        let (ring, j) = (k / 4, k % 4);
+        assert_eq!(slot.distance, 5.0 + 1.5 * ring as f64);
+        let alpha = j as f64 * PI / 2.0 + if ring % 2 == 1 { PI / 4.0 } else { 0.0 };
+        assert!((vigil::geometry::wrap_angle(slot.alpha - alpha)).abs() < 1e-12, "slot {k}: {}", slot.alpha);
+    }
+    // On its slot point at t = 0, moving with it.
+    let now = s.leaders.at(0.0);
+    for (slot, z) in s.slots.iter().zip(&s.initial) {
+        let p = slot.point(&now);
+        assert!((p.position - z.position()).norm() < 1e-12);
+        assert!((p.velocity - z.velocity()).norm() < 1e-9, "{:?} against {:?}", p.velocity, z.velocity());
+    }
+    // Jittered: seeded, so the same seed gives the same starts and another seed others.
+    let jittered = |seed: u64| {
+        let text = rings_world(
+            "rings = { count = 3, per_ring = 4, radius = 5.0, spacing = 1.5 }",
+            "[initial]\nat_slots = true\njitter = { position = 0.05, heading_deg = 3.0 }\n",
+        );
+        world::parse(&text, "rings.toml", Overrides { seed: Some(seed), duration: None }).unwrap().initial
+    };
+    assert_eq!(jittered(1), jittered(1));
+    assert_ne!(jittered(1), jittered(2));
+    let moved =
+        jittered(1).iter().zip(&s.initial).map(|(a, b)| (a.position() - b.position()).norm()).fold(0.0, f64::max);
+    assert!(moved > 0.0 && moved < 0.3, "{moved}");
+}
+
+#[test]
+fn rings_and_at_slots_refuse_what_they_cannot_be_with_located_errors() {
+    let ring = "rings = { count = 3, per_ring = 4, radius = 5.0, spacing = 1.5 }";
+    let cases = [
+        (
+            rings_world(&format!("{ring}\nslots = [ {{ d = 4.0, alpha_deg = 0.0 }} ]"), ""),
+            "formation.rings",
+            "one of them",
+        ),
+        (
+            rings_world("rings = { count = 0, per_ring = 4, radius = 5.0, spacing = 1.5 }", ""),
+            "formation.rings.count",
+            "whole number",
+        ),
+        (
+            rings_world("rings = { count = 2.5, per_ring = 4, radius = 5.0, spacing = 1.5 }", ""),
+            "formation.rings.count",
+            "whole number",
+        ),
+        (
+            rings_world("rings = { count = 1000, per_ring = 1000, radius = 5.0, spacing = 1.5 }", ""),
+            "formation.rings",
+            "at most",
+        ),
+        (
+            rings_world("rings = { count = 3, per_ring = 4, radius = -1.0, spacing = 1.5 }", ""),
+            "formation.rings.radius",
+            "",
+        ),
+        (rings_world(ring, "[initial]\nat_slots = true\nspeed = 1.0\n"), "initial.at_slots", "only `jitter`"),
+        (rings_world(ring, "[initial]\njitter = { position = 0.05 }\n"), "initial.jitter", "at_slots"),
+    ];
+    for (text, key, message) in cases {
+        let e = world::parse(&text, "rings.toml", Overrides::default()).unwrap_err();
+        assert_eq!(e.key, key, "{text}\n{e}");
+        assert!(e.line > 0, "{e}: located");
+        assert!(e.message.contains(message), "{e}");
+    }
+}

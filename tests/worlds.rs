@@ -17,8 +17,8 @@ fn out_dir(tag: &str) -> PathBuf {
     dir
 }
 
-/// Runs a world with `--out`, returns (exit code, summary.json, trajectory.csv).
-fn run(name: &str, tag: &str, extra: &[&str]) -> (Option<i32>, Value, String, PathBuf) {
+/// Runs a world with `--out`, returns (exit code, summary.json, the folder).
+fn run(name: &str, tag: &str, extra: &[&str]) -> (Option<i32>, Value, PathBuf) {
     let dir = out_dir(tag);
     let out = Command::new(env!("CARGO_BIN_EXE_vigil"))
         .arg("run")
@@ -32,8 +32,7 @@ fn run(name: &str, tag: &str, extra: &[&str]) -> (Option<i32>, Value, String, Pa
     let stderr = String::from_utf8_lossy(&out.stderr);
     let summary = std::fs::read_to_string(dir.join("summary.json"))
         .unwrap_or_else(|e| panic!("{name}: no summary ({e}): {stderr}"));
-    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).expect("trajectory.csv");
-    (out.status.code(), serde_json::from_str(&summary).expect("summary is JSON"), csv, dir)
+    (out.status.code(), serde_json::from_str(&summary).expect("summary is JSON"), dir)
 }
 
 fn metric(summary: &Value, key: &str) -> f64 {
@@ -50,14 +49,18 @@ fn every_shipped_world_meets_its_expectations_on_the_physics_plant() {
     names.sort();
     assert!(names.len() >= 7, "{names:?}");
     for name in &names {
-        let (code, summary, _, dir) = run(name, name, &[]);
+        // 100,000 agents are for the kinematic plant (20 s of them on Rapier
+        // would take minutes): it runs there, for 12 s (2 s settled).
+        let large: &[&str] =
+            if name == "swarm-100k.toml" { &["--plant", "kinematic", "--duration", "12"] } else { &[] };
+        let (code, summary, dir) = run(name, name, large);
         let expectations = summary["expectations"].as_array().unwrap();
         assert!(!expectations.is_empty(), "{name} has no [expect]");
         for e in expectations {
             assert_eq!(e["met"], Value::Bool(true), "{name}: {e}");
         }
         assert_eq!(code, Some(0), "{name}: exit code");
-        assert_eq!(summary["plant"], "physics");
+        assert_eq!(summary["plant"], if large.is_empty() { "physics" } else { "kinematic" });
         assert!(dir.join("plot.svg").exists() && dir.join("trajectory.csv").exists());
         // The replay's size rule: well under the trajectory it plays.
         let size = |f: &str| std::fs::metadata(dir.join(f)).unwrap().len();
@@ -68,8 +71,8 @@ fn every_shipped_world_meets_its_expectations_on_the_physics_plant() {
 
 #[test]
 fn the_papers_ring_keeps_the_target_and_the_naive_ring_loses_it() {
-    let (_, paper, _, d1) = run("ring-paper.toml", "paper", &[]);
-    let (_, naive, _, d2) = run("ring-naive.toml", "naive", &[]);
+    let (_, paper, d1) = run("ring-paper.toml", "paper", &[]);
+    let (_, naive, d2) = run("ring-naive.toml", "naive", &[]);
     let kept = metric(&paper, "coverage_settled");
     let lost = metric(&naive, "coverage_settled");
     println!("coverage_settled: N_I* ring {kept:.4}, naive ring {lost:.4}");
@@ -100,8 +103,10 @@ fn two_runs_of_a_world_give_identical_outputs() {
         ("hexagon.toml", vec!["--plant", "kinematic"]),
         ("ring-naive-tracked.toml", vec![]),
     ] {
-        let (_, a, csv_a, da) = run(name, "det-a", &extra);
-        let (_, b, csv_b, db) = run(name, "det-b", &extra);
+        let (_, a, da) = run(name, "det-a", &extra);
+        let (_, b, db) = run(name, "det-b", &extra);
+        let csv = |d: &Path| std::fs::read_to_string(d.join("trajectory.csv")).unwrap();
+        let (csv_a, csv_b) = (csv(&da), csv(&db));
         assert_eq!(without_timings(a.clone()), without_timings(b), "{name}: summary.json differs");
         assert!(csv_a == csv_b, "{name}: trajectory.csv differs");
         assert!(csv_a.lines().count() > 1000);
@@ -116,7 +121,7 @@ fn two_runs_of_a_world_give_identical_outputs() {
         };
         assert_eq!(bytes(&da), bytes(&db), "{name}: summary.json bytes differ");
         // A different seed changes the run.
-        let (_, c, _, dc) = run(name, "det-c", &[extra.clone(), vec!["--seed", "77"]].concat());
+        let (_, c, dc) = run(name, "det-c", &[extra.clone(), vec!["--seed", "77"]].concat());
         assert_ne!(without_timings(a), without_timings(c), "{name}: --seed changed nothing");
         for d in [da, db, dc] {
             std::fs::remove_dir_all(d).unwrap();

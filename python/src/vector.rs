@@ -210,6 +210,12 @@ impl VectorSimulation {
                         copy.steps += 1;
                         *reward = Self::observe(copy, neighbours, range, penalty, obs);
                         *truncated = copy.steps >= steps;
+                        if !(reward.is_finite() && obs.iter().all(|v| v.is_finite())) {
+                            return Err(format!(
+                                "copy {j} diverged (a non-finite state) at t = {:.3} s",
+                                copy.plant.time()
+                            ));
+                        }
                         Ok(())
                     })
                     .map_err(run_error)

@@ -66,6 +66,11 @@ def world_path(name: str) -> str:
     return str(WORLDS / name)
 
 
+#: Shipped worlds too large to run whole in the suite (100,000 agents): they
+#: are run shortly, on the kinematic plant.
+LARGE_WORLDS = frozenset({"swarm-100k.toml"})
+
+
 def shipped_worlds() -> list[str]:
     return sorted(p.name for p in WORLDS.glob("*.toml"))
 

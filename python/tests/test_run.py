@@ -17,6 +17,7 @@ import pytest
 
 sys.path.insert(0, os.path.dirname(__file__))
 from conftest import (  # noqa: E402
+    LARGE_WORLDS,
     META_KEYS,
     TIMING_KEYS,
     assert_trajectory_equal,
@@ -27,7 +28,8 @@ from conftest import (  # noqa: E402
 
 import vigil  # noqa: E402
 
-WORLDS = shipped_worlds()
+# 100,000 agents are run here only shortly, on the kinematic plant.
+WORLDS = [w for w in shipped_worlds() if w not in LARGE_WORLDS]
 
 # A few worlds on the kinematic plant: no target, a target with tracking,
 # the safety filter, events.
@@ -80,6 +82,10 @@ def test_run_matches_cli_physics(cli, name):
 @pytest.mark.parametrize("name", KINEMATIC)
 def test_run_matches_cli_kinematic(cli, name):
     _compare(cli, name, plant="kinematic")
+
+
+def test_the_100k_swarm_matches_cli_on_the_kinematic_plant(cli):
+    _compare(cli, "swarm-100k.toml", plant="kinematic", duration=0.1)
 
 
 @pytest.mark.parametrize("name,seed,duration", OVERRIDES)

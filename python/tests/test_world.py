@@ -16,7 +16,7 @@ except ModuleNotFoundError:  # Python < 3.11: the same parser, from PyPI
 import pytest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from conftest import BAD_WORLDS, shipped_worlds, world_path  # noqa: E402
+from conftest import BAD_WORLDS, LARGE_WORLDS, shipped_worlds, world_path  # noqa: E402
 
 import vigil  # noqa: E402
 
@@ -98,8 +98,9 @@ def test_check_is_the_cli_scenario(cli, name):
     w = vigil.World.load(path)
     want = cli.json("check", path, "--json")
     assert w.check() == want
-    # and summary.json's `scenario` entry
-    assert w.check() == cli.run_json(path)["scenario"]
+    # and summary.json's `scenario` entry (a large world's run is another test's)
+    if name not in LARGE_WORLDS:
+        assert w.check() == cli.run_json(path)["scenario"]
 
 
 @pytest.mark.parametrize("name", WORLDS)

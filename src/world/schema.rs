@@ -170,6 +170,8 @@ pub struct FormationSection {
     pub agents: Option<Spanned<toml::Value>>,
     pub first_alpha_deg: Option<Number>,
     pub slots: Option<Spanned<Vec<Spanned<SlotSection>>>>,
+    /// Concentric rings of evenly spaced slots, for a large team.
+    pub rings: Option<Spanned<RingsSection>>,
     pub path: Option<Spanned<PathSection>>,
     /// `"hold"` or `"respace"`.
     pub on_failure: Option<Spanned<String>>,
@@ -207,6 +209,19 @@ pub struct JitterSection {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+pub struct RingsSection {
+    /// Rings, a whole number ≥ 1.
+    pub count: Number,
+    /// Slots on each ring, a whole number ≥ 1.
+    pub per_ring: Number,
+    /// The innermost ring's d, m.
+    pub radius: Number,
+    /// From one ring to the next, m.
+    pub spacing: Number,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SlotSection {
     pub d: Number,
     pub alpha_deg: Number,
@@ -227,6 +242,8 @@ pub struct PathSection {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSection {
+    /// Every agent starts on its slot point, moving with it.
+    pub at_slots: Option<Spanned<bool>>,
     pub region: Option<Spanned<RegionSection>>,
     pub speed: Option<Number>,
     pub poses: Option<Spanned<Vec<Spanned<PoseSection>>>>,

@@ -526,3 +526,21 @@ test("1,000 agents with footprints play at 20 frames per second or more", async 
   const fps = await bestFps("swarm-sensors", 20);
   assert.ok(fps >= 20, `${fps} fps`);
 });
+
+test("swarm-100k's replay opens, every one of its 100,000 agents in it (kinematic plant, 2 s)", async () => {
+  const out = join(dir, "swarm-100k");
+  const world = join(ROOT, "worlds", "swarm-100k.toml");
+  try {
+    execFileSync(VIGIL, ["run", world, "--plant", "kinematic", "--duration", "2", "--out", out, "--quiet"], { stdio: "inherit" });
+  } catch (e) {
+    // Exit 1: 2 s is shorter than its settle time, so its [expect] cannot hold; the files are written.
+    if (e.status !== 1) throw e;
+  }
+  runs["swarm-100k"] = { out, url: pathToFileURL(join(out, "replay.html")).href };
+  const { page, problems } = await open("swarm-100k");
+  const { frames, facts } = await page.evaluate(() => ({ frames: window.vigil.frames, facts: document.getElementById("facts").textContent }));
+  assert.ok(frames >= 2, `${frames} frames`);
+  assert.match(facts, /agents 100000/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

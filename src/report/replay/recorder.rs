@@ -268,7 +268,9 @@ impl Observer for ReplayRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         let index = self.seen;
         self.seen += 1;
-        let keep = index.is_multiple_of(self.data.frame_every) || index + 1 >= self.views;
+        // The run's last view as planned, and no more than the cap's share
+        // past it (a Simulation stepped beyond its world's duration).
+        let keep = index.is_multiple_of(self.data.frame_every) || index + 1 == self.views;
         if !keep {
             return Ok(());
         }

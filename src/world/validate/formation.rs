@@ -1,7 +1,8 @@
 //! `[formation]`: who leads (the target, or a path given in
 //! `[formation.path]`), the virtual leaders' b₁, phase and spin φ̇, and the
-//! slots: listed one by one, or a ring of `radius` d whose `agents` are laid
-//! out by [`crate::world::ring`]. Also what the formation does when an agent
+//! slots: listed one by one, a ring of `radius` d whose `agents` are laid
+//! out by [`crate::world::ring`], or `rings` of evenly spaced slots for a
+//! large team. Also what the formation does when an agent
 //! fails (`on_failure`, `respace_rate_deg_s`).
 
 use toml::Spanned;
@@ -52,6 +53,16 @@ pub(super) fn resolve_formation(
         }
     };
     let leaders = Leaders { path, b1, phase, spin };
+    if let Some(rings) = &f.rings {
+        if f.slots.is_some() || f.radius.is_some() || f.agents.is_some() || f.first_alpha_deg.is_some() {
+            return Err(c.fail(
+                rings.span(),
+                "formation.rings",
+                "give `rings`, `slots` or a ring (`radius`, `agents`): one of them",
+            ));
+        }
+        return Ok((leaders, ring_slots(c, rings.get_ref())?, None));
+    }
     let (slots, ring) = match (&f.slots, &f.radius) {
         (Some(_), Some(r)) => {
             return Err(c.fail(
@@ -122,11 +133,40 @@ pub(super) fn resolve_formation(
             return Err(c.fail(
                 spanned.span(),
                 "formation",
-                "expected `slots = [...]` or a ring (`radius` with `agents`)",
+                "expected `slots = [...]`, a ring (`radius` with `agents`) or `rings = { … }`",
             ));
         }
     };
     Ok((leaders, slots, ring))
+}
+
+/// `rings = { count, per_ring, radius, spacing }`: ring k (from 0) at
+/// d = radius + k·spacing, its `per_ring` slots 360°/per_ring apart, every
+/// other ring turned by half a step so neighbours across rings do not line
+/// up.
+fn ring_slots(c: &Checker<'_>, r: &schema::RingsSection) -> Result<Vec<Slot>> {
+    let whole = |v: &crate::world::schema::Number, key: &str| {
+        c.check(v, key, |n| n >= 1.0 && n.fract() == 0.0 && n <= MAX_AGENTS as f64, "a whole number ≥ 1")
+    };
+    let count = whole(&r.count, "formation.rings.count")? as usize;
+    let per_ring = whole(&r.per_ring, "formation.rings.per_ring")? as usize;
+    let radius = c.positive(&r.radius, "formation.rings.radius")?;
+    let spacing = c.positive(&r.spacing, "formation.rings.spacing")?;
+    if count * per_ring > MAX_AGENTS {
+        return Err(c.fail(
+            r.count.span(),
+            "formation.rings",
+            format!("expected at most {MAX_AGENTS} slots in all, got {count} × {per_ring} = {}", count * per_ring),
+        ));
+    }
+    let step = std::f64::consts::TAU / per_ring as f64;
+    Ok((0..count)
+        .flat_map(|k| {
+            let d = radius + k as f64 * spacing;
+            let offset = if k % 2 == 1 { 0.5 * step } else { 0.0 };
+            (0..per_ring).map(move |j| Slot::new(d, wrap_angle(offset + j as f64 * step)))
+        })
+        .collect())
 }
 
 fn resolve_path(c: &Checker<'_>, spanned: &Spanned<schema::PathSection>) -> Result<Path> {

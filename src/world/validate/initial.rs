@@ -1,17 +1,47 @@
-//! `[initial]`: the agents' first poses, given one per agent (`poses`) or
+//! `[initial]`: the agents' first poses, given one per agent (`poses`),
 //! drawn from the seed, uniformly in a `region` (by default 40 m × 40 m
-//! around the leaders' start) with uniform headings.
+//! around the leaders' start) with uniform headings, or each agent on its
+//! slot point moving with it (`at_slots = true`, perturbed by `jitter`).
 
 use std::f64::consts::PI;
 
 use toml::Spanned;
 
 use super::rules::{Checker, Result, deg};
-use crate::formation::{AgentState, Leaders};
+use crate::formation::{AgentState, Leaders, Slot};
 use crate::geometry::wrap_angle;
+use crate::navigation::{Start, jitter as jitter_starts};
 use crate::rng::Rng;
 use crate::world::scenario::AgentSpec;
 use crate::world::schema;
+
+/// A formation's starts: on the slots (`at_slots`, with `jitter`), or as
+/// [`resolve_initial`] places them.
+pub(super) fn resolve_formation_initial(
+    c: &Checker<'_>,
+    initial: Option<&schema::InitialSection>,
+    leaders: &Leaders,
+    agent: &AgentSpec,
+    slots: &[Slot],
+    seed: u64,
+) -> Result<Vec<AgentState>> {
+    if let Some(i) = initial
+        && let Some(at) = i.at_slots.as_ref().filter(|a| *a.get_ref())
+    {
+        if i.poses.is_some() || i.region.is_some() || i.speed.is_some() {
+            return Err(c.fail(at.span(), "initial.at_slots", "the slots place the starts: give only `jitter`"));
+        }
+        return at_slots(c, i.jitter.as_ref().map(Spanned::get_ref), leaders, slots, seed);
+    }
+    if let Some(j) = initial.and_then(|i| i.jitter.as_ref()) {
+        return Err(c.fail(
+            j.span(),
+            "initial.jitter",
+            "jitter is for a navigation task's starts or `at_slots = true`",
+        ));
+    }
+    resolve_initial(c, initial, leaders, agent, slots.len(), seed)
+}
 
 pub(super) fn resolve_initial(
     c: &Checker<'_>,
@@ -76,6 +106,43 @@ pub(super) fn resolve_initial(
             let y = rng.uniform(ys.0, ys.1);
             let heading = wrap_angle(rng.uniform(-PI, PI));
             AgentState::new(x, y, heading, speed)
+        })
+        .collect())
+}
+
+/// Every agent on its slot point at t = 0, heading along the point's
+/// velocity at its speed (along the frame's axis, still, for a point at
+/// rest), then perturbed by `jitter`'s seeded σ (position, heading).
+fn at_slots(
+    c: &Checker<'_>,
+    jitter: Option<&schema::JitterSection>,
+    leaders: &Leaders,
+    slots: &[Slot],
+    seed: u64,
+) -> Result<Vec<AgentState>> {
+    let now = leaders.at(0.0);
+    let starts: Vec<Start> = slots
+        .iter()
+        .map(|slot| {
+            let p = slot.point(&now);
+            let heading = if p.velocity.norm() > 0.0 { p.velocity.y.atan2(p.velocity.x) } else { now.frame_angle() };
+            Start { position: p.position, heading, goal: p.position }
+        })
+        .collect();
+    let starts = match jitter {
+        Some(g) => {
+            let position = c.or(g.position.as_ref(), 0.0, |v| c.non_negative(v, "initial.jitter.position"))?;
+            let heading = deg(c.or(g.heading_deg.as_ref(), 0.0, |v| c.non_negative(v, "initial.jitter.heading_deg"))?);
+            jitter_starts(&starts, position, heading, seed)
+        }
+        None => starts,
+    };
+    Ok(slots
+        .iter()
+        .zip(&starts)
+        .map(|(slot, s)| {
+            let speed = slot.point(&now).velocity.norm();
+            AgentState::new(s.position.x, s.position.y, wrap_angle(s.heading), speed)
         })
         .collect())
 }

@@ -56,7 +56,7 @@ use self::events::resolve_events;
 use self::expect::resolve_expect;
 use self::feasibility::check_feasible;
 use self::formation::{resolve_failure_policy, resolve_formation};
-use self::initial::resolve_initial;
+use self::initial::resolve_formation_initial;
 use self::navigation::resolve_navigation;
 use self::obstacle::resolve_obstacle;
 use self::rules::{Checker, Result};
@@ -141,10 +141,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
             if let (Some(target), "target") = (&target, formation.get_ref().leader.get_ref().as_str()) {
                 check_feasible(&c, file, target, &leaders, &slots, &agent)?;
             }
-            if let Some(j) = file.initial.as_ref().and_then(|i| i.jitter.as_ref()) {
-                return Err(c.fail(j.span(), "initial.jitter", "jitter is for a navigation task's starts"));
-            }
-            initial = resolve_initial(&c, file.initial.as_ref(), &leaders, &agent, slots.len(), seed)?;
+            initial = resolve_formation_initial(&c, file.initial.as_ref(), &leaders, &agent, &slots, seed)?;
             tracking = file
                 .tracking
                 .as_ref()

@@ -97,6 +97,13 @@ pub(super) fn resolve_navigation(
         Some(v) => c.check(v, "initial.speed", |s| s >= 0.0, "a speed ≥ 0")?,
         None => 0.0,
     };
+    if let Some(at) = initial.and_then(|i| i.at_slots.as_ref()) {
+        return Err(c.fail(
+            at.span(),
+            "initial.at_slots",
+            "a navigation task has goals, not slots: give poses or region",
+        ));
+    }
     let starts = match initial.and_then(|i| i.jitter.as_ref()) {
         Some(j) => {
             let g = j.get_ref();

@@ -9,6 +9,9 @@ use crate::world::Scenario;
 
 /// Agents whose trajectories are drawn at most.
 pub const MAX_DRAWN_PATHS: usize = 300;
+/// Agents drawn in each formation snapshot at most: a larger team's every
+/// k-th, the title says which.
+pub const MAX_SNAPSHOT_AGENTS: usize = 2000;
 /// Points kept per trajectory at most.
 pub const MAX_PATH_POINTS: usize = 1500;
 /// Columns of the coverage and error timeline at most; past it, neighbouring
@@ -17,6 +20,27 @@ pub const MAX_PATH_POINTS: usize = 1500;
 /// gap), the worst errors, and in each agent's row whether it saw the target
 /// at any time in the column.
 pub const MAX_TIMELINE: usize = 8192;
+
+/// Every how many agents a snapshot draws one, for a team of `n`: 1 up to
+/// [`MAX_SNAPSHOT_AGENTS`], else the least stride that keeps under it and
+/// shares no factor with `n` (so a team laid out in rings is not sampled
+/// at the same few angles of every ring).
+fn snapshot_stride(n: usize) -> usize {
+    let mut k = n.div_ceil(MAX_SNAPSHOT_AGENTS).max(1);
+    if k == 1 {
+        return 1;
+    }
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    while gcd(k, n) != 1 {
+        k += 1;
+    }
+    k
+}
 
 /// Halves the timeline by merging neighbouring columns.
 fn compact(d: &mut FigureData) {
@@ -64,7 +88,12 @@ impl FigureRecorder {
         // The run ends at steps × dt, which rounding may put just before `duration`.
         let end = crate::sim::run::step_count(s) as f64 * s.dt;
         let settle = if s.settle_time > 0.0 { s.settle_time.min(end) } else { end / 3.0 };
-        let title = format!("{} ({} agents)", s.name, s.slots.len());
+        let every = snapshot_stride(s.slots.len());
+        let title = if every > 1 {
+            format!("{} ({} agents; one in {every} drawn in the snapshots)", s.name, s.slots.len())
+        } else {
+            format!("{} ({} agents)", s.name, s.slots.len())
+        };
         let data = FigureData {
             title,
             agent_paths: vec![Vec::new(); s.slots.len().min(MAX_DRAWN_PATHS)],
@@ -167,8 +196,11 @@ impl Observer for FigureRecorder {
         while self.next_snapshot < self.snapshot_times.len()
             && (v.time + 1e-9 >= self.snapshot_times[self.next_snapshot] || self.next_snapshot == 0)
         {
+            let every = snapshot_stride(v.x.len());
             let agents = (0..v.x.len())
+                .step_by(every)
                 .map(|i| AgentPose {
+                    index: i,
                     position: Vec2::new(v.x[i], v.y[i]),
                     heading: v.heading.angle(i),
                     sees_target: v.sees_target.is_some_and(|s| s[i]),
@@ -184,5 +216,26 @@ impl Observer for FigureRecorder {
             self.next_snapshot += 1;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_teams_snapshot_samples_every_angle_of_its_rings() {
+        assert_eq!(snapshot_stride(1), 1);
+        assert_eq!(snapshot_stride(MAX_SNAPSHOT_AGENTS), 1);
+        for (n, per_ring) in [(100_000, 100), (2001, 23), (50_000, 50)] {
+            let k = snapshot_stride(n);
+            assert!(n.div_ceil(k) <= MAX_SNAPSHOT_AGENTS, "n {n}: stride {k}");
+            // Slot j of each ring (index mod per_ring): the sample reaches them all.
+            let mut hit = vec![false; per_ring];
+            for i in (0..n).step_by(k) {
+                hit[i % per_ring] = true;
+            }
+            assert!(hit.iter().all(|&h| h), "n {n}, {per_ring} a ring: stride {k} misses angles");
+        }
     }
 }

@@ -14,6 +14,8 @@ pub const MAX_RASTER_ROWS: usize = 48;
 /// One agent at a snapshot instant.
 #[derive(Debug, Clone, Copy)]
 pub struct AgentPose {
+    /// The agent's index (its colour).
+    pub index: usize,
     pub position: Vec2,
     pub heading: f64,
     pub sees_target: bool,

@@ -55,7 +55,9 @@ pub(super) fn draw(
         }
     }
     let navigating = !data.goals.is_empty();
-    if snap.target.is_none() && snap.agents.len() > 2 && !navigating {
+    // (Not for a snapshot of a sample of a large team: its outline means nothing.)
+    let whole = snap.agents.last().is_none_or(|a| a.index + 1 == snap.agents.len());
+    if snap.target.is_none() && snap.agents.len() > 2 && !navigating && whole {
         // The formation's outline: agents in order of bearing from VL1 (Fig. 2's polygon).
         let centre = snap.leaders[0];
         let mut ring: Vec<Vec2> = snap.agents.iter().map(|a| a.position).collect();
@@ -70,7 +72,7 @@ pub(super) fn draw(
         );
     }
     let size = (data.agent_radius * view.scale).max(3.5);
-    for (i, a) in snap.agents.iter().enumerate() {
+    for a in &snap.agents {
         let nose = a.position + 1.6 * size / view.scale * unit(a.heading);
         let left = a.position + size / view.scale * unit(a.heading + 2.5);
         let right = a.position + size / view.scale * unit(a.heading - 2.5);
@@ -78,7 +80,7 @@ pub(super) fn draw(
             svg,
             r#"<polygon points="{}" fill="{}" stroke="black" stroke-width="0.6"/>"#,
             view.polyline(&[nose, left, right]),
-            PALETTE[i % PALETTE.len()]
+            PALETTE[a.index % PALETTE.len()]
         );
     }
     if let Some(t) = snap.target {

@@ -108,7 +108,10 @@ def test_jobs_1_and_2_give_the_same_runs_and_the_runs_are_the_controllers(setup,
         np.isnan(rows["converged_at_s"][4]) and run.summary["converged_at_s"] is None
     )
     assert rows["distance_error_rms"][4] == run.summary["distance_error_rms"]
+    named = json.loads((tmp_path / "two" / "study.json").read_text())["study"]["controller"]
+    assert named == "my_controllers:proportional"
     law = vigil.sweep(str(study), out=str(tmp_path / "law"), jobs=2)
+    assert json.loads((tmp_path / "law" / "study.json").read_text())["study"]["controller"] == "law"
     lrows = law if isinstance(law, dict) else {k: law[k].to_numpy() for k in law.columns}
     assert not np.array_equal(lrows["distance_error_rms"], rows["distance_error_rms"])
 

@@ -116,11 +116,19 @@ fn header(study: &Study, shard: Option<(usize, usize)>, controller: Option<&Cont
 }
 
 /// Writes the study's files into `dir` (locked), whole or not at all.
-fn write_outputs(dir: &OutputDir, study: &Study, records: &[RunRecord]) -> Result<(), CliError> {
+fn write_outputs(
+    dir: &OutputDir,
+    study: &Study,
+    controller: Option<&str>,
+    records: &[RunRecord],
+) -> Result<(), CliError> {
     let path = dir.path();
     dir.check_replaceable(&STUDY_FILES).map_err(|e| output_dir_error(path, e))?;
-    let document =
-        serde_json::to_string_pretty(&study_document(study)).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
+    // Who drove the runs (not part of the study's fingerprint: the journal
+    // names the controller beside it).
+    let mut document = study_document(study);
+    document["study"]["controller"] = serde_json::json!(controller.unwrap_or(crate::report::summary::BUILT_IN));
+    let document = serde_json::to_string_pretty(&document).map_err(|e| CliError::Failed(e.to_string()))? + "\n";
     let contents = [
         runs_csv(study, records),
         aggregate_csv(study, records),
@@ -283,7 +291,7 @@ pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) ->
             args.out.display()
         ),
         None => {
-            write_outputs(&locked, &study, &records)?;
+            write_outputs(&locked, &study, args.controller.as_ref().map(|c| c.identity.as_str()), &records)?;
             format!(
                 "{} runs ({}); wrote {} in {}",
                 records.len(),
@@ -382,7 +390,7 @@ pub fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> Result<ExitCode, Cl
     records.sort_by_key(|r| r.index);
     std::fs::create_dir_all(out).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", out.display())))?;
     let locked = OutputDir::lock(out).map_err(|e| output_dir_error(out, e))?;
-    write_outputs(&locked, &study, &records)?;
+    write_outputs(&locked, &study, header.controller.as_deref(), &records)?;
     if !quiet {
         super::emit(&format!(
             "{} runs from {n} shards ({}); wrote {} in {}\n",

@@ -122,6 +122,26 @@ impl Controller for PyController {
     }
 }
 
+/// A run's controller of the user's own, if any, and where its errors go.
+pub(crate) type OwnController = (Option<Box<dyn Controller>>, Option<ControllerError>);
+
+/// `controller` (a Python object, if given) as a run's controller for a
+/// world with `seed`, reset first, with the slot its errors go to.
+pub(crate) fn own_controller(
+    py: Python<'_>,
+    controller: Option<Py<PyAny>>,
+    world: &Bound<'_, PyAny>,
+    seed: u64,
+) -> PyResult<OwnController> {
+    Ok(match controller {
+        Some(c) => {
+            let (c, e) = PyController::new(py, c, world, seed)?;
+            (Some(Box::new(c)), Some(e))
+        }
+        None => (None, None),
+    })
+}
+
 /// The error a controller raised, if any, taken.
 pub(crate) fn take_error(error: &Option<ControllerError>) -> Option<PyErr> {
     error.as_ref().and_then(|e| e.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take())

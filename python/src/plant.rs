@@ -128,6 +128,15 @@ impl Plant {
         }
     }
 
+    /// Which agents are alive now.
+    pub(crate) fn alive(&self) -> Vec<bool> {
+        let ring = match self {
+            Plant::Physics { plant } => plant.ring(),
+            Plant::Kinematic { plant, .. } => plant.ring(),
+        };
+        (0..self.len()).map(|i| ring.lives(i)).collect()
+    }
+
     /// The target's true state now (None without a target).
     pub(crate) fn target_state(&self) -> Option<PointState> {
         match self {

@@ -14,12 +14,13 @@ use vigil::report::atomic::{OutputDir, prepare};
 use vigil::report::csv::{Columns, TrajectoryCsv};
 use vigil::report::figure::render;
 use vigil::report::replay;
+use vigil::report::run_files::put_in_place;
 use vigil::report::summary::{BUILT_IN, check_expectations, metrics_json, summary_json_by};
 use vigil::sim::run::run_with;
 use vigil::sim::{PlantKind, RunError as CoreRunError, Summary};
 use vigil::world::Scenario;
 
-use crate::controller::{PyController, take_error};
+use crate::controller::{own_controller, take_error};
 use crate::convert::plant_kind;
 use crate::errors::{guarded, run_error};
 use crate::recorder::Recorder;
@@ -41,7 +42,6 @@ pub(crate) struct Run {
 impl Run {
     /// summary.json's keys and values exactly.
     #[getter]
-    /// The metrics so far (summary.json's metric keys).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         py.import("json")?.call_method1("loads", (self.summary_text.clone(),))
     }
@@ -75,22 +75,10 @@ impl Run {
             let locked = OutputDir::lock(&dir).map_err(|e| cannot(&e))?;
             locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| cannot(&e))?;
             let bytes = std::fs::read(csv).map_err(|e| e.to_string())?;
-            let mut sealed = Vec::new();
-            for name in RUN_OUTPUTS {
-                let contents: &[u8] = match name {
-                    "trajectory.csv" => &bytes,
-                    "plot.svg" => self.svg.as_bytes(),
-                    "replay.html" => self.replay.as_bytes(),
-                    _ => self.summary_text.as_bytes(),
-                };
-                let path = locked.path().join(name);
-                sealed.push(prepare(&path, contents).map_err(|e| format!("cannot write {}: {e}", path.display()))?);
-            }
-            for file in sealed {
-                let path = file.path().to_owned();
-                file.commit().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-            }
-            Ok(())
+            let path = locked.path().join("trajectory.csv");
+            let trajectory = prepare(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            let (svg, replay, summary) = (self.svg.as_bytes(), self.replay.as_bytes(), self.summary_text.as_bytes());
+            put_in_place(locked.path(), trajectory, svg, replay, summary).map_err(|e| e.to_string())
         })
         .map_err(run_error)
     }
@@ -160,13 +148,7 @@ pub(crate) fn run(
     let kind = plant_kind(plant)?;
     let w = world.get();
     let scenario = w.with_overrides(py, seed, duration)?;
-    let (own, own_error) = match controller {
-        Some(c) => {
-            let (c, e) = PyController::new(py, c, world.as_any(), scenario.seed)?;
-            (Some(Box::new(c) as Box<dyn Controller>), Some(e))
-        }
-        None => (None, None),
-    };
+    let (own, own_error) = own_controller(py, controller, world.as_any(), scenario.seed)?;
     let name = own.as_ref().map_or(BUILT_IN.to_owned(), |c| c.name().to_owned());
     guarded(|| {
         let (mut recorder, csv) = start_recorder(&scenario, trajectory)?;

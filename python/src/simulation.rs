@@ -15,7 +15,6 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use vigil::control::Controller;
 use vigil::control::observation::{Observations, team_reward, width};
 use vigil::formation::Controls;
 use vigil::report::summary::{BUILT_IN, metrics_json};
@@ -23,7 +22,7 @@ use vigil::sim::run::{Observer, Recording, sensing_range};
 use vigil::sim::{PlantKind, StepSink, StepView};
 use vigil::world::Scenario;
 
-use crate::controller::{ControllerError, PyController, take_error, view_dict};
+use crate::controller::{ControllerError, own_controller, take_error, view_dict};
 use crate::convert::{json_to_py, leaders_dict, plant_kind, point_dict, put};
 use crate::errors::{guarded, run_error};
 use crate::plant::{LastStep, Plant};
@@ -55,6 +54,11 @@ impl Observer for Watch {
     }
 }
 
+/// Stepping, or asking for the run, after `result()` ended it.
+fn ended() -> PyErr {
+    run_error("this simulation has ended: result() was called")
+}
+
 /// A world stepped from Python.
 #[pyclass(module = "vigil._vigil")]
 pub(crate) struct Simulation {
@@ -76,7 +80,7 @@ pub(crate) struct Simulation {
 impl Simulation {
     fn advance(&mut self, controls: Option<&[Controls]>) -> PyResult<()> {
         let Some(recording) = self.recording.as_mut() else {
-            return Err(run_error("this simulation has ended: result() was called"));
+            return Err(ended());
         };
         self.plant.step(controls, recording);
         if let Some(e) = take_error(&self.own_error) {
@@ -106,7 +110,7 @@ impl Simulation {
     fn watch(&self) -> PyResult<&Watch> {
         match self.recording.as_ref() {
             Some(r) => Ok(r.observer()),
-            None => Err(run_error("this simulation has ended: result() was called")),
+            None => Err(ended()),
         }
     }
 }
@@ -119,13 +123,7 @@ impl Simulation {
         let py = world.py();
         let kind = plant_kind(plant)?;
         let scenario = world.get().scenario.clone();
-        let (own, own_error) = match controller {
-            Some(c) => {
-                let (c, e) = PyController::new(py, c, world.as_any(), scenario.seed)?;
-                (Some(Box::new(c) as Box<dyn Controller>), Some(e))
-            }
-            None => (None, None),
-        };
+        let (own, own_error) = own_controller(py, controller, world.as_any(), scenario.seed)?;
         let driven_by = if own.is_some() { "python" } else { BUILT_IN };
         guarded(|| {
             let mut plant = Plant::build(&scenario, kind, own).map_err(run_error)?;
@@ -167,8 +165,7 @@ impl Simulation {
     /// Which agents are alive now (bool array of shape (N,)).
     #[getter]
     fn alive<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<bool>> {
-        let range = sensing_range(&self.scenario);
-        self.plant.team_view(range, |v| v.alive.to_vec()).into_pyarray(py)
+        self.plant.alive().into_pyarray(py)
     }
 
     /// Contacts that started in the last step.
@@ -328,7 +325,7 @@ impl Simulation {
     /// The metrics so far (summary.json's metric keys).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let Some(recording) = self.recording.as_ref() else {
-            return Err(run_error("this simulation has ended: result() was called"));
+            return Err(ended());
         };
         let value = guarded(|| Ok(serde_json::Value::Object(metrics_json(&recording.summary()))))?;
         json_to_py(py, &value)
@@ -342,14 +339,14 @@ impl Simulation {
     /// `vigil run --out`'s byte for byte.
     fn result(&mut self, py: Python<'_>) -> PyResult<Run> {
         let Some(mut recording) = self.recording.take() else {
-            return Err(run_error("this simulation has ended: result() was called"));
+            return Err(ended());
         };
         guarded(|| {
             if !recording.observed() {
                 self.plant.record_now(&mut recording.observer_only());
             }
             let summary = recording.summary();
-            let (_, watch) = recording.into_parts();
+            let watch = recording.into_observer();
             let (recorder, csv) = match watch.files {
                 Some(files) => (files, self.csv.take()),
                 None => start_recorder(&self.scenario, false)?,

@@ -9,7 +9,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use super::RUN_OUTPUTS;
-use super::atomic::{OutputDir, prepare};
+use super::atomic::{OutputDir, Sealed, prepare};
 use super::csv::{Columns, TrajectoryCsv};
 use super::figure::render;
 use super::figure_recorder::FigureRecorder;
@@ -80,25 +80,40 @@ impl RunFiles {
         summary_text: &str,
     ) -> Result<(), FileError> {
         let dir = dir.path();
-        let file = |what, name: &str, contents: &[u8]| {
-            let path = dir.join(name);
-            prepare(&path, contents).map_err(|source| FileError { what, path, source })
-        };
-        let plot = file("the figure", "plot.svg", render(&self.figure.finish()).as_bytes())?;
-        let page = replay::render(&self.replay.finish(), plant.name(), controller, &metrics_json(summary));
-        let replay = file("the replay", "replay.html", page.as_bytes())?;
-        let summary = file("the summary", "summary.json", summary_text.as_bytes())?;
         let trajectory = self.csv.finish().map_err(|source| FileError {
             what: "the trajectory",
             path: dir.join("trajectory.csv"),
             source,
         })?;
-        for sealed in [trajectory, plot, replay, summary] {
-            let path = sealed.path().to_owned();
-            sealed.commit().map_err(|source| FileError { what: "the output", path, source })?;
-        }
-        Ok(())
+        let plot = render(&self.figure.finish());
+        let page = replay::render(&self.replay.finish(), plant.name(), controller, &metrics_json(summary));
+        put_in_place(dir, trajectory, plot.as_bytes(), page.as_bytes(), summary_text.as_bytes())
     }
+}
+
+/// Puts a run's four files into `dir` (locked, checked replaceable): the
+/// trajectory already sealed there, plot.svg, replay.html and
+/// summary.json written and sealed beside it, then all renamed into place
+/// in [`RUN_OUTPUTS`]' order, summary.json last.
+pub fn put_in_place(
+    dir: &Path,
+    trajectory: Sealed,
+    plot: &[u8],
+    replay: &[u8],
+    summary: &[u8],
+) -> Result<(), FileError> {
+    let file = |what, name: &str, contents: &[u8]| {
+        let path = dir.join(name);
+        prepare(&path, contents).map_err(|source| FileError { what, path, source })
+    };
+    let plot = file("the figure", "plot.svg", plot)?;
+    let replay = file("the replay", "replay.html", replay)?;
+    let summary = file("the summary", "summary.json", summary)?;
+    for sealed in [trajectory, plot, replay, summary] {
+        let path = sealed.path().to_owned();
+        sealed.commit().map_err(|source| FileError { what: "the output", path, source })?;
+    }
+    Ok(())
 }
 
 /// Runs `scenario` on `plant`, driven by `controller` (None: the world's

@@ -1,9 +1,9 @@
+// size: about 400 lines of code, then its unit tests (the file's last
+// third), which check the steps below one by one.
+
 //! One agent's safety filter: the command nearest the law's that meets its
 //! barrier constraints ([`barrier`](super::barrier)) and its actuator
 //! limits, or, when none does, the braking fallback.
-//!
-//! size: about 400 lines of code, then its unit tests (the file's last third),
-//! which check the steps below one by one.
 //!
 //! # The norm
 //!

@@ -34,13 +34,13 @@ impl ViewBuffers {
         mut noise: Option<&mut NoiseStreams>,
         at: &TickContext<'_>,
     ) {
-        let n = agents.agent_count();
+        let (n, still) = (agents.agent_count(), at.ring.is_still());
         self.readings.clear();
         self.turn_rates.clear();
         self.alive.clear();
         self.slots.clear();
         for i in 0..n {
-            let alive = at.still || at.ring.alive(i);
+            let alive = at.ring.lives(i);
             let noisy = noise.as_deref_mut().filter(|noise| alive && !noise.is_none());
             self.readings.push(match noisy {
                 Some(noise) => agents.believed_state(i, &noise.draw(i)),
@@ -48,7 +48,7 @@ impl ViewBuffers {
             });
             self.turn_rates.push(agents.turn_rate(i));
             self.alive.push(alive);
-            self.slots.push(if at.still { agents.fixed_slot(i) } else { at.ring.slot(i, at.time) });
+            self.slots.push(if still { agents.fixed_slot(i) } else { at.ring.slot(i, at.time) });
         }
     }
 
@@ -90,7 +90,6 @@ impl fmt::Debug for OwnController {
 /// What the pipeline knows at a tick, for the view.
 pub(crate) struct TickContext<'a> {
     pub ring: &'a LiveRing,
-    pub still: bool,
     pub leaders: &'a LeaderState,
     pub target: Option<PointState>,
     /// s

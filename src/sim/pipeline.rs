@@ -232,7 +232,7 @@ impl Pipeline {
             // The target as the team knows it: its estimate (before the
             // first observation, the tracker's prior), or the truth.
             let target = known_target(sensing.as_ref(), *estimate_now, || plant.target(time));
-            let at = TickContext { ring, still, leaders, target, time, hold };
+            let at = TickContext { ring, leaders, target, time, hold };
             own.call(plant.agents(), noise, &at);
         }
         let n = plant.agents().agent_count();
@@ -264,12 +264,8 @@ impl Pipeline {
                     // The user's controller: its command from this tick's
                     // view; the task's error for the metrics.
                     if P::KEEPS_ERRORS {
-                        let at = plant.agents().law_state(i);
-                        if goal_law.is_some() {
-                            plant.keep_error(i, (slot.point(leaders).position - at.position).norm(), 0.0);
-                        } else {
-                            keep_law_error(plant, i, &slot, law.error(&slot, &at, leaders));
-                        }
+                        let goal = goal_law.map(|_| slot.point(leaders).position);
+                        keep_task_error(plant, i, &slot, goal, law, leaders);
                     }
                     tick.then(|| {
                         let (controls, read_speed) = own.command(i);
@@ -279,8 +275,7 @@ impl Pipeline {
                     // A navigation task: the slot point is the goal.
                     let goal = slot.point(leaders).position;
                     if P::KEEPS_ERRORS {
-                        let at = plant.agents().law_state(i).position;
-                        plant.keep_error(i, (goal - at).norm(), 0.0);
+                        keep_task_error(plant, i, &slot, Some(goal), law, leaders);
                     }
                     tick.then(|| {
                         let s = if noise.is_none() {
@@ -298,7 +293,7 @@ impl Pipeline {
                     Some(limits.saturate(wanted, speed, hold))
                 } else {
                     if P::KEEPS_ERRORS {
-                        keep_law_error(plant, i, &slot, law.error(&slot, &plant.agents().law_state(i), leaders));
+                        keep_task_error(plant, i, &slot, None, law, leaders);
                     }
                     tick.then(|| {
                         let believed = plant.agents().believed_state(i, &noise.draw(i));
@@ -366,14 +361,7 @@ impl Pipeline {
     ) -> R {
         let target = known_target(self.sensing.as_ref(), self.estimate_now, || truth);
         let hold = self.delay.timing().period_steps as f64 * dt;
-        let at = TickContext {
-            ring: &self.ring,
-            still: self.ring.is_still(),
-            leaders: &self.leader_now,
-            target,
-            time,
-            hold,
-        };
+        let at = TickContext { ring: &self.ring, leaders: &self.leader_now, target, time, hold };
         let mut buffers = ViewBuffers::default();
         buffers.gather(agents, None, &at);
         f(&buffers.view(&at, sensing_range))
@@ -402,7 +390,7 @@ impl Pipeline {
         let still = self.ring.is_still();
         (0..agents.agent_count())
             .map(|i| {
-                let c = if still || self.ring.alive(i) {
+                let c = if self.ring.lives(i) {
                     let slot = if still { agents.fixed_slot(i) } else { self.ring.slot(i, time) };
                     self.law.evaluate(&slot, &agents.law_state(i), &self.leader_now).0
                 } else {
@@ -437,6 +425,24 @@ fn actuate<P: Plant>(plant: &mut P, grip: Option<&Grip>, limits: &Limits, i: usi
         None => command,
     };
     plant.actuate(i, &command);
+}
+
+/// Keeps agent `i`'s task error where no law evaluation gave it: its
+/// distance to its `goal` in a navigation task, its formation error
+/// (eq. 3) otherwise.
+fn keep_task_error<P: Plant>(
+    plant: &mut P,
+    i: usize,
+    slot: &Slot,
+    goal: Option<Vec2>,
+    law: &Law,
+    leaders: &LeaderState,
+) {
+    let at = plant.agents().law_state(i);
+    match goal {
+        Some(goal) => plant.keep_error(i, (goal - at.position).norm(), 0.0),
+        None => keep_law_error(plant, i, slot, law.error(slot, &at, leaders)),
+    }
 }
 
 /// Keeps the law's formation error for agent `i`: exactly on VL1 (no

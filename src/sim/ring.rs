@@ -78,6 +78,13 @@ impl LiveRing {
         self.alive[i]
     }
 
+    /// Whether agent `i` is alive, for any agent of the plant: every agent
+    /// is until something has happened (a still ring may hold none).
+    #[must_use]
+    pub fn lives(&self, i: usize) -> bool {
+        self.still || self.alive[i]
+    }
+
     /// Alive and its sensor working.
     #[must_use]
     pub fn can_see(&self, i: usize) -> bool {

@@ -157,13 +157,9 @@ impl<O: Observer> Recording<O> {
         &self.observer
     }
 
-    pub fn observer_mut(&mut self) -> &mut O {
-        &mut self.observer
-    }
-
-    /// The metrics and the observer.
-    pub fn into_parts(self) -> (MetricsRecorder, O) {
-        (self.recorder, self.observer)
+    /// The observer, the recording over.
+    pub fn into_observer(self) -> O {
+        self.observer
     }
 
     /// A sink that hands one view to the observer only (the metrics never
@@ -362,8 +358,7 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         plant.events(s.events.clone(), s.on_failure, s.respace_rate, s.dt);
     }
     if let Some(settings) = s.safety {
-        let target = s.target.as_ref().map(|t| (Path::Unicycle(t.track.clone()), t.radius));
-        plant.safety(settings, a.radius, s.obstacles.clone(), target);
+        plant.safety(settings, a.radius, s.obstacles.clone(), s.target.as_ref().map(|t| t.radius));
     }
     if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
         plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);

@@ -106,13 +106,11 @@ impl KinematicPlant {
     }
 
     /// Filters every command through the safety filter (`[safety]`), for
-    /// agents of `radius` (m) among `obstacles` and the `target` (its path
-    /// and radius, m).
-    pub fn safety(&mut self, settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target: Option<(Path, f64)>) {
-        let (target, target_radius) = target.map_or((None, None), |(p, r)| (Some(p), Some(r)));
+    /// agents of `radius` (m) among `obstacles` and, with a `target_radius`
+    /// (m), the target on the path given to [`target`](Self::target).
+    pub fn safety(&mut self, settings: Settings, radius: f64, obstacles: Vec<Obstacle>, target_radius: Option<f64>) {
         self.pipeline.safety =
             Some(SafetyLayer::new(settings, radius, self.train.turn_accel_max, obstacles, target_radius));
-        self.target_path = target;
     }
 
     /// What the safety filter did to each agent's command in the last step

@@ -42,6 +42,11 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Threads sharing each step's per-agent work, for teams of 1,024
+        /// agents or more; the outputs are the same bits on any number
+        /// [the cores available].
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
     },
     /// Run a study: every point of its axes, on every core; resumable and
     /// shardable (`vigil sweep merge SHARD... --out DIR` joins shards).
@@ -184,7 +189,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match args.command {
-        Command::Run { world, out, plant, seed, duration, json, quiet } => cli::run::run(&cli::run::RunArgs {
+        Command::Run { world, out, plant, seed, duration, json, quiet, threads } => cli::run::run(&cli::run::RunArgs {
             world,
             out,
             kinematic: plant == PlantArg::Kinematic,
@@ -192,6 +197,7 @@ fn main() -> ExitCode {
             duration,
             json,
             quiet,
+            threads: threads.map(usize::from),
         }),
         Command::Check { world, json } => cli::check::check(&world, json),
         Command::Sweep { merge: Some(SweepCommand::Merge { shards, out, quiet }), .. } => {

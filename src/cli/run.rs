@@ -28,6 +28,8 @@ pub struct RunArgs {
     pub duration: Option<f64>,
     pub json: bool,
     pub quiet: bool,
+    /// The threads sharing a step's per-agent work (None: every core).
+    pub threads: Option<usize>,
 }
 
 /// Draws a progress bar on stderr once a run has taken more than a second,
@@ -132,6 +134,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     // From the start: a signal before the first step still stops the run
     // and leaves no temporary file.
     let signal = watch_signals()?;
+    if let Some(threads) = args.threads {
+        // The process's one pool: this run's only user of it.
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()
+            .map_err(|e| CliError::Failed(format!("vigil: cannot start {threads} threads: {e}")))?;
+    }
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     if !args.quiet {

@@ -9,6 +9,8 @@
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
 //! | `own_controller` | a controller of the user's own at stage 4: the team's view gathered at a tick, its commands held |
+//! | `law_plan` | the law's commands and errors for the whole team, planned in one pass |
+//! | [`parallel`] | per-agent passes on every core, with one thread's bits |
 //! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
 //! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
@@ -24,9 +26,11 @@ pub mod coast;
 pub mod constants;
 pub mod drive;
 pub mod kinematic;
+mod law_plan;
 pub mod metrics;
 pub mod noise;
 mod own_controller;
+pub mod parallel;
 pub mod physics;
 pub mod pipeline;
 pub mod rate_loop;

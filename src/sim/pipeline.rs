@@ -42,6 +42,7 @@
 
 pub(crate) use super::agent_view::AgentView;
 use super::coast::coast;
+use super::law_plan::{LawPlan, Planned};
 use super::noise::NoiseStreams;
 use super::own_controller::{OwnController, TickContext, ViewBuffers};
 use super::ring::LiveRing;
@@ -59,7 +60,7 @@ use crate::world::EventKind;
 /// What a plant supplies to the pipeline: its agents, its read-back and
 /// detections, what the safety filter reads, and its actuators.
 pub(crate) trait Plant {
-    type Agents: AgentView;
+    type Agents: AgentView + Sync;
 
     /// Whether the plant keeps each agent's formation error (eq. 3) from
     /// the law's evaluation (stage 4), for the metrics.
@@ -153,6 +154,9 @@ pub(crate) struct Pipeline {
     /// failed), and its distance to its slot point or goal (m).
     pub acting: Vec<Option<Command>>,
     pub to_go: Vec<f64>,
+    /// The law's commands and errors for the step about to be taken (the
+    /// formation law only).
+    pub plan: LawPlan,
 }
 
 impl Pipeline {
@@ -167,6 +171,20 @@ impl Pipeline {
             Some(estimate) => self.leaders.around(estimate, clock.time),
             None => self.leaders.at(clock.time),
         };
+        if self.plans() {
+            self.plan.make(&self.law, &self.ring, &self.leader_now, plant.agents(), clock.step, clock.time);
+        }
+    }
+
+    /// Whether stage 4 is the formation law, whose commands and errors
+    /// the pipeline plans for the whole team at once.
+    fn plans(&self) -> bool {
+        self.own.is_none() && self.goal_law.is_none()
+    }
+
+    /// The law's plan for the state after `step` steps, if it has one.
+    pub fn planned(&self, step: u64, n: usize) -> Option<&[Planned]> {
+        self.plan.for_step(step, n)
     }
 
     /// Stage 1: the `[[event]]`s due now. A failed agent's actuators stop
@@ -197,6 +215,11 @@ impl Pipeline {
     /// `clock.dt`; `open_loop` replaces the law's commands (one per agent).
     pub fn control<P: Plant>(&mut self, plant: &mut P, clock: Clock, stages: Stages, open_loop: Option<&[Controls]>) {
         let Clock { step, time, dt } = clock;
+        let n = plant.agents().agent_count();
+        let run_law = stages == Stages::FromLaw;
+        if run_law && self.plans() && self.plan.for_step(step, n).is_none() {
+            self.plan.make(&self.law, &self.ring, &self.leader_now, plant.agents(), step, time);
+        }
         let Self {
             law,
             limits,
@@ -212,9 +235,11 @@ impl Pipeline {
             safety,
             acting,
             to_go,
+            plan,
             ..
         } = self;
-        let run_law = stages == Stages::FromLaw;
+        // The formation law's commands and errors, planned (empty otherwise).
+        let planned = plan.for_step(step, n).unwrap_or_default();
         let timing = delay.timing();
         let tick = run_law && timing.is_tick(step);
         let hold = timing.period_steps as f64 * dt;
@@ -235,7 +260,6 @@ impl Pipeline {
             let at = TickContext { ring, leaders, target, time, hold };
             own.call(plant.agents(), noise, &at);
         }
-        let n = plant.agents().agent_count();
         if safety.is_some() {
             acting.clear();
             acting.resize(n, None);
@@ -286,14 +310,15 @@ impl Pipeline {
                         limits.saturate(goal_law.command(s.position, s.sin_cos, s.speed, goal), s.speed, hold)
                     })
                 } else if tick && noise.is_none() {
-                    let (wanted, error) = law.evaluate(&slot, &plant.agents().law_state(i), leaders);
+                    let Planned { wanted, error } = planned[i];
                     if P::KEEPS_ERRORS {
-                        keep_law_error(plant, i, &slot, error);
+                        plant.keep_error(i, error.0, error.1);
                     }
                     Some(limits.saturate(wanted, speed, hold))
                 } else {
                     if P::KEEPS_ERRORS {
-                        keep_task_error(plant, i, &slot, None, law, leaders);
+                        let (distance, angle) = planned[i].error;
+                        plant.keep_error(i, distance, angle);
                     }
                     tick.then(|| {
                         let believed = plant.agents().believed_state(i, &noise.draw(i));

@@ -13,12 +13,14 @@ use crate::formation::{AgentState, Command, Path, PointState, Slot};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sim::drive::{ActuatorSaturation, DriveTrain};
 use crate::sim::noise::Errors;
+use crate::sim::parallel;
 use crate::sim::pipeline::{AgentView, Plant};
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::Surroundings;
 use crate::sim::sensing::TargetSensing;
 use crate::sim::timing::IDLE;
 use crate::small_angle;
+use rayon::prelude::*;
 
 /// Every agent's state, by agent index.
 #[derive(Debug, Clone, Default)]
@@ -178,38 +180,62 @@ impl Plant for States<'_> {
 }
 
 /// Stage 7 for every agent at once: the drive train on the command handed
-/// over, then RK4 of eq. (1) over the step of `dt` (s).
+/// over, then RK4 of eq. (1) over the step of `dt` (s); shared among the
+/// pool's threads for a large team (each agent's step reads only its own
+/// state: the same bits on any number of threads).
 pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
-    let half = 0.5 * dt;
     let Agents { state, trig, turn_rate, commands, actuator, .. } = agents;
-    let each = state.iter_mut().zip(trig).zip(turn_rate).zip(commands).zip(actuator);
-    for ((((z, trig), rate), command), saturation) in each {
-        let (heading, speed) = (z.heading, z.speed);
-        let drive = train.step(command, speed, *rate, dt);
-        *command = Command { accel: drive.accel, ..*command };
-        *saturation = drive.saturation;
-        let u = drive.accel;
-        // Δθ over the first half-step and the whole step.
-        let turn = drive.turn;
-        let first = turn.half_angle;
-        *rate = turn.rate;
-        // Headings at the start, middle and end of the step: the start's
-        // carried, the turns' by the series.
-        let (s0, c0) = *trig;
-        let (sh, ch) = small_angle::sin_cos(first);
-        let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
-        let second = turn.angle - first;
-        let (sh, ch) = if second == first { (sh, ch) } else { small_angle::sin_cos(second) };
-        let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
-        // Back onto the unit circle (one Newton step on 1/‖h‖): round-off
-        // does not build up over the steps.
-        let back = 1.5 - 0.5 * (s2 * s2 + c2 * c2);
-        *trig = (s2 * back, c2 * back);
-        let (v0, v1, v2) = (speed, speed + u * half, speed + u * dt);
-        // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
-        z.x += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
-        z.y += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
-        z.heading = wrap_angle(heading + turn.angle);
-        z.speed = v2;
+    if parallel::shared(state.len()) {
+        let each = state.par_iter_mut().zip(trig).zip(turn_rate).zip(commands).zip(actuator);
+        each.with_min_len(512).for_each(|((((z, trig), rate), command), saturation)| {
+            advance(z, trig, rate, command, saturation, train, dt);
+        });
+    } else {
+        let each = state.iter_mut().zip(trig).zip(turn_rate).zip(commands).zip(actuator);
+        for ((((z, trig), rate), command), saturation) in each {
+            advance(z, trig, rate, command, saturation, train, dt);
+        }
     }
+}
+
+/// One agent's stage 7 over the step of `dt` (s): the drive train on its
+/// `command`, then RK4 of eq. (1) with the two middle stages equal.
+#[inline(always)]
+fn advance(
+    z: &mut AgentState,
+    trig: &mut (f64, f64),
+    rate: &mut f64,
+    command: &mut Command,
+    saturation: &mut ActuatorSaturation,
+    train: DriveTrain,
+    dt: f64,
+) {
+    let half = 0.5 * dt;
+    let (heading, speed) = (z.heading, z.speed);
+    let drive = train.step(command, speed, *rate, dt);
+    *command = Command { accel: drive.accel, ..*command };
+    *saturation = drive.saturation;
+    let u = drive.accel;
+    // Δθ over the first half-step and the whole step.
+    let turn = drive.turn;
+    let first = turn.half_angle;
+    *rate = turn.rate;
+    // Headings at the start, middle and end of the step: the start's
+    // carried, the turns' by the series.
+    let (s0, c0) = *trig;
+    let (sh, ch) = small_angle::sin_cos(first);
+    let (s1, c1) = (s0 * ch + c0 * sh, c0 * ch - s0 * sh);
+    let second = turn.angle - first;
+    let (sh, ch) = if second == first { (sh, ch) } else { small_angle::sin_cos(second) };
+    let (s2, c2) = (s1 * ch + c1 * sh, c1 * ch - s1 * sh);
+    // Back onto the unit circle (one Newton step on 1/‖h‖): round-off
+    // does not build up over the steps.
+    let back = 1.5 - 0.5 * (s2 * s2 + c2 * c2);
+    *trig = (s2 * back, c2 * back);
+    let (v0, v1, v2) = (speed, speed + u * half, speed + u * dt);
+    // RK4 with k2 = k3 (Simpson's rule on the exact θ(t), v(t)).
+    z.x += dt / 6.0 * (v0 * c0 + 4.0 * v1 * c1 + v2 * c2);
+    z.y += dt / 6.0 * (v0 * s0 + 4.0 * v1 * s1 + v2 * s2);
+    z.heading = wrap_angle(heading + turn.angle);
+    z.speed = v2;
 }

@@ -91,6 +91,7 @@ impl KinematicPlant {
                 safety: None,
                 acting: Vec::new(),
                 to_go: Vec::new(),
+                plan: Default::default(),
             },
             agents: Agents::default(),
             train: DriveTrain::IDEAL,
@@ -348,6 +349,15 @@ impl KinematicPlant {
         let clock = Clock { step: self.steps, time: self.time, dt };
         let truth = self.target_path.as_ref().map(|p| p.at(self.time));
         self.pipeline.team_view(&self.agents, truth, clock, sensing_range, f)
+    }
+
+    /// Each agent's formation error now (‖r̃‖ − dᵢ, m; e_θ, rad), as the
+    /// law's plan for the next step holds it (None: stage 4 is not the
+    /// formation law, or nothing is planned yet).
+    #[must_use]
+    pub fn planned_errors(&self) -> Option<impl Fn(usize) -> (f64, f64) + '_> {
+        let planned = self.pipeline.planned(self.steps, self.len())?;
+        Some(move |i: usize| planned[i].error)
     }
 
     /// The leaders' state now, as the next step's law reads them.

@@ -11,7 +11,7 @@
 
 use super::clearance::surface_clearances;
 use super::view::{Headings, StepSink, StepView};
-use crate::formation::{AgentState, HeadingVectorState, Path, formation_error_at};
+use crate::formation::{AgentState, HeadingVectorState, LeaderState, Path, Slot, formation_error_at};
 use crate::geometry::Vec2;
 use crate::sim::kinematic::KinematicPlant;
 use crate::sim::physics::proximity::Proximity;
@@ -149,6 +149,18 @@ impl KinematicProbe {
         started
     }
 
+    /// An agent's errors where the law planned none: 0 for a failed agent,
+    /// the distance to the goal (its slot point) in a navigation task, eq.
+    /// (3) otherwise.
+    fn unplanned_error(&self, slot: &Slot, at: &HeadingVectorState, leaders: &LeaderState, failed: bool) -> (f64, f64) {
+        match formation_error_at(slot, at, leaders) {
+            _ if failed => (0.0, 0.0),
+            _ if self.navigation => ((slot.point(leaders).position - at.position).norm(), 0.0),
+            Ok(e) => (e.distance, e.angle),
+            Err(_) => (-slot.distance, std::f64::consts::PI),
+        }
+    }
+
     /// Feeds the plant's state now (after its last step) to `recorder`.
     pub fn record(&mut self, plant: &KinematicPlant, recorder: &mut impl StepSink) {
         let n = plant.len();
@@ -173,18 +185,17 @@ impl KinematicProbe {
         let target = self.target.as_ref().map(|p| p.at(plant.time()));
         let ring = plant.ring();
         let still = ring.is_still();
+        let planned = plant.planned_errors();
         for i in 0..n {
             let z: AgentState = plant.agent(i);
             let trig = plant.heading_trig(i);
             let reading = HeadingVectorState { position: Vec2::new(z.x, z.y), speed: z.speed, sin_cos: trig };
             let slot = plant.slot_now(i);
             let command = plant.commands()[i];
-            let (d, e) = match formation_error_at(&slot, &reading, &leaders) {
-                _ if !still && !ring.alive(i) => (0.0, 0.0),
-                // A navigation task: the distance to the goal, its slot point.
-                _ if self.navigation => ((slot.point(&leaders).position - Vec2::new(z.x, z.y)).norm(), 0.0),
-                Ok(e) => (e.distance, e.angle),
-                Err(_) => (-slot.distance, std::f64::consts::PI),
+            let (d, e) = match planned.as_ref() {
+                // The law's plan: eq. (3) as the next step's law reads it.
+                Some(error) => error(i),
+                None => self.unplanned_error(&slot, &reading, &leaders, !still && !ring.alive(i)),
             };
             self.slot_distance[i] = slot.distance;
             self.distance_error[i] = d;

@@ -412,6 +412,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             safety,
             acting: Vec::new(),
             to_go: Vec::new(),
+            plan: Default::default(),
         },
         actuation: Actuation {
             train: DriveTrain {

@@ -90,6 +90,7 @@ mod contacts;
 mod convert;
 pub mod footprint;
 pub mod no_slip;
+mod pair_list;
 pub mod proximity;
 mod read_back;
 mod stages;

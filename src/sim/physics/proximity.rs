@@ -26,9 +26,20 @@
 //! the sorted near pairs) depend only on the positions, not on c or on the
 //! order.
 //!
+//! Without a horizon, the pass also lists the pairs a little farther
+//! apart than the closest (or than the safety distance), and the updates
+//! after it read only those pairs while the list still holds
+//! ([`PairList`]: no agent has moved more than half the list's skin
+//! relative to the team's mean motion). They find the same distances, so
+//! the results are the same bits as a full pass; when the closest listed
+//! pair is not surely the closest of all, a full pass runs.
+//!
 //! With a horizon ([`Proximity::set_horizon`], the safety filter's), the
 //! same pass also lists every agent's neighbours whose surfaces are within
-//! it (c ≥ 2r + horizon then), as one flat array indexed by agent.
+//! it (c ≥ 2r + horizon then), as one flat array indexed by agent; every
+//! update is a full pass.
+
+use super::pair_list::PairList;
 
 /// Per-step proximity results over a set of equal discs.
 #[derive(Debug, Clone, Default)]
@@ -50,6 +61,8 @@ pub struct Proximity {
     neighbours: Vec<u32>,
     /// Where each agent's list is being filled.
     cursor: Vec<u32>,
+    /// Without a horizon: the pairs near enough to matter, kept across updates.
+    list: PairList,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -151,12 +164,27 @@ impl Proximity {
         if !x[..n].iter().chain(&y[..n]).all(|v| v.is_finite()) {
             // A diverged state has no closest pair; the run reports the divergence.
             self.min_separation = f64::NAN;
+            self.list.forget();
             return;
         }
         let near = 2.0 * radius + safety_distance.max(0.0);
-        let listed = self.horizon.map(|h| 2.0 * radius + h);
-        let reach = listed.map_or(near, |l| l.max(near));
+        if self.horizon.is_none()
+            && let Some(sure) = self.list.holds(&x[..n], &y[..n])
+            && self.from_list(&x[..n], &y[..n], radius, near, sure)
+        {
+            return;
+        }
         let d = if self.spacing > 0.0 && self.spacing.is_finite() { self.spacing } else { initial_cell(x, y) / 1.5 };
+        // Without a horizon, the pairs to keep for the next updates: those
+        // within 1.25 times the closest distance or the near distance, and
+        // a skin of a quarter of that.
+        let kept = (1.25 * d).max(near);
+        let skin = 0.25 * d.max(near);
+        let listed = match self.horizon {
+            Some(h) => Some(2.0 * radius + h),
+            None => Some(kept + skin),
+        };
+        let reach = listed.map_or(near, |l| l.max(near));
         let in_band = self.cell >= (1.25 * d).max(reach) && self.cell <= (2.0 * d).max(reach);
         let mut cell = if in_band { self.cell } else { (1.5 * d).max(reach) };
         loop {
@@ -164,6 +192,9 @@ impl Proximity {
                 self.min_separation = d - 2.0 * radius;
                 self.closest = Some(pair);
                 self.spacing = d;
+                if self.horizon.is_none() {
+                    self.list.build(&self.horizon_pairs, &x[..n], &y[..n], kept + skin, skin);
+                }
                 return;
             }
             // No pair closer than c: the closest pair is farther apart.
@@ -175,6 +206,40 @@ impl Proximity {
                 self.min_separation = f64::NAN;
                 return;
             }
+        }
+    }
+
+    /// The results from the kept list alone, when its closest pair is
+    /// surely the closest of all (every pair closer than `sure`, m, is
+    /// listed) and `near` is within `sure`: the same distances, tests and
+    /// tie-break as a full pass. Returns whether it could.
+    fn from_list(&mut self, x: &[f64], y: &[f64], radius: f64, near: f64, sure: f64) -> bool {
+        if near > sure {
+            return false;
+        }
+        let near_sq = near * near;
+        let mut best: Option<(f64, (u32, u32))> = None;
+        self.near_pairs.clear();
+        for &(i, j) in self.list.pairs() {
+            let (a, b) = (i as usize, j as usize);
+            let d_sq = (x[b] - x[a]) * (x[b] - x[a]) + (y[b] - y[a]) * (y[b] - y[a]);
+            if d_sq < near_sq {
+                self.near_pairs.push((i, j));
+            }
+            // Ascending pairs: the first of equal distances is the lower pair.
+            if best.is_none_or(|(bd, _)| d_sq < bd) {
+                best = Some((d_sq, (i, j)));
+            }
+        }
+        match best {
+            Some((d_sq, pair)) if d_sq < sure * sure => {
+                let d = d_sq.sqrt();
+                self.min_separation = d - 2.0 * radius;
+                self.closest = Some(pair);
+                self.spacing = d;
+                true
+            }
+            _ => false,
         }
     }
 

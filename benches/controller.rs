@@ -31,20 +31,37 @@ fn kinematic_plant(c: &mut Criterion) {
     group.finish();
 }
 
+/// A whole kinematic step with every metric (what `vigil run` pays per
+/// step, less the outputs): swarm-1000, and 10,000 agents in swarm-100k's
+/// layout (100 rings of 100), on a pool of one thread and of two.
 fn kinematic_run(c: &mut Criterion) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/swarm-1000.toml");
-    let scenario = vigil::world::load(&path).expect("the shipped world");
-    let (mut plant, mut probe) = vigil::sim::run::kinematic_plant(&scenario);
-    let mut recorder = vigil::sim::run::recorder(&scenario);
-    let n = scenario.initial.len();
+    let worlds = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds");
+    let ten_thousand = std::fs::read_to_string(worlds.join("swarm-100k.toml"))
+        .expect("the shipped world")
+        .replace("count = 1000, per_ring = 100", "count = 100, per_ring = 100");
+    let scenarios = [
+        vigil::world::load(&worlds.join("swarm-1000.toml")).expect("the shipped world"),
+        vigil::world::parse(&ten_thousand, "swarm-10k.toml", vigil::world::Overrides::default()).expect("10,000 agents"),
+    ];
     let mut group = c.benchmark_group("kinematic_run");
-    group.throughput(Throughput::Elements(n as u64));
-    group.bench_with_input(BenchmarkId::new("step_with_metrics", n), &n, |b, _| {
-        b.iter(|| {
-            plant.step(black_box(scenario.dt));
-            probe.record(&plant, &mut recorder);
-        })
-    });
+    for scenario in &scenarios {
+        let n = scenario.initial.len();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+            let (mut plant, mut probe) = vigil::sim::run::kinematic_plant(scenario);
+            let mut recorder = vigil::sim::run::recorder(scenario);
+            group.throughput(Throughput::Elements(n as u64));
+            let id = BenchmarkId::new(format!("step_with_metrics/threads-{threads}"), n);
+            group.bench_with_input(id, &n, |b, _| {
+                pool.install(|| {
+                    b.iter(|| {
+                        plant.step(black_box(scenario.dt));
+                        probe.record(&plant, &mut recorder);
+                    })
+                })
+            });
+        }
+    }
     group.finish();
 }
 

@@ -42,7 +42,7 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
-        /// Threads sharing each step's per-agent work, for teams of 1,024
+        /// Threads sharing each step's per-agent work, for teams of 512
         /// agents or more; the outputs are the same bits on any number
         /// [the cores available].
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]

@@ -134,13 +134,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     // From the start: a signal before the first step still stops the run
     // and leaves no temporary file.
     let signal = watch_signals()?;
-    if let Some(threads) = args.threads {
-        // The process's one pool: this run's only user of it.
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global()
-            .map_err(|e| CliError::Failed(format!("vigil: cannot start {threads} threads: {e}")))?;
-    }
+    // The run's pool: the run goes on one of its threads, which shares each
+    // large pass with the others (a pass handed in from outside the pool
+    // would wake this thread at every pass).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::Failed(format!("vigil: cannot start the run's threads: {e}")))?;
     let scenario = world::load_with(&args.world, Overrides { seed: args.seed, duration: args.duration })?;
     let plant = if args.kinematic { PlantKind::Kinematic } else { PlantKind::Physics };
     if !args.quiet {
@@ -163,10 +163,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         progress.update(f);
         signal.load(Ordering::Relaxed) == 0
     };
-    let result = match outputs.as_mut() {
+    let result = pool.install(|| match outputs.as_mut() {
         Some(o) => run_scenario(&scenario, plant, o, &mut tick),
         None => run_scenario(&scenario, plant, &mut crate::sim::run::NoObserver, &mut tick),
-    };
+    });
     progress.finish();
     let summary = match result {
         Err(RunError::Stopped { .. }) => {

@@ -96,6 +96,14 @@ pub(crate) trait Plant {
     /// or, for a plant that moves every agent in one pass, with the others
     /// once the pass is over).
     fn actuate(&mut self, i: usize, command: &Command);
+
+    /// Stage 7 for every agent at once, agent `i`'s command being
+    /// `command(i, its speed)`, for a plant whose actuators are one array
+    /// of commands (the pass shared among threads); returns whether the
+    /// plant did (if not, the pipeline actuates agent by agent).
+    fn actuate_all(&mut self, _command: &(impl Fn(usize, f64) -> Command + Sync)) -> bool {
+        false
+    }
 }
 
 /// Where the plant is in the cycle: the step just reached and its time.
@@ -252,6 +260,29 @@ impl Pipeline {
         let target = if safety.is_some() { plant.target(time) } else { None };
         if let Some(safety) = safety.as_mut() {
             safety.prepare(&plant.surroundings(alive, target), limits, dt);
+        }
+        // The paper's setting: the formation law's plan at every step,
+        // straight to the actuators (nothing between them to hold, delay,
+        // filter or bring onto the grip), for the whole team in one pass.
+        // The delay's held commands are left as they were: with a period of
+        // one step and no latency, the next tick replaces them unread.
+        let straight = tick
+            && still
+            && open_loop.is_none()
+            && safety.is_none()
+            && grip.is_none()
+            && noise.is_none()
+            && timing.period_steps == 1
+            && timing.latency_steps == 0
+            && planned.len() == n;
+        if straight && plant.actuate_all(&|i, speed| limits.saturate(planned[i].wanted, speed, hold)) {
+            if P::KEEPS_ERRORS {
+                for (i, p) in planned.iter().enumerate() {
+                    plant.keep_error(i, p.error.0, p.error.1);
+                }
+            }
+            delay.close_tick();
+            return;
         }
         if let (true, Some(own)) = (tick, own.as_mut()) {
             // The target as the team knows it: its estimate (before the

@@ -177,6 +177,13 @@ impl Plant for States<'_> {
     fn actuate(&mut self, i: usize, command: &Command) {
         self.agents.commands[i] = *command;
     }
+
+    /// Hands every agent's command to [`integrate`] in one pass.
+    fn actuate_all(&mut self, command: &(impl Fn(usize, f64) -> Command + Sync)) -> bool {
+        let Agents { state, commands, .. } = &mut *self.agents;
+        parallel::fill(commands, |i| command(i, state[i].speed));
+        true
+    }
 }
 
 /// Stage 7 for every agent at once: the drive train on the command handed
@@ -185,9 +192,10 @@ impl Plant for States<'_> {
 /// state: the same bits on any number of threads).
 pub(super) fn integrate(agents: &mut Agents, train: DriveTrain, dt: f64) {
     let Agents { state, trig, turn_rate, commands, actuator, .. } = agents;
-    if parallel::shared(state.len()) {
+    let n = state.len();
+    if parallel::shared(n) {
         let each = state.par_iter_mut().zip(trig).zip(turn_rate).zip(commands).zip(actuator);
-        each.with_min_len(512).for_each(|((((z, trig), rate), command), saturation)| {
+        each.with_min_len(parallel::task_len(n)).for_each(|((((z, trig), rate), command), saturation)| {
             advance(z, trig, rate, command, saturation, train, dt);
         });
     } else {

@@ -34,6 +34,7 @@ mod integrator;
 use super::drive::{ActuatorSaturation, DriveTrain};
 use super::noise::{NoiseStreams, SelfNoise};
 use super::own_controller::OwnController;
+use super::law_plan::Planned;
 use super::pipeline::{Clock, Pipeline, Stages};
 use super::ring::LiveRing;
 use super::safety::SafetyLayer;
@@ -48,6 +49,46 @@ use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
 use crate::world::{Event, FailurePolicy, Obstacle};
 use integrator::{Agents, Snapshot, States, integrate};
+
+/// Every agent's state after a step, by agent index, as the metrics read
+/// it (passes over the team share it between threads).
+pub(crate) struct AgentsNow<'a> {
+    pub state: &'a [AgentState],
+    /// (sin θ, cos θ)
+    pub trig: &'a [(f64, f64)],
+    /// ω, rad/s
+    pub turn_rate: &'a [f64],
+    /// The commands applied over the step, u as the drive delivered it.
+    pub commands: &'a [Command],
+    pub actuator: &'a [ActuatorSaturation],
+    slots: &'a [Slot],
+    ring: &'a LiveRing,
+    time: f64,
+    /// The law's plan for the next step (None: stage 4 is not the
+    /// formation law): each agent's formation error now.
+    pub planned: Option<&'a [Planned]>,
+}
+
+impl AgentsNow<'_> {
+    /// Agent `i`'s slot now (moving while the ring respaces).
+    #[must_use]
+    pub fn slot(&self, i: usize) -> Slot {
+        if self.ring.is_still() { self.slots[i] } else { self.ring.slot(i, self.time) }
+    }
+
+    /// Whether agent `i` is alive and its sensor works (every agent's
+    /// until something has happened).
+    #[must_use]
+    pub fn sees(&self, i: usize) -> bool {
+        self.ring.is_still() || i >= self.ring.len() || self.ring.can_see(i)
+    }
+
+    /// Whether agent `i` is alive (every agent until something has happened).
+    #[must_use]
+    pub fn lives(&self, i: usize) -> bool {
+        self.ring.lives(i)
+    }
+}
 
 /// N agents under the law, integrated exactly (RK4 of eq. 1).
 #[derive(Debug)]
@@ -351,13 +392,21 @@ impl KinematicPlant {
         self.pipeline.team_view(&self.agents, truth, clock, sensing_range, f)
     }
 
-    /// Each agent's formation error now (‖r̃‖ − dᵢ, m; e_θ, rad), as the
-    /// law's plan for the next step holds it (None: stage 4 is not the
-    /// formation law, or nothing is planned yet).
+    /// Every agent's state after the last step, as the metrics read it.
     #[must_use]
-    pub fn planned_errors(&self) -> Option<impl Fn(usize) -> (f64, f64) + '_> {
-        let planned = self.pipeline.planned(self.steps, self.len())?;
-        Some(move |i: usize| planned[i].error)
+    pub(crate) fn now(&self) -> AgentsNow<'_> {
+        let a = &self.agents;
+        AgentsNow {
+            state: &a.state,
+            trig: &a.trig,
+            turn_rate: &a.turn_rate,
+            commands: &a.commands,
+            actuator: &a.actuator,
+            slots: &a.slots,
+            ring: &self.pipeline.ring,
+            time: self.time,
+            planned: self.pipeline.planned(self.steps, self.len()),
+        }
     }
 
     /// The leaders' state now, as the next step's law reads them.

@@ -13,7 +13,8 @@ use super::clearance::surface_clearances;
 use super::view::{Headings, StepSink, StepView};
 use crate::formation::{AgentState, HeadingVectorState, LeaderState, Path, Slot, formation_error_at};
 use crate::geometry::Vec2;
-use crate::sim::kinematic::KinematicPlant;
+use crate::sim::kinematic::{AgentsNow, KinematicPlant};
+use crate::sim::parallel;
 use crate::sim::physics::proximity::Proximity;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::world::Obstacle;
@@ -149,18 +150,6 @@ impl KinematicProbe {
         started
     }
 
-    /// An agent's errors where the law planned none: 0 for a failed agent,
-    /// the distance to the goal (its slot point) in a navigation task, eq.
-    /// (3) otherwise.
-    fn unplanned_error(&self, slot: &Slot, at: &HeadingVectorState, leaders: &LeaderState, failed: bool) -> (f64, f64) {
-        match formation_error_at(slot, at, leaders) {
-            _ if failed => (0.0, 0.0),
-            _ if self.navigation => ((slot.point(leaders).position - at.position).norm(), 0.0),
-            Ok(e) => (e.distance, e.angle),
-            Err(_) => (-slot.distance, std::f64::consts::PI),
-        }
-    }
-
     /// Feeds the plant's state now (after its last step) to `recorder`.
     pub fn record(&mut self, plant: &KinematicPlant, recorder: &mut impl StepSink) {
         let n = plant.len();
@@ -181,39 +170,32 @@ impl KinematicProbe {
         }
         self.sees_target.resize(n, false);
         self.saturated.resize(n, false);
-        let leaders = plant.leader_state();
         let target = self.target.as_ref().map(|p| p.at(plant.time()));
         let ring = plant.ring();
         let still = ring.is_still();
-        let planned = plant.planned_errors();
-        for i in 0..n {
-            let z: AgentState = plant.agent(i);
-            let trig = plant.heading_trig(i);
-            let reading = HeadingVectorState { position: Vec2::new(z.x, z.y), speed: z.speed, sin_cos: trig };
-            let slot = plant.slot_now(i);
-            let command = plant.commands()[i];
-            let (d, e) = match planned.as_ref() {
-                // The law's plan: eq. (3) as the next step's law reads it.
-                Some(error) => error(i),
-                None => self.unplanned_error(&slot, &reading, &leaders, !still && !ring.alive(i)),
-            };
-            self.slot_distance[i] = slot.distance;
-            self.distance_error[i] = d;
-            self.angle_error[i] = e;
-            self.x[i] = z.x;
-            self.y[i] = z.y;
-            self.heading[i] = z.heading;
-            self.speed[i] = z.speed;
-            self.turn_rate[i] = plant.turn_rate(i);
-            // Rolling exactly: the ground speed is the speed, at its largest over the step.
-            self.ground_speed[i] = z.speed.abs().max((z.speed - command.accel * plant.last_dt()).abs());
-            self.accel[i] = command.accel;
-            self.saturated[i] = command.saturation.any() || plant.actuator_saturation(i).any();
-            self.sees_target[i] = match (&self.sensor, &target) {
-                (Some(s), Some(t)) => (still || plant.can_see(i)) && s.contains(t.position - Vec2::new(z.x, z.y), trig),
-                _ => false,
-            };
-        }
+        let at = Reading {
+            now: plant.now(),
+            leaders: plant.leader_state(),
+            target: target.map(|t| t.position),
+            sensor: self.sensor.as_ref(),
+            navigation: self.navigation,
+            dt: plant.last_dt(),
+        };
+        let columns = Columns {
+            slot_distance: &mut self.slot_distance,
+            distance_error: &mut self.distance_error,
+            angle_error: &mut self.angle_error,
+            x: &mut self.x,
+            y: &mut self.y,
+            heading: &mut self.heading,
+            speed: &mut self.speed,
+            turn_rate: &mut self.turn_rate,
+            ground_speed: &mut self.ground_speed,
+            accel: &mut self.accel,
+            saturated: &mut self.saturated,
+            sees_target: &mut self.sees_target,
+        };
+        parallel::by_runs(columns, n, &|start, c: Columns<'_>| c.fill(start, &at));
         self.proximity.update(&self.x, &self.y, self.radius, self.safety_distance);
         let contacts_started = self.contacts(target.map(|t| t.position));
         let has_target = self.sensor.is_some() && target.is_some();
@@ -257,3 +239,124 @@ impl KinematicProbe {
 /// Other-body codes of [`KinematicProbe`]'s touching pairs.
 const OBSTACLE: u32 = 1 << 31;
 const TARGET: u32 = u32::MAX;
+
+/// What every agent's row is read from after a step.
+struct Reading<'a> {
+    now: AgentsNow<'a>,
+    leaders: LeaderState,
+    target: Option<Vec2>,
+    sensor: Option<&'a FootprintTest>,
+    navigation: bool,
+    /// The last step, s.
+    dt: f64,
+}
+
+/// The probe's per-agent arrays for a run of agents.
+struct Columns<'a> {
+    slot_distance: &'a mut [f64],
+    distance_error: &'a mut [f64],
+    angle_error: &'a mut [f64],
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    heading: &'a mut [f64],
+    speed: &'a mut [f64],
+    turn_rate: &'a mut [f64],
+    ground_speed: &'a mut [f64],
+    accel: &'a mut [f64],
+    saturated: &'a mut [bool],
+    sees_target: &'a mut [bool],
+}
+
+impl parallel::Columns for Columns<'_> {
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let (slot_distance, slot_distance_b) = self.slot_distance.split_at_mut(mid);
+        let (distance_error, distance_error_b) = self.distance_error.split_at_mut(mid);
+        let (angle_error, angle_error_b) = self.angle_error.split_at_mut(mid);
+        let (x, x_b) = self.x.split_at_mut(mid);
+        let (y, y_b) = self.y.split_at_mut(mid);
+        let (heading, heading_b) = self.heading.split_at_mut(mid);
+        let (speed, speed_b) = self.speed.split_at_mut(mid);
+        let (turn_rate, turn_rate_b) = self.turn_rate.split_at_mut(mid);
+        let (ground_speed, ground_speed_b) = self.ground_speed.split_at_mut(mid);
+        let (accel, accel_b) = self.accel.split_at_mut(mid);
+        let (saturated, saturated_b) = self.saturated.split_at_mut(mid);
+        let (sees_target, sees_target_b) = self.sees_target.split_at_mut(mid);
+        let a = Columns {
+            slot_distance,
+            distance_error,
+            angle_error,
+            x,
+            y,
+            heading,
+            speed,
+            turn_rate,
+            ground_speed,
+            accel,
+            saturated,
+            sees_target,
+        };
+        let b = Columns {
+            slot_distance: slot_distance_b,
+            distance_error: distance_error_b,
+            angle_error: angle_error_b,
+            x: x_b,
+            y: y_b,
+            heading: heading_b,
+            speed: speed_b,
+            turn_rate: turn_rate_b,
+            ground_speed: ground_speed_b,
+            accel: accel_b,
+            saturated: saturated_b,
+            sees_target: sees_target_b,
+        };
+        (a, b)
+    }
+}
+
+impl Columns<'_> {
+    /// The rows of agents `start..` (as many as the columns hold).
+    fn fill(self, start: usize, at: &Reading<'_>) {
+        let now = &at.now;
+        for k in 0..self.x.len() {
+            let i = start + k;
+            let z: AgentState = now.state[i];
+            let trig = now.trig[i];
+            let slot = now.slot(i);
+            let command = now.commands[i];
+            let (d, e) = match now.planned {
+                // The law's plan: eq. (3) as the next step's law reads it.
+                Some(planned) => planned[i].error,
+                None => unplanned_error(&slot, &z, trig, at, !now.lives(i)),
+            };
+            self.slot_distance[k] = slot.distance;
+            self.distance_error[k] = d;
+            self.angle_error[k] = e;
+            self.x[k] = z.x;
+            self.y[k] = z.y;
+            self.heading[k] = z.heading;
+            self.speed[k] = z.speed;
+            self.turn_rate[k] = now.turn_rate[i];
+            // Rolling exactly: the ground speed is the speed, at its largest over the step.
+            self.ground_speed[k] = z.speed.abs().max((z.speed - command.accel * at.dt).abs());
+            self.accel[k] = command.accel;
+            self.saturated[k] = command.saturation.any() || now.actuator[i].any();
+            self.sees_target[k] = match (at.sensor, at.target) {
+                (Some(s), Some(t)) => now.sees(i) && s.contains(t - Vec2::new(z.x, z.y), trig),
+                _ => false,
+            };
+        }
+    }
+}
+
+/// An agent's errors where the law planned none: 0 for a `failed` agent,
+/// the distance to the goal (its slot point) in a navigation task, eq. (3)
+/// otherwise.
+fn unplanned_error(slot: &Slot, z: &AgentState, trig: (f64, f64), at: &Reading<'_>, failed: bool) -> (f64, f64) {
+    let reading = HeadingVectorState { position: Vec2::new(z.x, z.y), speed: z.speed, sin_cos: trig };
+    match formation_error_at(slot, &reading, &at.leaders) {
+        _ if failed => (0.0, 0.0),
+        _ if at.navigation => ((slot.point(&at.leaders).position - reading.position).norm(), 0.0),
+        Ok(e) => (e.distance, e.angle),
+        Err(_) => (-slot.distance, std::f64::consts::PI),
+    }
+}

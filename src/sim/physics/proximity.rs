@@ -63,6 +63,8 @@ pub struct Proximity {
     cursor: Vec<u32>,
     /// Without a horizon: the pairs near enough to matter, kept across updates.
     list: PairList,
+    /// Updates that ran a full grid pass.
+    full_passes: u64,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -98,6 +100,13 @@ impl Proximity {
     #[must_use]
     pub fn near_pairs(&self) -> &[(u32, u32)] {
         &self.near_pairs
+    }
+
+    /// Updates so far that ran a full grid pass (the others read the kept
+    /// pair list).
+    #[must_use]
+    pub fn full_passes(&self) -> u64 {
+        self.full_passes
     }
 
     /// Lists, from the next update on, each agent's neighbours whose
@@ -174,6 +183,7 @@ impl Proximity {
         {
             return;
         }
+        self.full_passes += 1;
         let d = if self.spacing > 0.0 && self.spacing.is_finite() { self.spacing } else { initial_cell(x, y) / 1.5 };
         // Without a horizon, the pairs to keep for the next updates: those
         // within 1.25 times the closest distance or the near distance, and
@@ -437,5 +447,39 @@ mod tests {
             assert!((prox.min_separation() - min).abs() < 1e-9, "step {step}");
             assert_eq!(prox.near_pairs(), &pairs[..], "step {step}");
         }
+    }
+
+    /// A team moving together with a little relative motion: most updates
+    /// read the kept list, and each gives the bits of a fresh full pass.
+    #[test]
+    fn the_kept_list_gives_a_full_passs_bits() {
+        let mut rng = Rng::new(17);
+        let mut kept = Proximity::new();
+        let side = 20;
+        let n = side * side;
+        let mut x: Vec<f64> = (0..n).map(|i| 0.6 * (i % side) as f64 + rng.uniform(-0.05, 0.05)).collect();
+        let mut y: Vec<f64> = (0..n).map(|i| 0.6 * (i / side) as f64 + rng.uniform(-0.05, 0.05)).collect();
+        let steps = 500;
+        for step in 0..steps {
+            for i in 0..n {
+                x[i] += 0.02 + rng.uniform(-0.002, 0.002);
+                y[i] += 0.01 + rng.uniform(-0.002, 0.002);
+            }
+            if step % 97 == 0 {
+                let i = (rng.next_u64() % n as u64) as usize;
+                x[i] += 0.25;
+            }
+            kept.update(&x, &y, 0.2, 0.05);
+            let mut fresh = Proximity::new();
+            fresh.update(&x, &y, 0.2, 0.05);
+            assert_eq!(kept.min_separation().to_bits(), fresh.min_separation().to_bits(), "step {step}");
+            assert_eq!(kept.closest_pair(), fresh.closest_pair(), "step {step}");
+            assert_eq!(kept.near_pairs(), fresh.near_pairs(), "step {step}");
+        }
+        let (min, pairs) = brute(&x, &y, 0.2, 0.05);
+        assert!((kept.min_separation() - min).abs() < 1e-12);
+        assert_eq!(kept.near_pairs(), &pairs[..]);
+        assert!(!pairs.is_empty());
+        assert!(kept.full_passes() < steps / 5, "{} full passes in {steps}", kept.full_passes());
     }
 }

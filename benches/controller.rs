@@ -41,7 +41,8 @@ fn kinematic_run(c: &mut Criterion) {
         .replace("count = 1000, per_ring = 100", "count = 100, per_ring = 100");
     let scenarios = [
         vigil::world::load(&worlds.join("swarm-1000.toml")).expect("the shipped world"),
-        vigil::world::parse(&ten_thousand, "swarm-10k.toml", vigil::world::Overrides::default()).expect("10,000 agents"),
+        vigil::world::parse(&ten_thousand, "swarm-10k.toml", vigil::world::Overrides::default())
+            .expect("10,000 agents"),
     ];
     let mut group = c.benchmark_group("kinematic_run");
     for scenario in &scenarios {

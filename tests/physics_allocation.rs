@@ -1,6 +1,8 @@
 //! The control loop allocates nothing per step: a counting allocator
 //! watches steps of the physics and kinematic plants (with the metrics
-//! recorder) once they are past their first steps.
+//! recorder) once they are past their first steps, and a kinematic team
+//! large enough that its passes are shared among two threads, counted on
+//! every thread of the pool.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -45,6 +47,9 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
+
+/// One counting test at a time: the count is the process's.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// A sink that keeps nothing, to count the plants' own allocations.
 struct Discard;
@@ -124,6 +129,7 @@ fn bare_rapier_allocations(agents: &[(Slot, AgentState)], warm_up: usize, steps:
 
 #[test]
 fn steady_steps_allocate_nothing() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     COUNTED.with(|c| c.set(true));
     let (leaders, agents) = ring();
     let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.5, speed_max: 3.0 };
@@ -199,4 +205,50 @@ fn steady_steps_allocate_nothing() {
     let kinematic = ALLOCATIONS.load(Ordering::Relaxed) - before;
     println!("kinematic plant + recorder: {kinematic} allocations in 500 steps");
     assert_eq!(kinematic, 0, "the kinematic step allocates");
+}
+
+/// A team large enough that each step's passes are shared among the
+/// threads of a pool: no thread allocates per step either.
+#[test]
+fn shared_steps_allocate_nothing_on_any_thread() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .start_handler(|_| COUNTED.with(|c| c.set(true)))
+        .build()
+        .unwrap();
+    let n = 4 * vigil::sim::parallel::PARALLEL_MIN_AGENTS;
+    let track = UnicycleTrack::new(Vec2::zeros(), 0.0, 1.0, 0.0, &[]);
+    let leaders = Leaders { path: Path::Unicycle(track), b1: 1.0, phase: 0.0, spin: 0.0 };
+    let limits = Limits { turn_rate_max: PI, accel_max: 3.0, speed_min: 0.3, speed_max: 3.0 };
+    let start = leaders.at(0.0);
+    let mut kin = vigil::sim::KinematicPlant::new(leaders.clone(), Law::default(), limits);
+    for k in 0..n {
+        // Rings of 100 slots, 0.6 m apart, each agent a little off its slot.
+        let slot = Slot::new(10.0 + 0.6 * (k / 100) as f64, (k % 100) as f64 * PI / 50.0);
+        let p = start.first.position + slot.offset(start.frame_angle()) + Vec2::new(0.02, -0.01);
+        kin.add_agent(slot, AgentState::new(p.x, p.y, slot.alpha + PI / 2.0, 1.0));
+    }
+    let sensor = Sensor::new(90f64.to_radians(), 2.0, 8.0, PI / 2.0).unwrap();
+    let mut probe = vigil::sim::KinematicProbe::new(0.2, 0.05).sensor(sensor).target(leaders.path.clone());
+    let mut recorder = MetricsRecorder::new(0.02, 0.0);
+    let (allocations, near_pairs) = pool.install(|| {
+        assert!(vigil::sim::parallel::shared(n));
+        // Warm up while the team forms: a pair of agents that comes near
+        // for the first time is recorded (the one allocation a step may make).
+        for _ in 0..300 {
+            kin.step(0.02);
+            probe.record(&kin, &mut recorder);
+        }
+        let near_pairs = recorder.summary().near_pairs;
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for _ in 0..200 {
+            kin.step(0.02);
+            probe.record(&kin, &mut recorder);
+        }
+        (ALLOCATIONS.load(Ordering::Relaxed) - before, (near_pairs, recorder.summary().near_pairs))
+    });
+    println!("kinematic plant, {n} agents on 2 threads: {allocations} allocations in 200 steps");
+    assert_eq!(near_pairs.0, near_pairs.1, "no new near pair while counting");
+    assert_eq!(allocations, 0, "a shared step allocates");
 }

@@ -49,11 +49,7 @@ pub fn fill<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
 pub fn each_pair<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize, &mut A, &mut B) + Sync + Send) {
     let n = a.len().min(b.len());
     if shared(n) {
-        a.par_iter_mut()
-            .zip(b.par_iter_mut())
-            .enumerate()
-            .with_min_len(task_len(n))
-            .for_each(|(i, (a, b))| f(i, a, b));
+        a.par_iter_mut().zip(b.par_iter_mut()).enumerate().with_min_len(task_len(n)).for_each(|(i, (a, b))| f(i, a, b));
     } else {
         for (i, (a, b)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
             f(i, a, b);

@@ -32,9 +32,9 @@
 mod integrator;
 
 use super::drive::{ActuatorSaturation, DriveTrain};
+use super::law_plan::Planned;
 use super::noise::{NoiseStreams, SelfNoise};
 use super::own_controller::OwnController;
-use super::law_plan::Planned;
 use super::pipeline::{Clock, Pipeline, Stages};
 use super::ring::LiveRing;
 use super::safety::SafetyLayer;

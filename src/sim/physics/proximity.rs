@@ -179,7 +179,7 @@ impl Proximity {
         let near = 2.0 * radius + safety_distance.max(0.0);
         if self.horizon.is_none()
             && let Some(sure) = self.list.holds(&x[..n], &y[..n])
-            && self.from_list(&x[..n], &y[..n], radius, near, sure)
+            && self.update_from_list(&x[..n], &y[..n], radius, near, sure)
         {
             return;
         }
@@ -223,7 +223,7 @@ impl Proximity {
     /// surely the closest of all (every pair closer than `sure`, m, is
     /// listed) and `near` is within `sure`: the same distances, tests and
     /// tie-break as a full pass. Returns whether it could.
-    fn from_list(&mut self, x: &[f64], y: &[f64], radius: f64, near: f64, sure: f64) -> bool {
+    fn update_from_list(&mut self, x: &[f64], y: &[f64], radius: f64, near: f64, sure: f64) -> bool {
         if near > sure {
             return false;
         }

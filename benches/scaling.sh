@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Whole `vigil run` processes at N = 10 … 100,000 agents on both plants:
-# agent-steps per second as summary.json measures them (the run's
-# simulation, every metric on, no outputs written), the median of three.
+# Whole `vigil run` processes at N = 10 … 100,000 agents on both plants,
+# on one thread and on two (`--threads`): agent-steps per second as
+# summary.json measures them (the run's simulation, every metric on, no
+# outputs written), the median of three; beside them navground's own loop
+# (benches/navground_peer.py, N ≤ 10,000) when the Python package is
+# importable by $PYTHON (default python3).
 # The worlds are made here: N agents in concentric rings of 100 slots
 # 0.6 m apart around two virtual leaders on a line (swarm-1000's layout,
 # larger), each agent starting within 5 cm of its slot, 1,000 steps of
 # 0.02 s (N = 10,000: 250; N = 100,000: 100).
 #   benches/scaling.sh [N ...]          (builds the release binary first)
-# Prints one table row per N: kinematic and physics agent-steps/s.
+# Prints one table row per N: agent-steps/s of each plant on 1 and 2 threads,
+# and navground's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 vigil="$(tests/release-bin.sh)"
@@ -43,17 +47,29 @@ open(path, "w").write("\n".join(lines) + "\n")
 PY
 }
 
-rate() { # WORLD PLANT
+rate() { # WORLD PLANT THREADS
   for _ in 1 2 3; do
-    "$vigil" run "$1" --plant "$2" --json --quiet 2>/dev/null \
+    "$vigil" run "$1" --plant "$2" --threads "$3" --json --quiet 2>/dev/null \
       | python3 -c "import json,sys; print(json.load(sys.stdin)['agent_steps_per_s'])" || echo nan
   done | sort -g | sed -n 2p
 }
 
-printf '| N | kinematic (agent-steps/s) | physics (agent-steps/s) |\n| --- | --- | --- |\n'
+python="${PYTHON:-python3}"
+navground() { # N
+  if [ "$1" -gt 10000 ] || ! "$python" -c "import navground" 2>/dev/null; then echo "—"; return; fi
+  "$python" benches/navground_peer.py --agents "$1" --json --budget 10 \
+    | "$python" -c "import json,sys; print('%.2f M' % (json.load(sys.stdin)['results'][0]['agent_steps_per_s'] / 1e6))"
+}
+
+mega() { python3 -c "print('%.2f M' % ($1 / 1e6))"; }
+
+printf '| N | kinematic, 1 thread | kinematic, 2 threads | physics, 1 thread | physics, 2 threads | navground |\n'
+printf '| --- | --- | --- | --- | --- | --- |\n'
 for n in "${sizes[@]}"; do
   world "$n" "$work/n$n.toml"
-  k="$(rate "$work/n$n.toml" kinematic)"
-  p="$(rate "$work/n$n.toml" physics)"
-  printf '| %s | %.2f M | %.2f M |\n' "$n" "$(python3 -c "print($k/1e6)")" "$(python3 -c "print($p/1e6)")"
+  k1="$(rate "$work/n$n.toml" kinematic 1)"
+  k2="$(rate "$work/n$n.toml" kinematic 2)"
+  p1="$(rate "$work/n$n.toml" physics 1)"
+  p2="$(rate "$work/n$n.toml" physics 2)"
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$n" "$(mega "$k1")" "$(mega "$k2")" "$(mega "$p1")" "$(mega "$p2")" "$(navground "$n")"
 done

@@ -12,7 +12,9 @@
 //! counts the steps alone, the same to the instruction from run to run.
 //! MODE: `step` (the default physics plant, 50 steps), `safe` (with the
 //! safety filter), `friction` (μ = 0.8), `differential` (μ = 0.8 and a
-//! 0.3 m track), `kinematic` (the kinematic plant, 500 steps). Without a
+//! 0.3 m track), `kinematic` (the kinematic plant, 500 steps),
+//! `kinematic_run` (swarm-1000 on the kinematic plant with its metrics'
+//! per-agent pass and the recorder, 500 steps after 100). Without a
 //! MODE (as `cargo bench` runs it) it says so and does nothing.
 
 mod common;
@@ -40,6 +42,20 @@ fn measure_physics(plant: &mut PhysicsPlant, steps: usize) {
 }
 
 #[inline(never)]
+fn measure_kinematic_run(
+    plant: &mut KinematicPlant,
+    probe: &mut vigil::sim::KinematicProbe,
+    recorder: &mut vigil::sim::MetricsRecorder,
+    dt: f64,
+    steps: usize,
+) {
+    for _ in 0..steps {
+        plant.step(dt);
+        probe.record(plant, recorder);
+    }
+}
+
+#[inline(never)]
 fn measure_kinematic(plant: &mut KinematicPlant, steps: usize) {
     for _ in 0..steps {
         plant.step(0.01);
@@ -47,6 +63,9 @@ fn measure_kinematic(plant: &mut KinematicPlant, steps: usize) {
 }
 
 fn main() {
+    // One thread: callgrind counts the thread that enters `measure_*`, so
+    // the plants' shared passes must run on it (the count is the same work).
+    rayon::ThreadPoolBuilder::new().num_threads(1).build_global().expect("the one pool");
     let mode = std::env::args().skip(1).find(|a| !a.starts_with('-'));
     let friction = NoSlip::Friction { mu: 0.8 };
     let differential = DriveKind::Differential { track: 0.3 };
@@ -55,6 +74,19 @@ fn main() {
         Some("safe") => Some(physics(true, NoSlip::Ideal, DriveKind::Unicycle)),
         Some("friction") => Some(physics(false, friction, DriveKind::Unicycle)),
         Some("differential") => Some(physics(false, friction, differential)),
+        Some("kinematic_run") => {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/swarm-1000.toml");
+            let scenario = vigil::world::load(&path).expect("the shipped world");
+            let (mut plant, mut probe) = vigil::sim::run::kinematic_plant(&scenario);
+            let mut recorder = vigil::sim::run::recorder(&scenario);
+            for _ in 0..100 {
+                plant.step(scenario.dt);
+                probe.record(&plant, &mut recorder);
+            }
+            measure_kinematic_run(&mut plant, &mut probe, &mut recorder, scenario.dt, 500);
+            println!("agent 0 after: {:?}", plant.agent(0));
+            None
+        }
         Some("kinematic") => {
             let mut plant = kinematic_ring(N);
             measure_kinematic(&mut plant, 500);
@@ -63,7 +95,7 @@ fn main() {
         }
         _ => {
             println!(
-                "instructions: give a MODE (step, safe, friction, differential, kinematic) and run under callgrind"
+                "instructions: give a MODE (step, safe, friction, differential, kinematic, kinematic_run) and run under callgrind"
             );
             None
         }

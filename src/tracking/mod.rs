@@ -14,10 +14,12 @@
 //! | [`detection`] | range and bearing with noise, losses, the measurement Jacobian |
 //! | [`model`] | constant velocity and constant turn: propagation, Jacobian, process noise |
 //! | [`filter`] | the EKF (prediction here, Joseph-form update by `adskalman`), NEES, the σ ellipse |
+//! | [`fusion`] | covariance intersection: two estimates with unknown correlation, fused consistently |
 //! | [`tracker`] | detections in flight and the estimate now, exact under latency |
 
 pub mod detection;
 pub mod filter;
+pub mod fusion;
 pub mod model;
 pub mod tracker;
 

@@ -13,7 +13,8 @@
 //! | [`navigation`] | navigation tasks: the go-to-goal law, generated antipodal and crossing tasks, start jitter |
 //! | [`control`] | controllers of your own: the `Controller` trait and the team's view it reads; the built-in laws as controllers |
 //! | [`safety`] | the safety filter: barrier constraints, the per-agent problem and its exact solver, deadlocks; its own obstacle shapes |
-//! | [`tracking`] | detections, target motion models, the shared estimate (EKF) |
+//! | [`tracking`] | detections, target motion models, the shared estimate (EKF), per-agent estimates fused by covariance intersection |
+//! | [`comms`] | the team's radio: links by range or complete, line of sight, drops, latency, broadcast period |
 //! | [`world`] | the TOML world file, validation, the typed scenario |
 //! | [`sim`] | the one control pipeline both plants run, the kinematic and Rapier plants (plumbing: read-back and actuation), the drive train they share, the step loop, metrics |
 //! | [`fs`] | file-system helpers below every layer that writes (syncing a folder) |
@@ -21,7 +22,7 @@
 //! | [`report`] | trajectory CSV, summary JSON, SVG figure |
 //! | [`cli`] | the `vigil` commands behind `main.rs`'s flags |
 //!
-//! `formation`, `surveillance`, `tracking` and `safety` are pure math: no
+//! `formation`, `surveillance`, `tracking`, `comms` and `safety` are pure math: no
 //! engine types, no I/O, and no import from `world` (they take their own
 //! types). The house rules (DESIGN.md): one idea per file, a file past
 //! ~500 lines says why in its first lines (`// size: …`), no two files
@@ -29,6 +30,7 @@
 //! the sizes and the circles.
 
 pub mod cli;
+pub mod comms;
 pub mod control;
 pub mod formation;
 pub mod fs;

@@ -78,6 +78,46 @@ pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// Whether the segment from `a` to `b` passes within `radius` of `center`
+/// (strictly inside the disc).
+#[must_use]
+pub fn segment_meets_disc(a: Vec2, b: Vec2, center: Vec2, radius: f64) -> bool {
+    let ab = b - a;
+    let length_sq = ab.norm_squared();
+    let t = if length_sq > 0.0 { ((center - a).dot(&ab) / length_sq).clamp(0.0, 1.0) } else { 0.0 };
+    (a + ab * t - center).norm_squared() < radius * radius
+}
+
+/// Whether the segment from `a` to `b` passes through the box of
+/// `half_extents` centred at `center`, turned by `angle` (rad): the
+/// segment in the box's frame, clipped against its two slabs.
+#[must_use]
+pub fn segment_meets_box(a: Vec2, b: Vec2, center: Vec2, half_extents: Vec2, angle: f64) -> bool {
+    let (sin, cos) = angle.sin_cos();
+    let local = |p: Vec2| {
+        let d = p - center;
+        Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos)
+    };
+    let (p, q) = (local(a), local(b));
+    let d = q - p;
+    let (mut enter, mut leave) = (0.0_f64, 1.0_f64);
+    for (start, step, half) in [(p.x, d.x, half_extents.x), (p.y, d.y, half_extents.y)] {
+        if step == 0.0 {
+            if start.abs() >= half {
+                return false;
+            }
+        } else {
+            let (t0, t1) = ((-half - start) / step, (half - start) / step);
+            enter = enter.max(t0.min(t1));
+            leave = leave.min(t0.max(t1));
+            if enter >= leave {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,5 +165,24 @@ mod tests {
             }
         }
         assert_eq!(angle_of(Vec2::new(-1.0, -0.0)), Ok(PI));
+    }
+
+    #[test]
+    fn segments_meet_discs_and_boxes_where_they_cross_them() {
+        let (a, b) = (Vec2::new(-5.0, 0.0), Vec2::new(5.0, 0.0));
+        assert!(segment_meets_disc(a, b, Vec2::new(0.0, 0.5), 1.0));
+        assert!(!segment_meets_disc(a, b, Vec2::new(0.0, 1.5), 1.0));
+        assert!(!segment_meets_disc(a, b, Vec2::new(6.5, 0.0), 1.0), "beyond the end");
+        assert!(segment_meets_box(a, b, Vec2::zeros(), Vec2::new(0.5, 0.5), 0.0));
+        assert!(!segment_meets_box(a, b, Vec2::new(0.0, 1.0), Vec2::new(0.5, 0.5), 0.0));
+        // A thin wall across the segment, then turned along it beside it.
+        assert!(segment_meets_box(a, b, Vec2::new(2.0, 0.0), Vec2::new(0.05, 3.0), 0.0));
+        assert!(!segment_meets_box(a, b, Vec2::new(0.0, 0.5), Vec2::new(0.05, 3.0), std::f64::consts::FRAC_PI_2));
+        assert!(segment_meets_box(a, b, Vec2::new(0.0, 0.5), Vec2::new(0.05, 3.0), 0.3));
+        // Short of the box.
+        assert!(!segment_meets_box(a, Vec2::new(-1.0, 0.0), Vec2::zeros(), Vec2::new(0.5, 0.5), 0.0));
+        // Vertical segment through a box, and a degenerate one inside it.
+        assert!(segment_meets_box(Vec2::new(0.0, -3.0), Vec2::new(0.0, 3.0), Vec2::zeros(), Vec2::new(0.5, 0.5), 0.0));
+        assert!(segment_meets_box(Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), Vec2::new(0.5, 0.5), 0.0));
     }
 }

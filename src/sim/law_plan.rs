@@ -42,24 +42,31 @@ pub(crate) struct LawPlan {
 
 impl LawPlan {
     /// Evaluates the law for every agent at `time` (s), the state after
-    /// `step` steps, around `leaders`.
+    /// `step` steps, around `leaders.0`; or, when `leaders.1` holds each
+    /// agent's own leaders (per-agent estimates), agent i's command around
+    /// its own and its error around `leaders.0` (the true leaders).
     pub fn make<A: AgentView + Sync>(
         &mut self,
         law: &Law,
         ring: &LiveRing,
-        leaders: &LeaderState,
+        leaders: (&LeaderState, &[LeaderState]),
         agents: &A,
         step: u64,
         time: f64,
     ) {
         let still = ring.is_still();
+        let (common, own) = leaders;
         self.entries.resize(agents.agent_count(), Planned::NONE);
         parallel::fill(&mut self.entries, |i| {
             if !ring.lives(i) {
                 return Planned::NONE;
             }
             let slot = if still { agents.fixed_slot(i) } else { ring.slot(i, time) };
-            let (wanted, error) = law.evaluate(&slot, &agents.law_state(i), leaders);
+            let at = agents.law_state(i);
+            let (wanted, error) = match own.get(i) {
+                None => law.evaluate(&slot, &at, common),
+                Some(own) => (law.evaluate(&slot, &at, own).0, law.error(&slot, &at, common)),
+            };
             let error = error.map_or((-slot.distance, std::f64::consts::PI), |e| (e.distance, e.angle));
             Planned { wanted, error }
         });

@@ -13,6 +13,7 @@
 //! | [`parallel`] | per-agent passes on every core, with one thread's bits |
 //! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
 //! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
+//! | [`team_estimates`] | each agent's own estimate, fused with its neighbours' over the radio (`fusion` "local" or "ci") |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
 //! | [`metrics`] | the summary metrics, accumulated step by step |
 //! | [`safety`] | the safety filter between the controller and the actuators, with `[safety]` |
@@ -38,6 +39,7 @@ pub mod ring;
 pub mod run;
 pub mod safety;
 pub mod sensing;
+pub mod team_estimates;
 pub mod timing;
 
 pub use kinematic::KinematicPlant;

@@ -79,7 +79,8 @@ pub(crate) trait Plant {
     fn read_back(&mut self, _ring: &LiveRing) {}
 
     /// Stage 3: the detections of the target taken now, fused; returns the
-    /// team's estimate of the target (None: no target to detect).
+    /// team's estimate of the target (None: no target to detect, or each
+    /// agent keeps its own).
     fn detect(&mut self, sensing: &mut TargetSensing, ring: &LiveRing, step: u64, time: f64) -> Option<PointState>;
 
     /// The target's state at `time` (s), for the safety filter.
@@ -153,7 +154,12 @@ pub(crate) struct Pipeline {
     /// Detections and the team's estimate, with `[tracking]`.
     pub sensing: Option<TargetSensing>,
     /// The leaders the law reads now: on their path, or around the estimate.
+    /// With per-agent estimates, the true leaders (for the metrics and the
+    /// outputs), each agent steering by its own in `agent_leaders`.
     pub leader_now: LeaderState,
+    /// With per-agent estimates (`fusion` "local" or "ci"): each agent's
+    /// leaders around its own estimate (empty otherwise).
+    pub agent_leaders: Vec<LeaderState>,
     /// Who is alive and can see, and each slot over time, under `[[event]]`s.
     pub ring: LiveRing,
     /// The safety filter, with `[safety]`.
@@ -174,13 +180,24 @@ impl Pipeline {
         self.apply_events(plant, clock);
         plant.read_back(&self.ring);
         let estimate = self.sensing.as_mut().and_then(|s| plant.detect(s, &self.ring, clock.step, clock.time));
+        if let Some(sensing) = self.sensing.as_mut().filter(|s| s.team().is_some()) {
+            // Each agent's own estimate, and its leaders around it.
+            let (agents, ring) = (plant.agents(), &self.ring);
+            let n = agents.agent_count();
+            sensing.advance_team(clock.step, n, |i| agents.law_state(i).position, |i| ring.lives(i));
+            if let Some(team) = sensing.team() {
+                self.agent_leaders.clear();
+                self.agent_leaders.extend((0..n).map(|i| self.leaders.around(team.estimate(i), clock.time)));
+            }
+        }
         self.estimate_now = estimate;
         self.leader_now = match estimate {
             Some(estimate) => self.leaders.around(estimate, clock.time),
             None => self.leaders.at(clock.time),
         };
         if self.plans() {
-            self.plan.make(&self.law, &self.ring, &self.leader_now, plant.agents(), clock.step, clock.time);
+            let leaders = (&self.leader_now, &self.agent_leaders[..]);
+            self.plan.make(&self.law, &self.ring, leaders, plant.agents(), clock.step, clock.time);
         }
     }
 
@@ -226,7 +243,8 @@ impl Pipeline {
         let n = plant.agents().agent_count();
         let run_law = stages == Stages::FromLaw;
         if run_law && self.plans() && self.plan.for_step(step, n).is_none() {
-            self.plan.make(&self.law, &self.ring, &self.leader_now, plant.agents(), step, time);
+            let leaders = (&self.leader_now, &self.agent_leaders[..]);
+            self.plan.make(&self.law, &self.ring, leaders, plant.agents(), step, time);
         }
         let Self {
             law,
@@ -239,6 +257,7 @@ impl Pipeline {
             delay,
             noise,
             leader_now: leaders,
+            agent_leaders,
             ring,
             safety,
             acting,
@@ -353,7 +372,8 @@ impl Pipeline {
                     }
                     tick.then(|| {
                         let believed = plant.agents().believed_state(i, &noise.draw(i));
-                        limits.saturate(law.evaluate(&slot, &believed, leaders).0, believed.speed, hold)
+                        let own = agent_leaders.get(i).unwrap_or(leaders);
+                        limits.saturate(law.evaluate(&slot, &believed, own).0, believed.speed, hold)
                     })
                 };
                 // 5. The controller's period and latency.
@@ -373,7 +393,8 @@ impl Pipeline {
                 // Held for the filter, with how far the agent is from its
                 // task (for its deadlock watch).
                 acting[i] = Some(command);
-                to_go[i] = (slot.point(leaders).position - plant.agents().law_state(i).position).norm();
+                let own = agent_leaders.get(i).unwrap_or(leaders);
+                to_go[i] = (slot.point(own).position - plant.agents().law_state(i).position).norm();
             } else {
                 actuate(plant, grip.as_ref(), limits, i, command, dt);
             }
@@ -428,6 +449,13 @@ impl Pipeline {
         self.sensing.as_ref().map(TargetSensing::view)
     }
 
+    /// Each agent's own estimate now, with per-agent fusion.
+    pub fn agent_estimates(&self) -> Option<crate::sim::metrics::AgentEstimates<'_>> {
+        let sensing = self.sensing.as_ref()?;
+        let team = sensing.team()?;
+        Some(crate::sim::metrics::AgentEstimates { positions: team.positions(), radio: sensing.radio_counts() })
+    }
+
     /// What the safety filter did to each agent's command in the last
     /// committed step (0 left alone, 1 changed, 2 no feasible command).
     pub fn safety_verdicts(&self) -> Option<&[u8]> {
@@ -448,7 +476,8 @@ impl Pipeline {
             .map(|i| {
                 let c = if self.ring.lives(i) {
                     let slot = if still { agents.fixed_slot(i) } else { self.ring.slot(i, time) };
-                    self.law.evaluate(&slot, &agents.law_state(i), &self.leader_now).0
+                    let leaders = self.agent_leaders.get(i).unwrap_or(&self.leader_now);
+                    self.law.evaluate(&slot, &agents.law_state(i), leaders).0
                 } else {
                     coast(agents.speed(i), dt)
                 };

@@ -305,6 +305,9 @@ pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>)
     if let Some(spec) = s.tracking {
         builder = builder.tracking(spec, s.seed);
     }
+    if let Some(radio) = s.communication {
+        builder = builder.communication(radio);
+    }
     if !s.events.is_empty() {
         builder = builder.events(s.events.clone(), s.on_failure, s.respace_rate);
     }
@@ -345,6 +348,9 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         .goal_law(goal_law(s))
         .timing(timing(s))
         .noise(noise(s), s.seed);
+    if let Some(radio) = s.communication {
+        plant = plant.communication(radio, s.obstacles.clone());
+    }
     if let Some(t) = &s.target {
         plant = plant.target(Path::Unicycle(t.track.clone()));
     }

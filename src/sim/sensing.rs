@@ -7,12 +7,19 @@
 //! The filter's prior is the world's `[target]` start, offset by one draw
 //! of `initial_sigma` (so the stated σ is how far off the team's belief
 //! really is), with that σ as its covariance.
+//!
+//! With `fusion = "local"` or `"ci"` there is no team filter: each agent
+//! keeps its own ([`TeamEstimates`]), and the team's estimate in the
+//! outputs is agent 0's.
 
+use super::team_estimates::{RadioCounts, TeamEstimates};
+use crate::comms::RadioSpec;
 use crate::formation::{Path, PointState};
 use crate::geometry::Vec2;
 use crate::rng::Rng;
 use crate::surveillance::FootprintTest;
-use crate::tracking::{Prior, TargetFilter, Tracker, TrackerConfig, TrackingSpec};
+use crate::tracking::{Fusion, Prior, TargetFilter, Tracker, TrackerConfig, TrackingSpec};
+use crate::world::Obstacle;
 
 /// The estimate at one step, as the outputs see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,13 +45,16 @@ impl EstimateView {
     }
 }
 
-/// Detections, the tracker and its noise stream.
+/// Detections, the tracker and its noise stream; or, with per-agent
+/// fusion, every agent's own.
 #[derive(Debug, Clone)]
 pub struct TargetSensing {
     tracker: Tracker,
     rng: Rng,
     target: Path,
     footprint: Option<FootprintTest>,
+    /// Each agent's own estimate (`fusion` "local" or "ci"; None: shared).
+    team: Option<TeamEstimates>,
 }
 
 /// The tracking stream for world seed `seed`, apart from every agent's.
@@ -71,7 +81,32 @@ impl TargetSensing {
         };
         let filter = TargetFilter::new(spec.model, spec.process_noise, spec.turn_noise, &prior);
         let config = TrackerConfig { detection: spec.detection, latency_steps: spec.latency_steps, dt };
-        Self { tracker: Tracker::new(config, filter), rng, target, footprint }
+        let team = match spec.fusion {
+            Fusion::Shared => None,
+            Fusion::Local => Some(TeamEstimates::new(config, filter.clone(), seed, None)),
+            Fusion::Intersection(criterion) => Some(TeamEstimates::new(config, filter.clone(), seed, Some(criterion))),
+        };
+        Self { tracker: Tracker::new(config, filter), rng, target, footprint, team }
+    }
+
+    /// The radio that carries each agent's estimate to the others
+    /// (`[communication]`, with `fusion = "ci"`), among `obstacles`.
+    pub fn radio(&mut self, spec: RadioSpec, obstacles: Vec<Obstacle>) {
+        if let Some(team) = &mut self.team {
+            team.radio(spec, obstacles);
+        }
+    }
+
+    /// Each agent's own estimate, with per-agent fusion.
+    #[must_use]
+    pub fn team(&self) -> Option<&TeamEstimates> {
+        self.team.as_ref()
+    }
+
+    /// The radio's traffic so far, with `fusion = "ci"`.
+    #[must_use]
+    pub fn radio_counts(&self) -> Option<RadioCounts> {
+        self.team.as_ref().and_then(TeamEstimates::radio_counts)
     }
 
     /// The true target's position at `time` (s).
@@ -87,28 +122,62 @@ impl TargetSensing {
         self.footprint.as_ref().is_some_and(|f| f.contains(target - position, heading))
     }
 
-    /// Makes room for the detections of `agents` agents in flight.
+    /// Makes room for the detections of `agents` agents in flight (and,
+    /// with per-agent fusion, their filters).
     pub fn reserve_for(&mut self, agents: usize) {
-        self.tracker.reserve_for(agents);
+        match &mut self.team {
+            Some(team) => team.ensure(agents),
+            None => self.tracker.reserve_for(agents),
+        }
     }
 
     /// Step `step`'s detections of the target at `target` by the agents in
-    /// `seen_by` (position, (sin θ, cos θ)), in agent order; returns the
-    /// estimate at that step's time.
-    pub fn sense(&mut self, step: u64, target: Vec2, seen_by: impl Iterator<Item = (Vec2, (f64, f64))>) -> PointState {
+    /// `seen_by` (index, position, (sin θ, cos θ)), in agent order; returns
+    /// the team's estimate at that step's time (None with per-agent fusion:
+    /// see [`advance_team`](Self::advance_team)).
+    pub fn sense(
+        &mut self,
+        step: u64,
+        target: Vec2,
+        seen_by: impl Iterator<Item = (usize, Vec2, (f64, f64))>,
+    ) -> Option<PointState> {
         let model = self.tracker.config().detection;
-        for (position, heading) in seen_by {
+        if let Some(team) = &mut self.team {
+            for (i, position, heading) in seen_by {
+                team.detect(i, step, position, heading, target, &model);
+            }
+            return None;
+        }
+        for (_, position, heading) in seen_by {
             if let Some(d) = model.detect(position, heading, target, &mut self.rng) {
                 self.tracker.take(step, d);
             }
         }
-        self.tracker.advance(step).point()
+        Some(self.tracker.advance(step).point())
     }
 
-    /// The estimate now, for the outputs.
+    /// With per-agent fusion, brings every agent's filter to `step` after
+    /// [`sense`](Self::sense): its own detections, then what the radio
+    /// brings (the `n` agents at `position(i)`, the live ones `alive(i)`).
+    pub fn advance_team(
+        &mut self,
+        step: u64,
+        n: usize,
+        position: impl Fn(usize) -> Vec2,
+        alive: impl Fn(usize) -> bool,
+    ) {
+        if let Some(team) = &mut self.team {
+            team.advance(step, n, position, alive);
+        }
+    }
+
+    /// The estimate now, for the outputs (agent 0's with per-agent fusion).
     #[must_use]
     pub fn view(&self) -> EstimateView {
-        let filter = self.tracker.estimate();
+        let filter = match self.team.as_ref().and_then(|t| t.tracker(0)) {
+            Some(own) => own.estimate(),
+            None => self.tracker.estimate(),
+        };
         let p = filter.position_covariance();
         EstimateView {
             point: filter.point(),

@@ -18,6 +18,7 @@ use adskalman::{CovarianceUpdateMethod, ObservationModel, StateAndCovariance};
 use nalgebra::{Const, Matrix2, SMatrix, SVector, U2, Vector2};
 
 use super::detection::{Detection, DetectionModel};
+use super::fusion::{Criterion, intersect};
 use super::model::{ConstantTurn, ConstantVelocity, MotionModel};
 use crate::formation::PointState;
 use crate::geometry::Vec2;
@@ -123,6 +124,24 @@ impl<const N: usize, M: MotionModel<N>> Ekf<N, M> {
     /// The motion model.
     pub fn model(&self) -> &M {
         &self.model
+    }
+
+    /// Fuses `other`, an estimate of the same target at the same time whose
+    /// correlation with this one is unknown, by covariance intersection
+    /// ([`fusion`](super::fusion)); false (and left as is) if either
+    /// covariance is not positive definite.
+    pub fn intersect(&mut self, other: &Self, criterion: Criterion) -> bool {
+        let model = &self.model;
+        let fused = intersect((&self.state, &self.covariance), (&other.state, &other.covariance), criterion, |b, a| {
+            model.difference(b, a)
+        });
+        match fused {
+            Some(f) => {
+                (self.state, self.covariance) = (f.state, f.covariance);
+                true
+            }
+            None => false,
+        }
     }
 }
 
@@ -282,6 +301,16 @@ impl TargetFilter {
             let (truth, _) = f.model().state_of_unicycle(position, heading, speed, turn_rate);
             f.nees(&truth).map(|n| (n, truth.len()))
         })
+    }
+
+    /// Covariance intersection with `other` (see [`Ekf::intersect`]);
+    /// false if the two are on different models.
+    pub fn intersect(&mut self, other: &Self, criterion: Criterion) -> bool {
+        match (self, other) {
+            (Self::ConstantVelocity(a), Self::ConstantVelocity(b)) => a.intersect(b, criterion),
+            (Self::ConstantTurn(a), Self::ConstantTurn(b)) => a.intersect(b, criterion),
+            _ => false,
+        }
     }
 
     /// The model's kind.

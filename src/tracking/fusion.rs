@@ -20,7 +20,7 @@
 //! ω is chosen to make P small: [`Criterion::Determinant`] minimises
 //! det P (the volume of the uncertainty ellipsoid; log det P is convex in
 //! ω), [`Criterion::Trace`] minimises tr P (the mean squared error; also
-//! convex). Both are found by golden-section search on [0, 1] to 1e-6
+//! convex). Both are found by golden-section search on [0, 1] to 1e-4
 //! in ω; ω = 0 or 1 (one estimate alone) when the other adds nothing.
 
 use nalgebra::{SMatrix, SVector};
@@ -43,8 +43,10 @@ pub struct Intersection<const N: usize> {
     pub weight: f64,
 }
 
-/// Golden-section search's tolerance on ω.
-const WEIGHT_TOLERANCE: f64 = 1e-6;
+/// Golden-section search's tolerance on ω (20 evaluations): near its
+/// minimum the criterion is flat in ω, so it is then within ~1e-8 of it
+/// relatively.
+const WEIGHT_TOLERANCE: f64 = 1e-4;
 
 /// The covariance intersection of (x_a, P_a) and (x_b, P_b) with ω chosen
 /// by `criterion`; `difference(b, a)` is b ⊖ a (angles wrapped). None when
@@ -58,7 +60,11 @@ pub fn intersect<const N: usize>(
 ) -> Option<Intersection<N>> {
     let info_a = a.1.cholesky()?.inverse();
     let info_b = b.1.cholesky()?.inverse();
-    let size = |w: f64| covariance_at(&info_a, &info_b, w).map_or(f64::INFINITY, |p| measure(&p, criterion));
+    let size = |w: f64| match criterion {
+        // log det P = −log det P⁻¹: the information's LDLᵀ, no inverse.
+        Criterion::Determinant => log_det(&(info_a * w + info_b * (1.0 - w))).map_or(f64::INFINITY, |d| -d),
+        Criterion::Trace => covariance_at(&info_a, &info_b, w).map_or(f64::INFINITY, |p| p.trace()),
+    };
     let weight = golden_minimum(size);
     let covariance = covariance_at(&info_a, &info_b, weight)?;
     let state = a.0 + covariance * (info_b * difference(b.0, a.0)) * (1.0 - weight);
@@ -76,6 +82,34 @@ fn covariance_at<const N: usize>(
     Some((p + p.transpose()) * 0.5)
 }
 
+/// ln det M of a symmetric positive definite M, from its LDLᵀ factors
+/// (det M = Π Dⱼ; no square roots); None if M is not positive definite.
+fn log_det<const N: usize>(m: &SMatrix<f64, N, N>) -> Option<f64> {
+    let mut l = SMatrix::<f64, N, N>::zeros();
+    let mut d = [0.0; N];
+    let mut product = 1.0;
+    for j in 0..N {
+        let mut dj = m[(j, j)];
+        for k in 0..j {
+            dj -= l[(j, k)] * l[(j, k)] * d[k];
+        }
+        if dj.is_nan() || dj <= 0.0 {
+            return None;
+        }
+        d[j] = dj;
+        product *= dj;
+        for i in j + 1..N {
+            let mut v = m[(i, j)];
+            for k in 0..j {
+                v -= l[(i, k)] * l[(j, k)] * d[k];
+            }
+            l[(i, j)] = v / dj;
+        }
+    }
+    Some(product.ln())
+}
+
+#[cfg(test)]
 /// What the criterion measures of a covariance: log det P (from its
 /// Cholesky factor, +∞ if not positive definite) or tr P.
 fn measure<const N: usize>(p: &SMatrix<f64, N, N>, criterion: Criterion) -> f64 {
@@ -206,13 +240,24 @@ mod tests {
     }
 
     #[test]
+    fn log_det_is_the_log_of_the_determinant() {
+        let mut rng = Rng::new(2);
+        for _ in 0..50 {
+            let m = spd(&mut rng);
+            assert!((log_det(&m).unwrap() - m.determinant().ln()).abs() < 1e-10);
+        }
+        assert!(log_det(&Matrix4::<f64>::zeros()).is_none());
+        assert!(log_det(&(-Matrix4::<f64>::identity())).is_none());
+    }
+
+    #[test]
     fn the_state_weighs_each_estimate_by_its_information() {
         // Two 2-D estimates, one sure along x, the other along y.
         let (xa, pa) = (Vector2::new(0.0, 0.0), Matrix2::new(0.01, 0.0, 0.0, 1.0));
         let (xb, pb) = (Vector2::new(1.0, 1.0), Matrix2::new(1.0, 0.0, 0.0, 0.01));
         let fused = intersect((&xa, &pa), (&xb, &pb), Criterion::Determinant, plain).unwrap();
         // Symmetric problem: ω = ½, and each axis taken mostly from the sure one.
-        assert!((fused.weight - 0.5).abs() < 1e-5, "{}", fused.weight);
+        assert!((fused.weight - 0.5).abs() < 1e-4, "{}", fused.weight);
         assert!(fused.state.x < 0.05 && fused.state.y > 0.95, "{:?}", fused.state);
         assert!(fused.covariance.determinant() < pa.determinant().min(pb.determinant()) * 4.0);
         // One estimate inside the other: the better one alone.

@@ -25,5 +25,6 @@ pub mod tracker;
 
 pub use detection::{Detection, DetectionModel, range_bearing};
 pub use filter::{Ekf, ModelKind, Prior, PriorSigma, TargetFilter, ellipse};
+pub use fusion::Criterion;
 pub use model::{ConstantTurn, ConstantVelocity, MotionModel};
-pub use tracker::{Tracker, TrackerConfig, TrackingSpec};
+pub use tracker::{Fusion, Tracker, TrackerConfig, TrackingSpec};

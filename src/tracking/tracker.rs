@@ -19,6 +19,38 @@ use std::collections::VecDeque;
 
 use super::detection::{Detection, DetectionModel};
 use super::filter::{ModelKind, PriorSigma, TargetFilter};
+use super::fusion::Criterion;
+
+/// Who fuses which detections (`[tracking] fusion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Fusion {
+    /// One filter for the team, fed every agent's detections.
+    #[default]
+    Shared,
+    /// Each agent its own filter on its own detections.
+    Local,
+    /// Each agent its own filter, fusing its neighbours' filters as the
+    /// radio brings them by covariance intersection.
+    Intersection(Criterion),
+}
+
+impl Fusion {
+    /// Whether each agent keeps its own estimate.
+    #[must_use]
+    pub fn per_agent(self) -> bool {
+        self != Self::Shared
+    }
+
+    /// `fusion`'s value in a world file.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Shared => "shared",
+            Self::Local => "local",
+            Self::Intersection(_) => "ci",
+        }
+    }
+}
 
 /// How the team tracks: the `[tracking]` table, resolved.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +65,8 @@ pub struct TrackingSpec {
     pub turn_noise: f64,
     /// How well the target's start is known.
     pub initial_sigma: PriorSigma,
+    /// One team filter, or one per agent.
+    pub fusion: Fusion,
 }
 
 /// What the tracker needs of a [`TrackingSpec`], and the step.
@@ -56,6 +90,9 @@ pub struct Tracker {
     estimate: TargetFilter,
     fused_count: u64,
     refused_count: u64,
+    /// Another agent's filter, predicted to the fused filter's step.
+    scratch: TargetFilter,
+    absorbed_count: u64,
 }
 
 impl Tracker {
@@ -67,9 +104,11 @@ impl Tracker {
             fused: prior.clone(),
             fused_step: 0,
             in_flight: VecDeque::new(),
+            scratch: prior.clone(),
             estimate: prior,
             fused_count: 0,
             refused_count: 0,
+            absorbed_count: 0,
         }
     }
 
@@ -106,13 +145,47 @@ impl Tracker {
                 }
             }
         }
+        self.refresh(step)
+    }
+
+    /// The estimate at `step`: the fused filter predicted there.
+    fn refresh(&mut self, step: u64) -> &TargetFilter {
         self.estimate.clone_from(&self.fused);
         // Step by step, as a filter fed on time would have predicted (the
         // constant-turn covariance over L·dt in one go is not the same).
         for _ in self.fused_step..step {
-            self.estimate.predict(dt);
+            self.estimate.predict(self.config.dt);
         }
         &self.estimate
+    }
+
+    /// Fuses another agent's filter, as it stood after `at_step` steps, into
+    /// the fused filter by covariance intersection (`criterion`), then
+    /// brings the estimate to `step` again (after [`advance`](Self::advance)
+    /// for `step`). The other filter is predicted to the fused filter's step
+    /// first; one newer than the fused filter (which has not yet taken the
+    /// detections of the steps between) is refused. Returns whether it was
+    /// fused.
+    pub fn absorb(&mut self, other: &TargetFilter, at_step: u64, criterion: Criterion, step: u64) -> bool {
+        if at_step > self.fused_step {
+            return false;
+        }
+        self.scratch.clone_from(other);
+        for _ in at_step..self.fused_step {
+            self.scratch.predict(self.config.dt);
+        }
+        let fused = self.fused.intersect(&self.scratch, criterion);
+        if fused {
+            self.absorbed_count += 1;
+            self.refresh(step);
+        }
+        fused
+    }
+
+    /// Other agents' filters fused so far.
+    #[must_use]
+    pub fn absorbed_count(&self) -> u64 {
+        self.absorbed_count
     }
 
     /// The estimate at the last [`advance`](Self::advance)'s step.

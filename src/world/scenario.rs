@@ -35,6 +35,9 @@ pub struct Scenario {
     pub target: Option<TargetSpec>,
     /// `[tracking]`: the team knows the target only by detecting it.
     pub tracking: Option<TrackingSpec>,
+    /// The radio carrying each agent's estimate (`[communication]`, with
+    /// `[tracking] fusion = "ci"`).
+    pub communication: Option<crate::comms::RadioSpec>,
     /// `[safety] filter = "cbf"`: the safety filter's settings (None: no filter).
     pub safety: Option<crate::safety::Settings>,
     pub leaders: Leaders,
@@ -235,6 +238,17 @@ impl Obstacle {
         }
     }
 
+    /// Whether the obstacle stands between `a` and `b` (cuts the segment).
+    #[must_use]
+    pub fn blocks(&self, a: Vec2, b: Vec2) -> bool {
+        match *self {
+            Obstacle::Circle { center, radius } => crate::geometry::segment_meets_disc(a, b, center, radius),
+            Obstacle::Box { center, half_extents, angle } => {
+                crate::geometry::segment_meets_box(a, b, center, half_extents, angle)
+            }
+        }
+    }
+
     /// Distance from `p` to the obstacle's surface, m (0 inside).
     #[must_use]
     pub fn gap(&self, p: Vec2) -> f64 {
@@ -300,6 +314,11 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "track_error_max",
     "track_error_rms",
     "track_lost_s",
+    "estimate_disagreement_max",
+    "estimate_disagreement_rms",
+    "messages_sent",
+    "messages_delivered",
+    "link_fraction",
     "filter_active",
     "filter_active_settled",
     "filter_infeasible",

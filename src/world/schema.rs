@@ -24,6 +24,7 @@ pub struct WorldFile {
     pub scenario: Option<Spanned<ScenarioSection>>,
     pub initial: Option<InitialSection>,
     pub tracking: Option<Spanned<TrackingSection>>,
+    pub communication: Option<Spanned<CommunicationSection>>,
     pub safety: Option<Spanned<SafetySection>>,
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
@@ -126,6 +127,25 @@ pub struct TrackingSection {
     /// deg/s², the constant-turn model's turn-rate noise.
     pub turn_noise_deg_s2: Option<Number>,
     pub initial_sigma: Option<Spanned<InitialSigmaSection>>,
+    /// `"shared"`, `"local"` or `"ci"`.
+    pub fusion: Option<Spanned<String>>,
+    /// `"determinant"` or `"trace"`: what covariance intersection minimises.
+    pub criterion: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommunicationSection {
+    /// m (topology "range").
+    pub range: Option<Number>,
+    pub drop: Option<Number>,
+    /// s, whole steps.
+    pub latency: Option<Number>,
+    /// s between an agent's broadcasts, whole steps.
+    pub period: Option<Number>,
+    /// `"range"` or `"complete"`.
+    pub topology: Option<Spanned<String>>,
+    pub line_of_sight: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]

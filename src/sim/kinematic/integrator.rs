@@ -118,8 +118,8 @@ impl Snapshot {
 /// The plant's side of the pipeline over one step of `dt`.
 pub(super) struct States<'a> {
     pub agents: &'a mut Agents,
-    /// The agents that see the target, by pose (reused each step).
-    pub seen: &'a mut Vec<(Vec2, (f64, f64))>,
+    /// The agents that see the target, by index and pose (reused each step).
+    pub seen: &'a mut Vec<(usize, Vec2, (f64, f64))>,
     pub safety_state: &'a Snapshot,
     pub target_path: Option<&'a Path>,
 }
@@ -148,10 +148,10 @@ impl Plant for States<'_> {
         for (i, (z, &trig)) in self.agents.state.iter().zip(&self.agents.trig).enumerate() {
             let p = z.position();
             if (i >= ring.len() || ring.can_see(i)) && sensing.sees(p, trig, target) {
-                seen.push((p, trig));
+                seen.push((i, p, trig));
             }
         }
-        Some(sensing.sense(step, target, seen.iter().copied()))
+        sensing.sense(step, target, seen.iter().copied())
     }
 
     fn target(&self, time: f64) -> Option<PointState> {

@@ -40,6 +40,7 @@ use super::ring::LiveRing;
 use super::safety::SafetyLayer;
 use super::sensing::{EstimateView, TargetSensing};
 use super::timing::{CommandDelay, ControlTiming};
+use crate::comms::RadioSpec;
 use crate::control::Controller;
 use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Leaders, Limits, Path, Slot};
 use crate::geometry::Vec2;
@@ -102,13 +103,15 @@ pub struct KinematicPlant {
     last_dt: f64,
     /// The step the events are applied in, s.
     event_dt: f64,
-    /// The agents that see the target, by pose (reused each step).
-    seen: Vec<(Vec2, (f64, f64))>,
+    /// The agents that see the target, by index and pose (reused each step).
+    seen: Vec<(usize, Vec2, (f64, f64))>,
     /// With `[safety]`: everyone's state at the step's start (the step
     /// updates the agents in place), which the filter reads, and the
     /// target's path.
     safety_state: Snapshot,
     target_path: Option<Path>,
+    /// The radio for per-agent estimates, until [`track`](Self::track) takes it.
+    radio: Option<(RadioSpec, Vec<Obstacle>)>,
 }
 
 impl KinematicPlant {
@@ -125,6 +128,7 @@ impl KinematicPlant {
                 goal_law: None,
                 own: None,
                 estimate_now: None,
+                agent_leaders: Vec::new(),
                 delay: CommandDelay::new(ControlTiming::default(), 0),
                 noise: NoiseStreams::new(SelfNoise::NONE, 0, 0),
                 sensing: None,
@@ -144,6 +148,7 @@ impl KinematicPlant {
             seen: Vec::new(),
             safety_state: Snapshot::default(),
             target_path: None,
+            radio: None,
         }
     }
 
@@ -231,6 +236,15 @@ impl KinematicPlant {
         self
     }
 
+    /// The radio that carries each agent's estimate to the others, among
+    /// `obstacles` (`[communication]`, for `[tracking] fusion = "ci"`). Set
+    /// it before [`track`](Self::track).
+    #[must_use]
+    pub fn communication(mut self, spec: RadioSpec, obstacles: Vec<Obstacle>) -> Self {
+        self.radio = Some((spec, obstacles));
+        self
+    }
+
     /// The team knows the target on `target` only by detecting it with
     /// `sensor` (`[tracking]`), from the world's `seed`, in steps of `dt`
     /// (s: every later [`step`](Self::step) must be this long); VL1 rides
@@ -238,6 +252,9 @@ impl KinematicPlant {
     /// detections, at the time now.
     pub fn track(&mut self, spec: &TrackingSpec, target: Path, sensor: Option<&Sensor>, seed: u64, dt: f64) {
         let mut sensing = TargetSensing::new(spec, target, sensor.map(FootprintTest::new), dt, seed);
+        if let Some((radio, obstacles)) = self.radio.take() {
+            sensing.radio(radio, obstacles);
+        }
         sensing.reserve_for(self.len());
         self.seen.reserve(self.len());
         self.pipeline.sensing = Some(sensing);
@@ -299,6 +316,12 @@ impl KinematicPlant {
     #[must_use]
     pub fn estimate(&self) -> Option<EstimateView> {
         self.pipeline.estimate()
+    }
+
+    /// Each agent's own estimate, with per-agent fusion.
+    #[must_use]
+    pub fn agent_estimates(&self) -> Option<crate::sim::metrics::AgentEstimates<'_>> {
+        self.pipeline.agent_estimates()
     }
 
     /// Detections, the tracker and its estimate, with tracking.

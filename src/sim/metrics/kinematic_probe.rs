@@ -225,6 +225,7 @@ impl KinematicProbe {
             active: (!still).then_some(ring.alive_mask()),
             target,
             estimate: plant.estimate(),
+            agent_estimates: plant.agent_estimates(),
             min_separation: self.proximity.min_separation(),
             obstacle_clearance,
             target_clearance,

@@ -18,7 +18,8 @@
 //! | `formation.rs` | distance and angle errors, convergence | `converged_at_s`, `distance_error_*`, `angle_error_*` |
 //! | `clearance.rs` | separation, clearance, penetration, contacts, near pairs | `min_separation`, `max_penetration`, `min_clearance_obstacles`, `min_clearance_target`, `contacts`, `near_pairs` |
 //! | `driving.rs` | saturation, slip, ground speed, traction, reversing | `saturation`, `max_slip`, `max_ground_speed`, `traction_limited`, `reversed` |
-//! | `tracking.rs` | the team's estimate against the target | `track_error_max`, `track_error_rms`, `track_lost_s` |
+//! | `tracking.rs` | the team's estimate (or the worst agent's) against the target | `track_error_max`, `track_error_rms`, `track_lost_s` |
+//! | `estimates.rs` | per-agent estimates: their disagreement, the radio's traffic | `estimate_disagreement_max`, `estimate_disagreement_rms`, `messages_sent`, `messages_delivered`, `link_fraction` |
 //! | `safety.rs` | the safety filter's verdicts | `filter_active`, `filter_active_settled`, `filter_infeasible`, `filter_deadlocks` |
 //! | `events.rs` | coverage around agents failing and joining | `events` |
 //! | `trajectory.rs` | the optional in-memory rows ([`TrajectoryRow`]) | |
@@ -49,6 +50,7 @@ mod clearance;
 mod counts;
 mod coverage;
 mod driving;
+mod estimates;
 mod events;
 mod formation;
 mod kinematic_probe;
@@ -62,13 +64,14 @@ pub use events::{EVENT_WINDOW_S, EventMetric};
 pub use formation::{ANGLE_TOLERANCE, DISTANCE_TOLERANCE};
 pub use kinematic_probe::KinematicProbe;
 pub use trajectory::TrajectoryRow;
-pub use view::{Headings, StepSink, StepView};
+pub use view::{AgentEstimates, Headings, StepSink, StepView};
 
 use arrival::ArrivalMetrics;
 use clearance::ClearanceMetrics;
 use counts::RunCounts;
 use coverage::CoverageMetrics;
 use driving::DrivingMetrics;
+use estimates::EstimateMetrics;
 use events::EventCoverage;
 use formation::FormationMetrics;
 pub use safety::InfeasibleAt;
@@ -102,6 +105,13 @@ pub struct Summary {
     pub track_error_max: Option<f64>,
     pub track_error_rms: Option<f64>,
     pub track_lost_s: Option<f64>,
+    /// With per-agent estimates (null with one shared filter).
+    pub estimate_disagreement_max: Option<f64>,
+    pub estimate_disagreement_rms: Option<f64>,
+    /// With `[communication]`.
+    pub messages_sent: Option<u64>,
+    pub messages_delivered: Option<u64>,
+    pub link_fraction: Option<f64>,
     pub filter_active: Option<f64>,
     pub filter_active_settled: Option<f64>,
     pub filter_infeasible: Option<u64>,
@@ -137,6 +147,7 @@ pub struct MetricsRecorder {
     clearance: ClearanceMetrics,
     driving: DrivingMetrics,
     tracking: TrackingMetrics,
+    estimates: EstimateMetrics,
     /// From the first view with the filter's verdicts (null without `[safety]`).
     safety: Option<SafetyFilterCounts>,
     events: EventCoverage,
@@ -160,6 +171,7 @@ impl MetricsRecorder {
             clearance: ClearanceMetrics::default(),
             driving: DrivingMetrics::default(),
             tracking: TrackingMetrics::default(),
+            estimates: EstimateMetrics::default(),
             safety: None,
             events: EventCoverage::default(),
             arrival: None,
@@ -244,7 +256,9 @@ impl MetricsRecorder {
         if settled {
             self.run.settled_agent_steps += live_agents;
         }
-        self.tracking.record(view.estimate, view.target, settled);
+        let live = |i: usize| view.active.is_none_or(|a| a.get(i).copied().unwrap_or(true));
+        self.tracking.record(view.estimate, view.agent_estimates.as_ref(), live, view.target, settled);
+        self.estimates.record(view.agent_estimates.as_ref(), live, settled);
         if let Some(a) = self.arrival.as_mut() {
             a.record(view.time, view.x, view.y);
         }
@@ -286,6 +300,11 @@ impl MetricsRecorder {
             track_error_max: self.tracking.track_error_max(),
             track_error_rms: self.tracking.track_error_rms(),
             track_lost_s: self.tracking.track_lost_s(self.dt),
+            estimate_disagreement_max: self.estimates.disagreement_max(),
+            estimate_disagreement_rms: self.estimates.disagreement_rms(),
+            messages_sent: self.estimates.radio().0,
+            messages_delivered: self.estimates.radio().1,
+            link_fraction: self.estimates.radio().2,
             filter_active: self.safety.and_then(|f| f.filter_active(run.agent_steps)),
             filter_active_settled: self.safety.and_then(|f| f.filter_active_settled(samples)),
             filter_infeasible: self.safety.map(|f| f.filter_infeasible()),

@@ -8,8 +8,10 @@
 //! | `track_error_max`, `track_error_rms` | max and root-mean-square of e over settled steps |
 //! | `track_lost_s` | settled steps with e above the ring's radius, × dt |
 //!
-//! All three are null without `[tracking]` (or a target).
+//! All three are null without `[tracking]` (or a target). With per-agent
+//! estimates (`fusion` "local" or "ci") e is the worst live agent's.
 
+use super::view::AgentEstimates;
 use crate::formation::PointState;
 use crate::sim::sensing::EstimateView;
 
@@ -34,12 +36,27 @@ impl Default for TrackingMetrics {
 }
 
 impl TrackingMetrics {
-    /// Takes one step's estimate and target, if it has both.
-    pub fn record(&mut self, estimate: Option<EstimateView>, target: Option<PointState>, settled: bool) {
+    /// Takes one step's estimate and target, if it has both; with per-agent
+    /// estimates (`agents`, the live ones `live(i)`), the worst of them.
+    pub fn record(
+        &mut self,
+        estimate: Option<EstimateView>,
+        agents: Option<&AgentEstimates<'_>>,
+        live: impl Fn(usize) -> bool,
+        target: Option<PointState>,
+        settled: bool,
+    ) {
         if let (Some(estimate), Some(target)) = (estimate, target) {
             self.tracked = true;
             if settled {
-                let e = (estimate.point.position - target.position).norm();
+                let t = target.position;
+                let e = match agents {
+                    Some(a) => {
+                        let live = a.positions.iter().enumerate().filter(|&(i, _)| live(i));
+                        live.map(|(_, p)| (p - t).norm()).fold(0.0, f64::max)
+                    }
+                    None => (estimate.point.position - t).norm(),
+                };
                 self.samples += 1;
                 self.max = self.max.max(e);
                 self.sq_sum += e * e;

@@ -8,7 +8,19 @@
 //! someone reads it.
 
 use crate::formation::{LeaderState, Leaders, PointState};
+use crate::geometry::Vec2;
 use crate::sim::sensing::EstimateView;
+use crate::sim::team_estimates::RadioCounts;
+
+/// With per-agent fusion: each agent's estimate of the target's position,
+/// by agent index, and the radio's traffic so far.
+#[derive(Debug, Clone, Copy)]
+pub struct AgentEstimates<'a> {
+    /// m
+    pub positions: &'a [Vec2],
+    /// None without `[communication]`.
+    pub radio: Option<RadioCounts>,
+}
 
 /// One step of a run as the recorder sees it; every slice is by agent index.
 #[derive(Debug, Clone, Copy)]
@@ -45,8 +57,11 @@ pub struct StepView<'a> {
     /// formation metric, only in contacts, slip and ground speed.
     pub active: Option<&'a [bool]>,
     pub target: Option<PointState>,
-    /// The team's estimate of the target, with `[tracking]`.
+    /// The team's estimate of the target, with `[tracking]` (agent 0's
+    /// with per-agent fusion).
     pub estimate: Option<EstimateView>,
+    /// Each agent's own estimate, with per-agent fusion.
+    pub agent_estimates: Option<AgentEstimates<'a>>,
     /// Smallest surface distance between agents, m (+∞ for one agent;
     /// negative: overlap, at most the deepest contact the solver resolved
     /// in the step).

@@ -11,6 +11,7 @@ use super::contacts::ContactCounter;
 use super::convert::vector;
 use super::no_slip::{NoSlip, yaw_grip};
 use super::proximity::Proximity;
+use crate::comms::RadioSpec;
 use crate::control::Controller;
 use crate::formation::{AgentState, Grip, Law, Leaders, Limits, Path, Slot};
 use crate::navigation::GoalLaw;
@@ -102,6 +103,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) timing: ControlTiming,
     pub(super) noise: (SelfNoise, u64),
     pub(super) tracking: Option<(TrackingSpec, u64)>,
+    pub(super) communication: Option<RadioSpec>,
     pub(super) events: Vec<Event>,
     pub(super) on_failure: FailurePolicy,
     pub(super) respace_rate: f64,
@@ -130,6 +132,7 @@ impl PhysicsPlantBuilder {
             timing: ControlTiming::default(),
             noise: (SelfNoise::NONE, 0),
             tracking: None,
+            communication: None,
             events: Vec::new(),
             on_failure: FailurePolicy::Hold,
             respace_rate: crate::world::validate::RESPACE_RATE_DEG_S.to_radians(),
@@ -225,6 +228,13 @@ impl PhysicsPlantBuilder {
     /// the estimate (default: the exact target). Needs a target.
     pub fn tracking(mut self, spec: TrackingSpec, seed: u64) -> Self {
         self.tracking = Some((spec, seed));
+        self
+    }
+
+    /// The radio that carries each agent's estimate to the others among the
+    /// builder's obstacles (`[communication]`, for `[tracking] fusion = "ci"`).
+    pub fn communication(mut self, spec: RadioSpec) -> Self {
+        self.communication = Some(spec);
         self
     }
 
@@ -385,6 +395,9 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
     }
     let sensing = b.tracking.zip(target.as_ref()).map(|((spec, seed), t)| {
         let mut sensing = TargetSensing::new(&spec, t.path.clone(), None, b.dt, seed);
+        if let Some(radio) = b.communication {
+            sensing.radio(radio, b.obstacles.clone());
+        }
         sensing.reserve_for(b.agents.len());
         sensing
     });
@@ -399,6 +412,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             goal_law: b.goal_law,
             own: b.own,
             estimate_now: None,
+            agent_leaders: Vec::new(),
             delay: CommandDelay::new(b.timing, b.agents.len()),
             noise: NoiseStreams::new(b.noise.0, b.noise.1, b.agents.len()),
             sensing,

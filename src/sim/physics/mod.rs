@@ -270,6 +270,7 @@ impl PhysicsPlant {
             active: (!self.pipeline.ring.is_still()).then_some(self.pipeline.ring.alive_mask()),
             target,
             estimate: self.pipeline.estimate(),
+            agent_estimates: self.pipeline.agent_estimates(),
             min_separation,
             obstacle_clearance,
             target_clearance,

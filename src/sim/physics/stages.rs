@@ -65,8 +65,8 @@ impl Plant for Bodies<'_> {
 
     fn detect(&mut self, sensing: &mut TargetSensing, _ring: &LiveRing, step: u64, _time: f64) -> Option<PointState> {
         let a = &*self.agents;
-        let seen = (0..a.handle.len()).filter(|&i| a.sees_target[i]).map(|i| (Vec2::new(a.x[i], a.y[i]), a.trig[i]));
-        self.target_position.map(|t| sensing.sense(step, t, seen))
+        let seen = (0..a.handle.len()).filter(|&i| a.sees_target[i]).map(|i| (i, Vec2::new(a.x[i], a.y[i]), a.trig[i]));
+        self.target_position.and_then(|t| sensing.sense(step, t, seen))
     }
 
     fn target(&self, time: f64) -> Option<PointState> {

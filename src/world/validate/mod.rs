@@ -15,7 +15,8 @@
 //! | `navigation.rs` | `[navigation]`, `[scenario]`, `[initial] jitter`: a task of goals instead of a formation |
 //! | `feasibility.rs` | eq. (10) when the agents ring a target |
 //! | `initial.rs` | `[initial]`: poses given or drawn from the seed |
-//! | `tracking.rs` | `[tracking]`: detections, model, prior |
+//! | `tracking.rs` | `[tracking]`: detections, model, prior, fusion |
+//! | `communication.rs` | `[communication]`: the radio that carries the agents' estimates for `fusion = "ci"` |
 //! | `obstacle.rs` | `[[obstacle]]`: boxes and circles |
 //! | `safety.rs` | `[safety]`: the collision filter |
 //! | `expect.rs` | `[expect]`: bounds on the summary |
@@ -25,7 +26,7 @@
 //! checks is part of the output: `[world]` (duration, dt, seed,
 //! settle_time, record_every), `[agent]`, `[controller]` (gains, then period
 //! and latency), `[target]`, `[formation]` (leaders, slots or ring), eq. (10),
-//! `[initial]`, `[tracking]` — or, for a navigation task, `[navigation]` and
+//! `[initial]`, `[tracking]`, `[communication]` — or, for a navigation task, `[navigation]` and
 //! `[scenario]` with their starts — the number of obstacles, `[safety]`, each
 //! obstacle, `[expect]`, the formation's `on_failure` and respace rate,
 //! `[[event]]`; last the bounds on the whole run: commands in flight under
@@ -35,6 +36,7 @@
 //! `world/limits.rs` and are re-exported here.
 
 mod agent;
+mod communication;
 mod controller;
 mod events;
 mod expect;
@@ -51,6 +53,7 @@ mod tracking;
 use toml::Spanned;
 
 use self::agent::resolve_agent;
+use self::communication::resolve_communication;
 use self::controller::{resolve_controller, resolve_grip, resolve_timing};
 use self::events::resolve_events;
 use self::expect::resolve_expect;
@@ -67,6 +70,7 @@ use super::error::Source;
 use super::scenario::Scenario;
 use super::schema::WorldFile;
 
+pub use self::communication::COMMUNICATION_DEFAULTS;
 pub use self::formation::RESPACE_RATE_DEG_S;
 pub use self::rules::Rule;
 pub use self::safety::SAFETY_DEFAULTS;
@@ -119,7 +123,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
     let grip = resolve_grip(&c, &file.controller)?;
     let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;
     let target = file.target.as_ref().map(|t| resolve_target(&c, t)).transpose()?;
-    let (leaders, slots, ring, initial, navigation, on_failure, respace_rate, tracking);
+    let (leaders, slots, ring, initial, navigation, on_failure, respace_rate, tracking, communication);
     match (&file.formation, navigating) {
         (Some(_), true) => {
             let span = file.navigation.as_ref().map(Spanned::span).or(file.scenario.as_ref().map(Spanned::span));
@@ -147,6 +151,8 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
                 .as_ref()
                 .map(|t| resolve_tracking(&c, t, target.as_ref(), formation, dt, slots.len()))
                 .transpose()?;
+            let tracked = tracking.as_ref().zip(file.tracking.as_ref());
+            communication = resolve_communication(&c, file.communication.as_ref(), tracked, dt)?;
             (on_failure, respace_rate) = resolve_failure_policy(&c, formation.get_ref())?;
             navigation = None;
         }
@@ -154,6 +160,14 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
             if let Some(t) = &file.tracking {
                 return Err(c.fail(t.span(), "tracking", "[tracking] needs a [formation] riding on the target"));
             }
+            if let Some(t) = &file.communication {
+                return Err(c.fail(
+                    t.span(),
+                    "communication",
+                    "[communication] carries estimates of a target: it needs a [formation] with [tracking]",
+                ));
+            }
+            communication = None;
             let task = resolve_navigation(&c, file, &agent, seed)?;
             (leaders, slots, initial) = (task.leaders, task.slots, task.initial);
             (ring, tracking, navigation) = (None, None, Some(task.navigation));
@@ -220,6 +234,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         control_latency_steps,
         target,
         tracking,
+        communication,
         safety,
         leaders,
         slots,

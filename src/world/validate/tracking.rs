@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use toml::Spanned;
 
 use super::rules::{Checker, Result, deg};
-use crate::tracking::{DetectionModel, ModelKind, PriorSigma, TrackingSpec};
+use crate::tracking::{Criterion, DetectionModel, Fusion, ModelKind, PriorSigma, TrackingSpec};
 use crate::world::limits::MAX_COMMANDS_IN_FLIGHT;
 use crate::world::scenario::TargetSpec;
 use crate::world::schema::{self, Number};
@@ -22,6 +22,7 @@ pub const TRACKING_DEFAULTS: TrackingSpec = TrackingSpec {
     process_noise: 0.5,
     turn_noise: 5.0 * PI / 180.0,
     initial_sigma: PriorSigma { position: 0.5, heading: 5.0 * PI / 180.0, speed: 0.2, turn_rate: 1.0 * PI / 180.0 },
+    fusion: Fusion::Shared,
 };
 
 pub(super) fn resolve_tracking(
@@ -108,6 +109,7 @@ pub(super) fn resolve_tracking(
             }
         }
     };
+    let fusion = resolve_fusion(c, t)?;
     Ok(TrackingSpec {
         detection: DetectionModel { range_sigma, bearing_sigma, drop },
         latency_steps,
@@ -115,5 +117,48 @@ pub(super) fn resolve_tracking(
         process_noise,
         turn_noise,
         initial_sigma,
+        fusion,
     })
+}
+
+/// `fusion` ("shared", "local" or "ci") and, for "ci", `criterion`
+/// ("determinant", the default, or "trace").
+fn resolve_fusion(c: &Checker<'_>, t: &schema::TrackingSection) -> Result<Fusion> {
+    let criterion = match &t.criterion {
+        None => Criterion::Determinant,
+        Some(s) => match s.get_ref().as_str() {
+            "determinant" => Criterion::Determinant,
+            "trace" => Criterion::Trace,
+            other => {
+                return Err(c.fail(
+                    s.span(),
+                    "tracking.criterion",
+                    format!("expected \"determinant\" or \"trace\", got \"{other}\""),
+                ));
+            }
+        },
+    };
+    let fusion = match &t.fusion {
+        None => Fusion::Shared,
+        Some(f) => match f.get_ref().as_str() {
+            "shared" => Fusion::Shared,
+            "local" => Fusion::Local,
+            "ci" => Fusion::Intersection(criterion),
+            other => {
+                return Err(c.fail(
+                    f.span(),
+                    "tracking.fusion",
+                    format!("expected \"shared\", \"local\" or \"ci\", got \"{other}\""),
+                ));
+            }
+        },
+    };
+    if let (Some(s), false) = (&t.criterion, matches!(fusion, Fusion::Intersection(_))) {
+        return Err(c.fail(
+            s.span(),
+            "tracking.criterion",
+            "a criterion weighs covariance intersection: set fusion = \"ci\"",
+        ));
+    }
+    Ok(fusion)
 }

@@ -1,0 +1,178 @@
+//! Each agent's own estimate of the target (`[tracking] fusion = "local"`
+//! or `"ci"`), in place of the team's one filter.
+//!
+//! Every agent runs the team filter's model on its own: it starts from the
+//! same prior (the team's briefing: the world's target start, off by one
+//! draw of `initial_sigma`), takes only its own detections, drawn from its
+//! own stream (seeded from the world's seed and its index alone, so its
+//! draws do not depend on N), and, with `ci`, fuses by covariance
+//! intersection each neighbour's filter the radio ([`crate::comms`])
+//! brings. What an agent broadcasts is its *fused* filter (the one that
+//! has taken its detections up to the detection latency), with the step it
+//! stands at; the receiver predicts it to its own fused filter's step and
+//! intersects the two, so the detections in flight are never fused twice
+//! by one filter and the time stamps agree. Its estimate now is its fused
+//! filter predicted to the step, as for the shared filter.
+//!
+//! The spin phase of the leaders comes from the shared clock: every agent
+//! knows the time exactly (a team on GNSS or a synchronised network).
+
+use crate::comms::{Delivery, Radio, RadioSpec};
+use crate::formation::PointState;
+use crate::geometry::Vec2;
+use crate::rng::Rng;
+use crate::tracking::{Criterion, DetectionModel, TargetFilter, Tracker, TrackerConfig};
+use crate::world::Obstacle;
+
+/// A broadcast: the sender's fused filter and the step it stands at.
+type Broadcast = (TargetFilter, u64);
+
+/// Every agent's tracker, detection stream and estimate, and the radio.
+#[derive(Debug, Clone)]
+pub struct TeamEstimates {
+    config: TrackerConfig,
+    prior: TargetFilter,
+    seed: u64,
+    trackers: Vec<Tracker>,
+    streams: Vec<Rng>,
+    /// Each agent's estimate of the target's position now, m.
+    positions: Vec<Vec2>,
+    /// With `ci`: what the radio brings is fused by this criterion.
+    criterion: Option<Criterion>,
+    radio: Option<Radio<Broadcast>>,
+    obstacles: Vec<Obstacle>,
+}
+
+/// The detection stream of agent `i` for world seed `seed`.
+fn stream(seed: u64, i: usize) -> Rng {
+    let mut mixer = Rng::new(seed ^ 0x6465_7465_6374_0000);
+    let base = mixer.next_u64();
+    let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+    Rng::new(agent.next_u64())
+}
+
+impl TeamEstimates {
+    /// Per-agent filters starting at `prior`, with detections as `config`
+    /// says, from the world's `seed`; `criterion` fuses neighbours'
+    /// filters (None: each agent alone).
+    #[must_use]
+    pub fn new(config: TrackerConfig, prior: TargetFilter, seed: u64, criterion: Option<Criterion>) -> Self {
+        Self {
+            config,
+            prior,
+            seed,
+            trackers: Vec::new(),
+            streams: Vec::new(),
+            positions: Vec::new(),
+            criterion,
+            radio: None,
+            obstacles: Vec::new(),
+        }
+    }
+
+    /// The radio that carries the agents' filters to each other, among
+    /// `obstacles` (for its line of sight).
+    pub fn radio(&mut self, spec: RadioSpec, obstacles: Vec<Obstacle>) {
+        self.radio = Some(Radio::new(spec, self.seed));
+        self.obstacles = obstacles;
+    }
+
+    /// Filters for agents up to `n` (a newcomer starts from the prior).
+    pub fn ensure(&mut self, n: usize) {
+        while self.trackers.len() < n {
+            let i = self.trackers.len();
+            let mut tracker = Tracker::new(self.config, self.prior.clone());
+            tracker.reserve_for(1);
+            self.trackers.push(tracker);
+            self.streams.push(stream(self.seed, i));
+            self.positions.push(self.prior.point().position);
+        }
+    }
+
+    /// Agent `i`'s detection of the target at `target` from `position` with
+    /// heading (sin θ, cos θ), taken at `step`.
+    pub fn detect(
+        &mut self,
+        i: usize,
+        step: u64,
+        position: Vec2,
+        heading: (f64, f64),
+        target: Vec2,
+        model: &DetectionModel,
+    ) {
+        self.ensure(i + 1);
+        if let Some(d) = model.detect(position, heading, target, &mut self.streams[i]) {
+            self.trackers[i].take(step, d);
+        }
+    }
+
+    /// Brings every filter of the `n` agents to `step`: each fuses its own
+    /// detections that arrive now; then, with `ci`, the live agents
+    /// (`alive(i)`, at `position(i)`) broadcast and fuse what arrives.
+    pub fn advance(&mut self, step: u64, n: usize, position: impl Fn(usize) -> Vec2, alive: impl Fn(usize) -> bool) {
+        self.ensure(n);
+        for tracker in &mut self.trackers {
+            tracker.advance(step);
+        }
+        if let (Some(radio), Some(criterion)) = (self.radio.as_mut(), self.criterion) {
+            let trackers = &mut self.trackers;
+            let obstacles = &self.obstacles;
+            let blocked = |a: Vec2, b: Vec2| obstacles.iter().any(|o| o.blocks(a, b));
+            radio.broadcast(step, n, &position, &alive, blocked, |i| {
+                let (filter, at) = trackers[i].fused();
+                (filter.clone(), at)
+            });
+            radio.deliver(step, |d: Delivery, (filter, at): &Broadcast| {
+                if alive(d.receiver) {
+                    trackers[d.receiver].absorb(filter, *at, criterion, step);
+                }
+            });
+        }
+        for (p, tracker) in self.positions.iter_mut().zip(&self.trackers) {
+            *p = tracker.estimate().point().position;
+        }
+    }
+
+    /// Agent `i`'s estimate of the target now.
+    #[must_use]
+    pub fn estimate(&self, i: usize) -> PointState {
+        self.trackers.get(i).map_or_else(|| self.prior.point(), |t| t.estimate().point())
+    }
+
+    /// Agent `i`'s tracker.
+    #[must_use]
+    pub fn tracker(&self, i: usize) -> Option<&Tracker> {
+        self.trackers.get(i)
+    }
+
+    /// Each agent's estimate of the target's position now, m.
+    #[must_use]
+    pub fn positions(&self) -> &[Vec2] {
+        &self.positions
+    }
+
+    /// The radio, with `ci`.
+    #[must_use]
+    pub fn radio_counts(&self) -> Option<RadioCounts> {
+        self.radio.as_ref().map(|r| RadioCounts {
+            sent: r.sent(),
+            delivered: r.delivered(),
+            link_fraction: r.link_fraction(),
+        })
+    }
+
+    /// Detections fused by every agent's own filter so far.
+    #[must_use]
+    pub fn detections_fused(&self) -> u64 {
+        self.trackers.iter().map(Tracker::fused_count).sum()
+    }
+}
+
+/// The radio's traffic so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RadioCounts {
+    pub sent: u64,
+    pub delivered: u64,
+    /// The share of live agent pairs linked, averaged over the broadcast steps.
+    pub link_fraction: Option<f64>,
+}

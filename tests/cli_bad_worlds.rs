@@ -80,6 +80,12 @@ fn specific_mistakes_name_their_key() {
         ("deep-nesting-arrays.toml", "nest"),
         ("naive-ring-too-large.toml", "formation.agents"),
         ("paper-ring-too-large.toml", "more than 10000 agents"),
+        ("fusion-unknown.toml", "tracking.fusion"),
+        ("fusion-ci-without-radio.toml", "add a [communication] table"),
+        ("communication-without-ci.toml", "`communication`"),
+        ("communication-drop-one.toml", "communication.drop"),
+        ("communication-complete-with-range.toml", "communication.range"),
+        ("criterion-without-ci.toml", "tracking.criterion"),
     ];
     for (file, key) in cases {
         let path = dir.join(file);

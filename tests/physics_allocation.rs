@@ -248,6 +248,9 @@ fn shared_steps_allocate_nothing_on_any_thread() {
         }
         (ALLOCATIONS.load(Ordering::Relaxed) - before, (near_pairs, recorder.summary().near_pairs))
     });
+    // The pool's threads count no more (they may outlive this test a while).
+    pool.broadcast(|_| COUNTED.with(|c| c.set(false)));
+    COUNTED.with(|c| c.set(false));
     println!("kinematic plant, {n} agents on 2 threads: {allocations} allocations in 200 steps");
     assert_eq!(near_pairs.0, near_pairs.1, "no new near pair while counting");
     assert_eq!(allocations, 0, "a shared step allocates");

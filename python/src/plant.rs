@@ -5,7 +5,7 @@
 
 use vigil::control::{Controller, TeamView};
 use vigil::formation::{AgentState, Controls, LeaderState, PointState};
-use vigil::sim::run::{kinematic_plant_with, physics_plant_with};
+use vigil::sim::run::{check_controller, kinematic_plant_with, physics_plant_with};
 use vigil::sim::{KinematicPlant, KinematicProbe, PhysicsPlant, PlantKind, StepSink, StepView};
 use vigil::world::Scenario;
 
@@ -45,6 +45,7 @@ impl Plant {
                 ),
             },
             PlantKind::Kinematic => {
+                check_controller(scenario, controller.is_some()).map_err(|e| format!("cannot build the plant: {e}"))?;
                 let (plant, probe) = kinematic_plant_with(scenario, controller);
                 Plant::Kinematic { plant: Box::new(plant), probe: Box::new(probe), dt: scenario.dt }
             }

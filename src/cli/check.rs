@@ -119,7 +119,35 @@ pub fn check(path: &Path, json: bool) -> Result<ExitCode, CliError> {
                 p.speed,
                 angle_deg(p.turn_rate)
             );
+            match t.fusion {
+                crate::tracking::Fusion::Shared => say!(out, "  fusion: one shared filter for the team"),
+                crate::tracking::Fusion::Local => {
+                    say!(out, "  fusion: each agent its own filter, on its own detections")
+                }
+                crate::tracking::Fusion::Intersection(c) => {
+                    say!(
+                        out,
+                        "  fusion: each agent its own filter, fusing its neighbours' by covariance intersection ({c:?})"
+                    )
+                }
+            }
         }
+    }
+    if let Some(r) = &s.communication {
+        let topology = match r.topology {
+            crate::comms::Topology::Range(range) => format!("within {range} m"),
+            crate::comms::Topology::Complete => "every pair".to_owned(),
+        };
+        say!(
+            out,
+            "  radio: {topology}{}, {} % lost, {} s late ({} steps), a broadcast every {} s ({} steps)",
+            if r.line_of_sight { ", line of sight" } else { "" },
+            r.drop * 100.0,
+            time_text(r.latency_steps as f64 * s.dt),
+            r.latency_steps,
+            time_text(r.period_steps as f64 * s.dt),
+            r.period_steps
+        );
     }
     match &s.safety {
         None => say!(out, "  safety filter: none (the law's commands act as they are)"),

@@ -8,7 +8,11 @@
 //! joins, and `agent = estimate` rows give the team's estimate of the
 //! target: its position, heading, speed and turn rate, and in
 //! `position_sigma` the semi-major axis of its 1σ position ellipse (m);
-//! the column is empty in the other rows. With `[safety] filter = "cbf"`
+//! the column is empty in the other rows. With per-agent estimates
+//! (`[tracking] fusion = "local"` or `"ci"`) a column `estimate_error`
+//! follows it: each agent's own estimate's distance from the target (m),
+//! empty in the target's and the estimate's rows (the estimate's rows are
+//! agent 0's). With `[safety] filter = "cbf"`
 //! a last column `filtered` joins: 0 where the safety filter left the
 //! agent's command alone that step, 1 where it changed it, 2 where no
 //! command met every barrier (the braking fallback); empty in the target's
@@ -27,6 +31,8 @@ use crate::sim::{Observer, StepView};
 pub const HEADER: &str = "t,agent,x,y,heading_deg,speed,turn_rate_deg_s,accel,e_dist,e_angle_deg,sees_target\n";
 /// The column that joins with `[tracking]`.
 pub const TRACKING_COLUMN: &str = "position_sigma";
+/// The column that joins with per-agent estimates.
+pub const ESTIMATE_ERROR_COLUMN: &str = "estimate_error";
 /// The column that joins with `[safety]`.
 pub const SAFETY_COLUMN: &str = "filtered";
 
@@ -35,6 +41,8 @@ pub const SAFETY_COLUMN: &str = "filtered";
 pub struct Columns {
     /// `position_sigma` and the estimate's rows (`[tracking]`).
     pub tracking: bool,
+    /// `estimate_error` (per-agent estimates).
+    pub estimate_error: bool,
     /// `filtered` (`[safety]`).
     pub filtered: bool,
 }
@@ -43,7 +51,11 @@ impl Columns {
     /// The columns `scenario`'s trajectory has.
     #[must_use]
     pub fn of(scenario: &crate::world::Scenario) -> Self {
-        Self { tracking: scenario.tracking.is_some(), filtered: scenario.safety.is_some() }
+        Self {
+            tracking: scenario.tracking.is_some(),
+            estimate_error: scenario.tracking.is_some_and(|t| t.fusion.per_agent()),
+            filtered: scenario.safety.is_some(),
+        }
     }
 }
 
@@ -54,6 +66,8 @@ pub struct TrajectoryCsv {
     line: String,
     /// "," when the tracking column is there: the other rows' empty cell.
     tracking_cell: &'static str,
+    /// "," when the estimate error's column is there: the target's and estimate's empty cell.
+    estimate_error_cell: &'static str,
     /// "," when the filter's column is there: the target's and estimate's empty cell.
     filtered_cell: &'static str,
 }
@@ -66,6 +80,9 @@ impl TrajectoryCsv {
         if columns.tracking {
             header = format!("{header},{TRACKING_COLUMN}");
         }
+        if columns.estimate_error {
+            header = format!("{header},{ESTIMATE_ERROR_COLUMN}");
+        }
         if columns.filtered {
             header = format!("{header},{SAFETY_COLUMN}");
         }
@@ -76,6 +93,7 @@ impl TrajectoryCsv {
             path: path.to_owned(),
             line: String::with_capacity(256),
             tracking_cell: cell(columns.tracking),
+            estimate_error_cell: cell(columns.estimate_error),
             filtered_cell: cell(columns.filtered),
         })
     }
@@ -135,6 +153,18 @@ impl Observer for TrajectoryCsv {
                 Num(v.angle_error[i].to_degrees()),
                 self.tracking_cell,
             );
+            if !self.estimate_error_cell.is_empty() {
+                let error = match (v.agent_estimates, &v.target) {
+                    (Some(e), Some(t)) => e.positions.get(i).map(|p| (p - t.position).norm()),
+                    _ => None,
+                };
+                match error {
+                    Some(e) => {
+                        let _ = write!(self.line, ",{}", Num(e));
+                    }
+                    None => self.line.push(','),
+                }
+            }
             if !self.filtered_cell.is_empty() {
                 let code = v.filtered.and_then(|f| f.get(i)).copied().unwrap_or(0);
                 let _ = write!(self.line, ",{code}");
@@ -150,13 +180,14 @@ impl Observer for TrajectoryCsv {
             let turn_rate = target.turn_rate();
             let _ = writeln!(
                 self.line,
-                "{t},target,{},{},{},{},{},0,,,{}{}",
+                "{t},target,{},{},{},{},{},0,,,{}{}{}",
                 Num(target.position.x),
                 Num(target.position.y),
                 Num(crate::geometry::wrap_angle(target.heading).to_degrees()),
                 Num(speed),
                 Num(turn_rate.to_degrees()),
                 self.tracking_cell,
+                self.estimate_error_cell,
                 self.filtered_cell,
             );
             self.file
@@ -168,13 +199,14 @@ impl Observer for TrajectoryCsv {
             let p = estimate.point;
             let _ = writeln!(
                 self.line,
-                "{t},estimate,{},{},{},{},{},0,,,,{}{}",
+                "{t},estimate,{},{},{},{},{},0,,,,{}{}{}",
                 Num(p.position.x),
                 Num(p.position.y),
                 Num(crate::geometry::wrap_angle(p.heading).to_degrees()),
                 Num(estimate.speed),
                 Num(estimate.turn_rate.to_degrees()),
                 Num(estimate.position_sigma()),
+                self.estimate_error_cell,
                 self.filtered_cell,
             );
             self.file

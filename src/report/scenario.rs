@@ -113,6 +113,27 @@ pub fn scenario_json(s: &Scenario) -> Value {
                 "speed": t.initial_sigma.speed,
                 "turn_rate_deg_s": t.initial_sigma.turn_rate.to_degrees(),
             },
+            "fusion": t.fusion.name(),
+            "criterion": match t.fusion {
+                crate::tracking::Fusion::Intersection(c) => Some(format!("{c:?}").to_lowercase()),
+                _ => None,
+            },
+        })),
+        "communication": s.communication.map(|r| json!({
+            "topology": match r.topology {
+                crate::comms::Topology::Range(_) => "range",
+                crate::comms::Topology::Complete => "complete",
+            },
+            "range": match r.topology {
+                crate::comms::Topology::Range(range) => Some(range),
+                crate::comms::Topology::Complete => None,
+            },
+            "drop": r.drop,
+            "latency": r.latency_steps as f64 * s.dt,
+            "latency_steps": r.latency_steps,
+            "period": r.period_steps as f64 * s.dt,
+            "period_steps": r.period_steps,
+            "line_of_sight": r.line_of_sight,
         })),
         "formation": {
             "path": path,

@@ -273,6 +273,7 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
 /// The physics plant for a scenario, driven by `controller` in place of
 /// the scenario's law when given.
 pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>) -> Result<PhysicsPlant, BuildError> {
+    check_controller(s, controller.is_some())?;
     let a = &s.agent;
     let mut builder = PhysicsPlant::builder(s.leaders.clone(), s.law, a.limits)
         .body(AgentBody {
@@ -318,6 +319,18 @@ pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>)
         builder = builder.controller(controller, sensing_range(s));
     }
     builder.build()
+}
+
+/// Whether `s` can be driven by a controller of your own (`own`): not with
+/// per-agent estimates, since the controller's view carries one.
+///
+/// # Errors
+/// [`BuildError::ControllerWithAgentEstimates`].
+pub fn check_controller(s: &Scenario, own: bool) -> Result<(), BuildError> {
+    if own && s.tracking.is_some_and(|t| t.fusion.per_agent()) {
+        return Err(BuildError::ControllerWithAgentEstimates);
+    }
+    Ok(())
 }
 
 /// The kinematic plant for a scenario, with the probe that measures it.
@@ -450,6 +463,7 @@ pub fn run_with(
             })
         }
         PlantKind::Kinematic => {
+            check_controller(scenario, controller.is_some()).map_err(RunError::Build)?;
             let (mut plant, mut probe) = kinematic_plant_with(scenario, controller);
             // A copy records t = 0, so the probe's own contact bookkeeping
             // starts with the first step, as the physics plant's does.

@@ -47,6 +47,9 @@ pub enum BuildError {
     Obstacle { index: usize },
     /// Tracking was asked for without a target to track.
     TrackingWithoutTarget,
+    /// A controller of your own with per-agent estimates: its view carries
+    /// one estimate of the target.
+    ControllerWithAgentEstimates,
 }
 
 impl fmt::Display for BuildError {
@@ -56,6 +59,11 @@ impl fmt::Display for BuildError {
             Self::Sensor(e) => write!(f, "sensor: {e}"),
             Self::Obstacle { index } => write!(f, "obstacle {index}: sizes must be positive"),
             Self::TrackingWithoutTarget => write!(f, "tracking needs a target"),
+            Self::ControllerWithAgentEstimates => write!(
+                f,
+                "a controller of your own reads one estimate of the target; [tracking] fusion = \"local\" or \"ci\" \
+                 gives each agent its own (not supported together yet: use fusion = \"shared\")"
+            ),
         }
     }
 }

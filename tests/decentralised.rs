@@ -181,3 +181,42 @@ fn a_controller_of_your_own_is_refused_with_per_agent_estimates() {
     .unwrap_err();
     assert!(e.to_string().contains("one estimate of the target"), "{e}");
 }
+
+/// The shipped study (`studies/radio-range.toml`): for every loss, coverage
+/// rises and the agents' disagreement falls as the radio reaches farther;
+/// below the ring's spacing (5 m) the target is lost, past it kept.
+#[test]
+fn the_radio_range_study_is_monotone_in_range() {
+    let dir = std::env::temp_dir().join(format!("vigil-radio-range-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let study = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/radio-range.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vigil"))
+        .args(["sweep", study.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.join("aggregate.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name}"));
+    let (drop, range) = (column("communication.drop"), column("communication.range"));
+    let (coverage, apart) = (column("coverage_settled_mean"), column("estimate_disagreement_rms_mean"));
+    let mut by_drop: std::collections::BTreeMap<String, Vec<(f64, f64, f64)>> = Default::default();
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        let value = |k: usize| cells[k].parse::<f64>().unwrap();
+        by_drop.entry(cells[drop].to_owned()).or_default().push((value(range), value(coverage), value(apart)));
+    }
+    assert_eq!(by_drop.len(), 4);
+    for (loss, points) in &by_drop {
+        for pair in points.windows(2) {
+            let ((r0, c0, d0), (r1, c1, d1)) = (pair[0], pair[1]);
+            assert!(r1 > r0);
+            assert!(c1 >= c0 - 0.01, "drop {loss}: coverage {c0} at {r0} m, {c1} at {r1} m");
+            assert!(d1 <= d0 * 1.05, "drop {loss}: disagreement {d0} at {r0} m, {d1} at {r1} m");
+        }
+        let (short, long) = (points[0], points[points.len() - 1]);
+        assert!(short.1 < 0.1 && long.1 > 0.95, "drop {loss}: {short:?} … {long:?}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

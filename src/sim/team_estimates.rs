@@ -41,6 +41,8 @@ pub struct TeamEstimates {
     criterion: Option<Criterion>,
     radio: Option<Radio<Broadcast>>,
     obstacles: Vec<Obstacle>,
+    /// Scratch: which agents fused something this step.
+    heard: Vec<bool>,
 }
 
 /// The detection stream of agent `i` for world seed `seed`.
@@ -67,6 +69,7 @@ impl TeamEstimates {
             criterion,
             radio: None,
             obstacles: Vec::new(),
+            heard: Vec::new(),
         }
     }
 
@@ -122,11 +125,18 @@ impl TeamEstimates {
                 let (filter, at) = trackers[i].fused();
                 (filter.clone(), at)
             });
+            let heard = &mut self.heard;
+            heard.clear();
+            heard.resize(n, false);
             radio.deliver(step, |d: Delivery, (filter, at): &Broadcast| {
-                if alive(d.receiver) {
-                    trackers[d.receiver].absorb(filter, *at, criterion, step);
+                if alive(d.receiver) && trackers[d.receiver].absorb(filter, *at, criterion) {
+                    heard[d.receiver] = true;
                 }
             });
+            // Each estimate once, after everything its agent heard.
+            for (tracker, _) in trackers.iter_mut().zip(heard.iter()).filter(|(_, h)| **h) {
+                tracker.refresh(step);
+            }
         }
         for (p, tracker) in self.positions.iter_mut().zip(&self.trackers) {
             *p = tracker.estimate().point().position;

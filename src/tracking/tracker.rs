@@ -149,7 +149,7 @@ impl Tracker {
     }
 
     /// The estimate at `step`: the fused filter predicted there.
-    fn refresh(&mut self, step: u64) -> &TargetFilter {
+    pub fn refresh(&mut self, step: u64) -> &TargetFilter {
         self.estimate.clone_from(&self.fused);
         // Step by step, as a filter fed on time would have predicted (the
         // constant-turn covariance over L·dt in one go is not the same).
@@ -160,13 +160,13 @@ impl Tracker {
     }
 
     /// Fuses another agent's filter, as it stood after `at_step` steps, into
-    /// the fused filter by covariance intersection (`criterion`), then
-    /// brings the estimate to `step` again (after [`advance`](Self::advance)
-    /// for `step`). The other filter is predicted to the fused filter's step
-    /// first; one newer than the fused filter (which has not yet taken the
-    /// detections of the steps between) is refused. Returns whether it was
-    /// fused.
-    pub fn absorb(&mut self, other: &TargetFilter, at_step: u64, criterion: Criterion, step: u64) -> bool {
+    /// the fused filter by covariance intersection (`criterion`). The other
+    /// filter is predicted to the fused filter's step first; one newer than
+    /// the fused filter (which has not yet taken the detections of the
+    /// steps between) is refused. Returns whether it was fused; after the
+    /// last of a step's, [`refresh`](Self::refresh) brings the estimate to
+    /// the step again.
+    pub fn absorb(&mut self, other: &TargetFilter, at_step: u64, criterion: Criterion) -> bool {
         if at_step > self.fused_step {
             return false;
         }
@@ -175,10 +175,7 @@ impl Tracker {
             self.scratch.predict(self.config.dt);
         }
         let fused = self.fused.intersect(&self.scratch, criterion);
-        if fused {
-            self.absorbed_count += 1;
-            self.refresh(step);
-        }
+        self.absorbed_count += u64::from(fused);
         fused
     }
 

@@ -52,3 +52,30 @@ fn plan_rejects_bad_flags_and_worlds_without_a_sensor() {
     assert_eq!(code, Some(2), "{stderr}");
     assert!(stderr.contains("agent.sensor"), "{stderr}");
 }
+
+/// With per-agent estimates, the plan says how far each agent's estimate
+/// may be off before a gap can open; the shipped radio world keeps its
+/// worst agent's estimate inside that budget and the target in view.
+#[test]
+fn plan_gives_the_estimate_budget_of_a_world_with_per_agent_estimates() {
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/ring-paper-radio.toml");
+    let (code, stdout, stderr) = vigil(&["plan", world, "--json"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    let budget = v["estimate_budget"]["metres"].as_f64().unwrap();
+    // The sensor's band is 6 m deep (2–8 m) and the ring 5 m out: the target sits
+    // at most 3 m inside any footprint.
+    assert!(budget > 0.05 && budget < 3.0, "{budget}");
+    let (_, table, _) = vigil(&["plan", world]);
+    assert!(table.contains("estimate budget"), "{table}");
+    let (code, stdout, stderr) = vigil(&["run", world, "--plant", "kinematic", "--json", "--quiet"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let run: Value = serde_json::from_str(&stdout).unwrap();
+    let worst = run["track_error_max"].as_f64().unwrap();
+    println!("estimate budget {budget:.3} m; worst agent's track error {worst:.3} m");
+    assert!(worst < budget && run["coverage_settled"].as_f64().unwrap() >= 0.999);
+    // One shared filter: no budget.
+    let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/ring-paper-tracked.toml");
+    let (_, stdout, _) = vigil(&["plan", shared, "--json"]);
+    assert!(serde_json::from_str::<Value>(&stdout).unwrap().get("estimate_budget").is_none());
+}

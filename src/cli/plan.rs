@@ -4,7 +4,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use super::CliError;
-use crate::surveillance::{Plan, PlanRequest};
+use crate::geometry::Vec2;
+use crate::surveillance::{EstimateBudget, Plan, PlanRequest};
 use crate::world;
 use crate::world::validate::Rule;
 
@@ -124,6 +125,44 @@ fn sized(request: PlanRequest, scenario: Option<world::Scenario>) -> Result<Plan
                 .fault_margin(&alphas, s.leaders.spin - s.target.as_ref().map_or(0.0, |t| t.turn_rate))
                 .map_err(|e| CliError::Input(format!("cannot size the ring: {e}")))?,
         );
+        if s.tracking.is_some_and(|t| t.fusion.per_agent()) {
+            plan.estimate_budget = estimate_budget(&s)?;
+        }
     }
     Ok(plan)
+}
+
+/// The world's ring run with exact knowledge of the target (its
+/// `[tracking]` and `[communication]` left out), on the kinematic plant:
+/// the smallest, over the settled steps, of the target's largest depth in
+/// any live agent's footprint (see [`EstimateBudget`]).
+fn estimate_budget(s: &world::Scenario) -> Result<Option<EstimateBudget>, CliError> {
+    let Some(sensor) = s.agent.sensor else { return Ok(None) };
+    let exact = world::Scenario { tracking: None, communication: None, ..s.clone() };
+    let mut depths = Depths { sensor, settle_time: s.settle_time, least: None };
+    crate::sim::run::run(&exact, crate::sim::PlantKind::Kinematic, &mut depths, &mut |_| true)
+        .map_err(|e| CliError::Failed(format!("the estimate budget's run failed: {e}")))?;
+    Ok(depths.least.map(|(metres, at_s)| EstimateBudget { metres, at_s }))
+}
+
+/// The least, over settled views, of the target's largest footprint depth.
+struct Depths {
+    sensor: crate::surveillance::Sensor,
+    settle_time: f64,
+    least: Option<(f64, f64)>,
+}
+
+impl crate::sim::Observer for Depths {
+    fn observe(&mut self, v: &crate::sim::StepView<'_>) -> Result<(), String> {
+        let Some(target) = v.target.filter(|_| v.time >= self.settle_time) else { return Ok(()) };
+        let live = |i: usize| v.active.is_none_or(|a| a[i]);
+        let deepest = (0..v.x.len())
+            .filter(|&i| live(i))
+            .map(|i| self.sensor.depth(Vec2::new(v.x[i], v.y[i]), v.heading.angle(i), target.position))
+            .fold(0.0, f64::max);
+        if self.least.is_none_or(|(d, _)| deepest < d) {
+            self.least = Some((deepest, v.time));
+        }
+        Ok(())
+    }
 }

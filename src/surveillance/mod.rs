@@ -78,7 +78,7 @@ pub mod visibility;
 pub use envelope::{Envelope, EnvelopeError};
 pub use fault::{FaultMargin, HoldGap, fault_margin};
 pub use feasible::{Case, Infeasible, LimitsError, SpeedLimits};
-pub use plan::{AgentRule, Plan, PlanError, PlanRequest, RingSpec, ring_slots};
+pub use plan::{AgentRule, EstimateBudget, Plan, PlanError, PlanRequest, RingSpec, ring_slots};
 pub use sensor::{Aabb, Aperture, EDGE_TOL, FootprintTest, PieceFit, Sensor, SensorError};
 pub use separation::{RingMotion, separation_from_pose};
 pub use sizing::{Certificate, ExactSizing, Family, SizingError, size_exact};

@@ -166,6 +166,25 @@ pub struct Plan {
     /// What a world's ring can lose (plans from a world only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fault: Option<FaultMargin>,
+    /// How far each agent's estimate of the target may be off before a
+    /// gap can open (plans from a world with per-agent estimates only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimate_budget: Option<EstimateBudget>,
+}
+
+/// The leader error a ring absorbs: at every settled instant of the world's
+/// run with exact knowledge, some footprint holds the target at least
+/// `metres` deep, so agents whose leaders (their estimates) are each off by
+/// less than that still keep the target in some footprint, to first order
+/// (the leaders' translation; an error in the estimate's heading turns the
+/// leaders' frame too, which this leaves out).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EstimateBudget {
+    /// The smallest, over the settled steps, of the target's largest depth
+    /// in any footprint, m.
+    pub metres: f64,
+    /// When that smallest depth occurs, s.
+    pub at_s: f64,
 }
 
 impl Plan {
@@ -220,6 +239,7 @@ impl Plan {
             spin_d: exact.worst.spin_d,
             max_separation_deg,
             fault: None,
+            estimate_budget: None,
         })
     }
 }
@@ -333,6 +353,14 @@ impl fmt::Display for Plan {
                     }
                 )?,
             }
+        }
+        if let Some(b) = &self.estimate_budget {
+            writeln!(
+                f,
+                "estimate budget: {:.3} m: some footprint holds the target at least this deep at every settled \
+                 instant (the least at {:.2} s), so each agent's estimate may be off by less than that",
+                b.metres, b.at_s
+            )?;
         }
         Ok(())
     }

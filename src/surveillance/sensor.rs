@@ -168,6 +168,33 @@ impl Sensor {
         self.aperture().is_full_turn()
     }
 
+    /// How deep `point` lies in the footprint of an agent at
+    /// `agent_position` with heading `agent_heading`: its distance to the
+    /// footprint's boundary (the two arcs and, below a full turn, the two
+    /// edge rays), m; 0 outside. A footprint moved by less than this still
+    /// holds the point.
+    #[must_use]
+    pub fn depth(&self, agent_position: Vec2, agent_heading: f64, point: Vec2) -> f64 {
+        let offset = point - agent_position;
+        let r = offset.norm();
+        if r < self.range_min || r > self.range_max {
+            return 0.0;
+        }
+        let radial = (r - self.range_min).min(self.range_max - r);
+        if self.is_full_turn() {
+            return radial;
+        }
+        let half = 0.5 * self.fov_rad;
+        let off_axis = crate::geometry::wrap_angle(offset.y.atan2(offset.x) - agent_heading - self.axis_rad).abs();
+        if off_axis > half {
+            return 0.0;
+        }
+        // The nearer edge ray: across to it, or to its apex once it points away.
+        let to_edge = half - off_axis;
+        let edge = if to_edge < FRAC_PI_2 { r * to_edge.sin() } else { r };
+        radial.min(edge)
+    }
+
     /// Whether `point` lies in the footprint of an agent at `agent_position`
     /// with heading `agent_heading`. Edges count as inside (to 1e-9).
     #[must_use]
@@ -321,6 +348,35 @@ mod tests {
         assert!(matches!(Sensor::new(1.0, -1.0, 2.0, 0.0), Err(SensorError::BadRange { .. })));
         assert!(matches!(Sensor::new(1.0, 0.0, f64::NAN, 0.0), Err(SensorError::NotFinite("range_max"))));
         assert!(Sensor::new(TAU, 0.0, 1.0, 0.0).is_ok());
+    }
+
+    /// The depth is the largest shift that keeps the point inside: moved by
+    /// 0.999 of it in any direction the point stays in, and some shift of
+    /// 1.02 of it puts it out.
+    #[test]
+    fn depth_is_the_largest_shift_that_keeps_the_point_inside() {
+        let mut rng = crate::rng::Rng::new(9);
+        for fov in [60.0, 90.0, 200.0, 360.0] {
+            let s = sensor(fov);
+            let (at, heading) = (Vec2::new(1.0, -2.0), 0.4);
+            let mut checked = 0;
+            for _ in 0..300 {
+                let p = at + Vec2::new(rng.uniform(-9.0, 9.0), rng.uniform(-9.0, 9.0));
+                let d = s.depth(at, heading, p);
+                if d == 0.0 {
+                    continue;
+                }
+                checked += 1;
+                let directions = (0..360).map(|k| f64::from(k).to_radians()).map(|a| Vec2::new(a.cos(), a.sin()));
+                let mut escaped = false;
+                for u in directions {
+                    assert!(s.contains(at, heading, p + u * (0.999 * d)), "fov {fov}: {p:?} depth {d}");
+                    escaped |= !s.contains(at, heading, p + u * (1.02 * d));
+                }
+                assert!(escaped, "fov {fov}: {p:?} depth {d} is not the largest");
+            }
+            assert!(checked > 10);
+        }
     }
 
     #[test]

@@ -204,6 +204,7 @@ impl Observer for FigureRecorder {
                     position: Vec2::new(v.x[i], v.y[i]),
                     heading: v.heading.angle(i),
                     sees_target: v.sees_target.is_some_and(|s| s[i]),
+                    estimate: v.agent_estimates.and_then(|e| e.positions.get(i).copied()),
                 })
                 .collect();
             d.snapshots.push(Snapshot {

@@ -17,7 +17,7 @@ const ROOT = resolve(import.meta.dirname, "../..");
 const VIGIL = process.env.VIGIL_BIN;
 if (!VIGIL) throw new Error("VIGIL_BIN is not set: run tests/browser.sh, which builds the binary and finds it");
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
-const SHIPPED = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-fault-respace", "obstacles-safe", "hexagon"];
+const SHIPPED = ["ring-paper", "swarm-1000", "ring-paper-tracked", "ring-paper-radio", "ring-fault-respace", "obstacles-safe", "hexagon"];
 // Worlds written here: a ring 100 km from the origin with a hostile name,
 // a failure, a sensor that fails and comes back, and two agents joining;
 // and swarm-1000 with a target and sensors (1,000 footprints a frame).
@@ -477,7 +477,7 @@ test("a long run opens followed at the formation's size; fit shows all of it; a 
 
 test("layers are offered for the features a run has", async () => {
   const layers = {};
-  for (const w of ["hexagon", "ring-paper", "ring-paper-tracked", "obstacles-safe", "ring-fault-respace", "swarm-sensors"]) {
+  for (const w of ["hexagon", "ring-paper", "ring-paper-tracked", "ring-paper-radio", "obstacles-safe", "ring-fault-respace", "swarm-sensors"]) {
     const { page } = await open(w);
     layers[w] = await page.evaluate(() => Object.keys(window.vigil.layers).sort().join(" "));
     await page.close();
@@ -485,9 +485,33 @@ test("layers are offered for the features a run has", async () => {
   assert.equal(layers.hexagon, "labels leaders slots trails");
   assert.equal(layers["ring-paper"], "contacts footprints labels leaders slots target trails");
   assert.equal(layers["ring-paper-tracked"], "estimate footprints labels leaders slots target trails");
+  assert.equal(layers["ring-paper-radio"], "estimate footprints labels leaders own radio slots target trails");
   assert.equal(layers["obstacles-safe"], "filter labels leaders obstacles slots trails");
   assert.equal(layers["ring-fault-respace"], "contacts failed footprints labels leaders slots target trails");
   assert.equal(layers["swarm-sensors"].includes("footprints"), true, "the swarm was given sensors");
+});
+
+test("each agent's own estimate is the one trajectory.csv records", async () => {
+  const { page, problems } = await open("ring-paper-radio");
+  const rows = readCsv("ring-paper-radio");
+  let checked = 0;
+  for (const t of [10, 60, 110]) {
+    await page.evaluate((t) => window.vigil.seek(t), t);
+    const at = await page.evaluate(() => ({ time: window.vigil.time, own: window.vigil.ownEstimates(), target: window.vigil.target() }));
+    const key = [...rows.keys()].reduce((best, k) => (Math.abs(+k - at.time) < Math.abs(+best - at.time) ? k : best));
+    for (const row of rows.get(key).filter((r) => /^\d+$/.test(r.agent))) {
+      const e = at.own[+row.agent];
+      const error = Math.hypot(e.x - at.target.x, e.y - at.target.y);
+      assert.ok(Math.abs(error - +row.estimate_error) < 3e-3, `t ${key}, agent ${row.agent}: page ${error}, csv ${row.estimate_error}`);
+      checked++;
+    }
+  }
+  assert.ok(checked >= 18, `${checked} agents checked`);
+  // Hovering an agent joins it to its estimate; the radio layer draws without errors.
+  await page.evaluate(() => { window.vigil.select(2); window.vigil.setLayer("radio", true); });
+  await page.waitForTimeout(100);
+  assert.deepEqual(problems, []);
+  await page.close();
 });
 
 // Frames drawn per second from requestAnimationFrame while the whole run

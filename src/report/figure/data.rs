@@ -19,6 +19,8 @@ pub struct AgentPose {
     pub position: Vec2,
     pub heading: f64,
     pub sees_target: bool,
+    /// Its own estimate of the target, with per-agent estimates.
+    pub estimate: Option<Vec2>,
 }
 
 /// The formation at one instant.

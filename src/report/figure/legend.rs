@@ -40,6 +40,19 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) {
                 "estimate, 2σ ellipse",
             ));
         }
+        if data.snapshots.iter().any(|s| s.agents.iter().any(|a| a.estimate.is_some())) {
+            items.push((
+                |x, y| {
+                    format!(
+                        r##"<path d="M{},{}l6,6m0,-6l-6,6" stroke="{}" stroke-width="1.3"/>"##,
+                        x + 7.0,
+                        y - 3.0,
+                        super::page::PALETTE[1]
+                    )
+                },
+                "an agent's own estimate (its colour)",
+            ));
+        }
         items.push((
             |x, y| {
                 format!(r##"<rect x="{x}" y="{}" width="20" height="8" fill="#2ca02c" fill-opacity="0.45"/>"##, y - 4.0)

@@ -83,6 +83,16 @@ pub(super) fn draw(
             PALETTE[a.index % PALETTE.len()]
         );
     }
+    // Each agent's own estimate of the target: a cross in its colour.
+    for (a, e) in snap.agents.iter().filter_map(|a| a.estimate.map(|e| (a, e))) {
+        let _ = writeln!(
+            svg,
+            r#"<path d="M{:.1},{:.1}l5,5m0,-5l-5,5" stroke="{}" stroke-width="1.3"/>"#,
+            view.x(e) - 2.5,
+            view.y(e) - 2.5,
+            PALETTE[a.index % PALETTE.len()]
+        );
+    }
     if let Some(t) = snap.target {
         let _ = writeln!(
             svg,

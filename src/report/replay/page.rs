@@ -96,6 +96,10 @@ pub fn document(d: &ReplayData, plant: &str, controller: &str, metrics: &Map<Str
         streams.insert("target_y".into(), b64(&t.y.bytes));
         streams.insert("target_heading".into(), b64(&t.heading.bytes));
     }
+    if let Some((x, y)) = &d.agent_estimates {
+        streams.insert("agent_estimate_x".into(), b64(&x.bytes));
+        streams.insert("agent_estimate_y".into(), b64(&y.bytes));
+    }
     if let Some((p, e)) = &d.estimate {
         streams.insert("estimate_x".into(), b64(&p.x.bytes));
         streams.insert("estimate_y".into(), b64(&p.y.bytes));
@@ -136,6 +140,10 @@ pub fn document(d: &ReplayData, plant: &str, controller: &str, metrics: &Map<Str
         "summary": metrics.iter().filter(|(k, _)| !TIMING_KEYS.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.clone())).collect::<Map<_, _>>(),
         "streams": streams,
     });
+    // The radio, with `[communication]` (other pages stay as they were).
+    if let Some(range) = d.radio {
+        doc["radio"] = json!({ "range": range });
+    }
     // Who drove the run, when not the world's own law (whose pages stay as they were).
     if controller != crate::report::summary::BUILT_IN {
         doc["controller"] = json!(controller);

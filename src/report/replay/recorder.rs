@@ -130,6 +130,10 @@ pub struct ReplayData {
     pub agents: AgentStreams,
     pub target: Option<PointStreams>,
     pub estimate: Option<(PointStreams, EllipseStreams)>,
+    /// Each agent's own estimate (x, y, mm), with per-agent estimates.
+    pub agent_estimates: Option<(AgentStream, AgentStream)>,
+    /// The radio's range (m; None: every pair), with `[communication]`.
+    pub radio: Option<Option<f64>>,
     /// VL1 and VL2, positions only (their heading streams stay empty).
     pub leaders: [PointStreams; 2],
     pub contacts: Vec<Contact>,
@@ -181,6 +185,11 @@ impl ReplayRecorder {
             agents: AgentStreams::default(),
             target: s.target.as_ref().map(|_| PointStreams::default()),
             estimate: s.tracking.as_ref().map(|_| Default::default()),
+            agent_estimates: s.tracking.filter(|t| t.fusion.per_agent()).map(|_| Default::default()),
+            radio: s.communication.map(|r| match r.topology {
+                crate::comms::Topology::Range(range) => Some(range),
+                crate::comms::Topology::Complete => None,
+            }),
             leaders: Default::default(),
             contacts: Vec::new(),
             contacts_dropped: 0,
@@ -294,6 +303,13 @@ impl Observer for ReplayRecorder {
         }
         if let (Some(streams), Some(t)) = (d.target.as_mut(), &v.target) {
             streams.push(t.position, t.heading);
+        }
+        if let (Some((x, y)), Some(e)) = (d.agent_estimates.as_mut(), &v.agent_estimates) {
+            for i in 0..v.x.len() {
+                let p = e.positions.get(i).copied().unwrap_or(Vec2::new(v.x[i], v.y[i]));
+                x.push(i, quantise(p.x, POSITION_QUANTUM));
+                y.push(i, quantise(p.y, POSITION_QUANTUM));
+            }
         }
         if let (Some((point, ellipse)), Some(e)) = (d.estimate.as_mut(), &v.estimate) {
             point.push(e.point.position, e.point.heading);

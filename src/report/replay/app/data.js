@@ -83,6 +83,10 @@
     turn: perAgent(S.turn_rate, 10), eDist: perAgent(S.distance_error, 1e3),
     eAngle: perAgent(S.angle_error, 10), status: bytesOf(S.status),
   };
+  // Each agent's own estimate of the target (per-agent fusion), relative.
+  const OWN = S.agent_estimate_x ? { x: perAgent(S.agent_estimate_x, 1e3, ORIGIN.xq), y: perAgent(S.agent_estimate_y, 1e3, ORIGIN.yq) } : null;
+  // The radio ([communication]): its range in m, or null for every pair.
+  const RADIO = DATA.radio || null;
   const point = (kx, ky, kh) => S[kx] ? { x: scalar(S[kx], 1e3, ORIGIN.xq), y: scalar(S[ky], 1e3, ORIGIN.yq), h: kh && S[kh] ? scalar(S[kh], 10) : null } : null;
   const target = point("target_x", "target_y", "target_heading");
   const estimate = point("estimate_x", "estimate_y", null);

@@ -269,6 +269,42 @@
     ctx.lineWidth = px(2);
     ctx.stroke();
   }
+  // Each agent's own estimate (agent 0's is the estimate above): a small
+  // cross in the agent's colour; the hovered or selected agent's joined to
+  // it by a line, with a larger cross.
+  function drawOwnEstimates(f, agents) {
+    const o = offset[f];
+    const picked = state.selected >= 0 ? state.selected : state.hover;
+    ctx.lineWidth = px(1.5);
+    for (const a of agents) {
+      const k = o + a.agent;
+      const ex = OWN.x[k], ey = OWN.y[k];
+      const s = px(a.agent === picked ? 7 : 3.5);
+      ctx.beginPath();
+      ctx.moveTo(ex - s, ey - s); ctx.lineTo(ex + s, ey + s); ctx.moveTo(ex - s, ey + s); ctx.lineTo(ex + s, ey - s);
+      if (a.agent === picked) { ctx.moveTo(a.x, a.y); ctx.lineTo(ex, ey); }
+      ctx.strokeStyle = PALETTE[a.agent % PALETTE.length];
+      ctx.stroke();
+    }
+  }
+  // The links of the frame: live agents within the radio's range (every
+  // pair for a complete radio), as the radio decides them from positions;
+  // its drops are not drawn. Up to 300 agents.
+  function drawRadio(agents) {
+    if (agents.length > 300) return;
+    const live = agents.filter((a) => !a.failed);
+    const range = RADIO.range;
+    const p = new Path2D();
+    for (let i = 0; i < live.length; i++) {
+      for (let j = i + 1; j < live.length; j++) {
+        const a = live[i], b = live[j];
+        if (range === null || Math.hypot(a.x - b.x, a.y - b.y) <= range) { p.moveTo(a.x, a.y); p.lineTo(b.x, b.y); }
+      }
+    }
+    ctx.strokeStyle = "rgba(31,119,180,0.35)";
+    ctx.lineWidth = px(1);
+    ctx.stroke(p);
+  }
   function drawContacts(t) {
     let any = false;
     const p = new Path2D();
@@ -346,6 +382,7 @@
     t1 = lap("trails", t1);
     if (sensor && layers.footprints) drawFootprints(agents);
     t1 = lap("footprints", t1);
+    if (RADIO && layers.radio) drawRadio(agents);
     if (layers.slots) drawSlots(agents, pointAt(vl1, t));
     if (layers.leaders) drawLeaders(t);
     drawAgents(agents);
@@ -353,6 +390,7 @@
     if (DATA.filter && layers.filter) drawFilter(agents);
     if (target && layers.target) drawTarget(t);
     if (estimate && layers.estimate) drawEstimate(t, f);
+    if (OWN && layers.own) drawOwnEstimates(f, agents);
     if (layers.contacts) drawContacts(t);
     if (layers.labels) drawLabels(agents);
     drawSelection(agents);

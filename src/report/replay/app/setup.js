@@ -52,7 +52,9 @@
     const keys = [["agents (colour per agent)", `linear-gradient(90deg, ${PALETTE.slice(0, 5).map((c, k) => `${c} ${k * 20}% ${(k + 1) * 20}%`).join(", ")})`]];
     if (sensor) keys.push(["footprint holding the target", COLOURS.seen], ["footprint without it", "rgba(150,150,150,0.35)"]);
     if (target) keys.push(["target", COLOURS.target]);
-    if (estimate) keys.push(["estimate, 2\u03c3 ellipse", COLOURS.estimate]);
+    if (estimate) keys.push([OWN ? "agent 0's estimate, 2\u03c3 ellipse" : "estimate, 2\u03c3 ellipse", COLOURS.estimate]);
+    if (OWN) keys.push(["an agent's own estimate (a cross in its colour)", PALETTE[1]]);
+    if (RADIO) keys.push([RADIO.range === null ? "radio link (every pair)" : `radio link (within ${RADIO.range} m)`, "rgba(31,119,180,0.35)"]);
     if (DATA.navigation) keys.push(["goal (a cross)", COLOURS.slot]);
     else keys.push(["VL1", COLOURS.vl1], ["VL2", COLOURS.vl2]);
     if (CONTACTS.length) keys.push(["contact", COLOURS.contact]);
@@ -131,6 +133,12 @@
     agents() { return currentAgents(state.time).map((a) => ({ ...a, x: a.x + ORIGIN.x, y: a.y + ORIGIN.y })); },
     target() { return absolute(pointAt(target, state.time)); },
     estimate() { return absolute(pointAt(estimate, state.time)); },
+    // Each agent's own estimate at the current frame (per-agent fusion), absolute metres.
+    ownEstimates() {
+      if (!OWN) return null;
+      const f = frameAt(state.time), o = offset[f];
+      return Array.from({ length: count[f] }, (_, i) => ({ x: OWN.x[o + i] + ORIGIN.x, y: OWN.y[o + i] + ORIGIN.y }));
+    },
     // Absolute metres to CSS pixels in the view.
     toScreen(x, y) { return toScreen(x - ORIGIN.x, y - ORIGIN.y); },
     origin: ORIGIN,

@@ -10,6 +10,8 @@
     ["footprints", "sensor footprints", !!sensor, true],
     ["target", "target and its path", !!target, true],
     ["estimate", "estimate and 2\u03c3 ellipse", !!estimate, true],
+    ["own", "each agent's own estimate", !!OWN, true],
+    ["radio", "radio links", !!RADIO, true],
     // A navigation task's slot points are its goals; its leaders are a placeholder.
     ["leaders", "VL1 and VL2", !DATA.navigation, true],
     ["slots", DATA.navigation ? "goals" : "slot points", true, !!DATA.navigation],

@@ -93,6 +93,9 @@ pub struct Tracker {
     /// Another agent's filter, predicted to the fused filter's step.
     scratch: TargetFilter,
     absorbed_count: u64,
+    /// The step the estimate is the fused filter predicted to, with nothing
+    /// fused since (None: it must be made afresh).
+    estimate_step: Option<u64>,
 }
 
 impl Tracker {
@@ -109,6 +112,7 @@ impl Tracker {
             fused_count: 0,
             refused_count: 0,
             absorbed_count: 0,
+            estimate_step: None,
         }
     }
 
@@ -138,12 +142,21 @@ impl Tracker {
             while let Some(&(at, detection)) = self.in_flight.front().filter(|(at, _)| *at <= taken) {
                 debug_assert_eq!(at, taken);
                 self.in_flight.pop_front();
+                self.estimate_step = None;
                 if self.fused.update(&detection, &self.config.detection) {
                     self.fused_count += 1;
                 } else {
                     self.refused_count += 1;
                 }
             }
+        }
+        // Nothing fused since the last step's estimate, which was the fused
+        // filter predicted there: one more prediction is the same estimate,
+        // operation for operation, as predicting the fused filter anew.
+        if step > 0 && self.estimate_step == Some(step - 1) {
+            self.estimate.predict(dt);
+            self.estimate_step = Some(step);
+            return &self.estimate;
         }
         self.refresh(step)
     }
@@ -156,6 +169,7 @@ impl Tracker {
         for _ in self.fused_step..step {
             self.estimate.predict(self.config.dt);
         }
+        self.estimate_step = Some(step);
         &self.estimate
     }
 
@@ -176,6 +190,9 @@ impl Tracker {
         }
         let fused = self.fused.intersect(&self.scratch, criterion);
         self.absorbed_count += u64::from(fused);
+        if fused {
+            self.estimate_step = None;
+        }
         fused
     }
 

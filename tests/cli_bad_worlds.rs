@@ -86,6 +86,7 @@ fn specific_mistakes_name_their_key() {
         ("communication-drop-one.toml", "communication.drop"),
         ("communication-complete-with-range.toml", "communication.range"),
         ("criterion-without-ci.toml", "tracking.criterion"),
+        ("clock-sigma-shared.toml", "tracking.clock_sigma"),
     ];
     for (file, key) in cases {
         let path = dir.join(file);

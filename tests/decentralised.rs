@@ -220,3 +220,34 @@ fn the_radio_range_study_is_monotone_in_range() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// `clock_sigma`: each agent reads its leaders' spin phase off its own
+/// clock, so its slot angle is off by the spin rate × its offset against
+/// the true leaders: the angle error's rms grows by that, in quadrature.
+#[test]
+fn clock_offsets_turn_each_agents_slot_by_the_spin_over_the_offset() {
+    let world = |sigma: f64| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/ring-paper-radio.toml");
+        let text = std::fs::read_to_string(path)
+            .unwrap()
+            .replace("fusion = \"ci\"", &format!("fusion = \"ci\"\nclock_sigma = {sigma}"));
+        world::parse(&text, "clock.toml", Overrides::default()).unwrap()
+    };
+    let exact = summary(&world(0.0), PlantKind::Kinematic);
+    let s = world(2.0);
+    let offset = summary(&s, PlantKind::Kinematic);
+    // The offsets drawn, and the slot turns they make (spin −4.5°/s).
+    let (plant, _) = kinematic_plant(&s);
+    let team = plant.sensing().unwrap().team().unwrap();
+    let turns: Vec<f64> = (0..plant.len()).map(|i| (s.leaders.spin * team.clock_offset(i)).to_degrees()).collect();
+    assert!(turns.iter().all(|t| *t != 0.0) && turns.windows(2).all(|w| w[0] != w[1]));
+    let expected = (turns.iter().map(|t| t * t).sum::<f64>() / turns.len() as f64).sqrt();
+    let (a0, a1) = (exact.angle_error_rms_deg.unwrap(), offset.angle_error_rms_deg.unwrap());
+    let predicted = a0.hypot(expected);
+    println!(
+        "angle error rms: clocks exact {a0:.3}°, σ = 2 s {a1:.3}° (slot turns {expected:.3}° rms: {predicted:.3}° expected)"
+    );
+    assert!((a1 - predicted).abs() < 0.25 * expected, "{a1} against {predicted}");
+    let (again, _) = kinematic_plant(&world(0.0));
+    assert_eq!(again.sensing().unwrap().team().unwrap().clock_offset(0), 0.0);
+}

@@ -114,6 +114,7 @@ pub fn scenario_json(s: &Scenario) -> Value {
                 "turn_rate_deg_s": t.initial_sigma.turn_rate.to_degrees(),
             },
             "fusion": t.fusion.name(),
+            "clock_sigma": t.clock_sigma,
             "criterion": match t.fusion {
                 crate::tracking::Fusion::Intersection(c) => Some(format!("{c:?}").to_lowercase()),
                 _ => None,

@@ -187,7 +187,9 @@ impl Pipeline {
             sensing.advance_team(clock.step, n, |i| agents.law_state(i).position, |i| ring.lives(i));
             if let Some(team) = sensing.team() {
                 self.agent_leaders.clear();
-                self.agent_leaders.extend((0..n).map(|i| self.leaders.around(team.estimate(i), clock.time)));
+                let leaders = &self.leaders;
+                let own = |i: usize| leaders.around(team.estimate(i), clock.time + team.clock_offset(i));
+                self.agent_leaders.extend((0..n).map(own));
             }
         }
         self.estimate_now = estimate;

@@ -86,6 +86,10 @@ impl TargetSensing {
             Fusion::Local => Some(TeamEstimates::new(config, filter.clone(), seed, None)),
             Fusion::Intersection(criterion) => Some(TeamEstimates::new(config, filter.clone(), seed, Some(criterion))),
         };
+        let team = team.map(|mut t| {
+            t.clock_sigma(spec.clock_sigma);
+            t
+        });
         Self { tracker: Tracker::new(config, filter), rng, target, footprint, team }
     }
 

@@ -14,8 +14,10 @@
 //! by one filter and the time stamps agree. Its estimate now is its fused
 //! filter predicted to the step, as for the shared filter.
 //!
-//! The spin phase of the leaders comes from the shared clock: every agent
-//! knows the time exactly (a team on GNSS or a synchronised network).
+//! The spin phase of an agent's leaders is read off its own clock: the
+//! shared time exactly (a team on GNSS or a synchronised network), or off
+//! by a constant offset drawn once per agent from N(0, `clock_sigma`²)
+//! (its own stream, seeded like its detections).
 
 use crate::comms::{Delivery, Radio, RadioSpec};
 use crate::formation::PointState;
@@ -39,6 +41,9 @@ pub struct TeamEstimates {
     positions: Vec<Vec2>,
     /// With `ci`: what the radio brings is fused by this criterion.
     criterion: Option<Criterion>,
+    /// σ of each agent's clock offset, s, and the offsets drawn.
+    clock_sigma: f64,
+    clock_offsets: Vec<f64>,
     radio: Option<Radio<Broadcast>>,
     obstacles: Vec<Obstacle>,
     /// Scratch: which agents fused something this step.
@@ -67,6 +72,8 @@ impl TeamEstimates {
             streams: Vec::new(),
             positions: Vec::new(),
             criterion,
+            clock_sigma: 0.0,
+            clock_offsets: Vec::new(),
             radio: None,
             obstacles: Vec::new(),
             heard: Vec::new(),
@@ -80,6 +87,29 @@ impl TeamEstimates {
         self.obstacles = obstacles;
     }
 
+    /// Each agent's clock off the shared time by a draw of N(0, σ²), σ in s.
+    pub fn clock_sigma(&mut self, sigma: f64) {
+        self.clock_sigma = sigma;
+        self.clock_offsets = (0..self.clock_offsets.len()).map(|i| self.clock_offset_of(i)).collect();
+    }
+
+    /// Agent `i`'s clock offset, s: one draw from its own stream.
+    fn clock_offset_of(&self, i: usize) -> f64 {
+        if self.clock_sigma == 0.0 {
+            return 0.0;
+        }
+        let mut mixer = Rng::new(self.seed ^ 0x636C_6F63_6B00_0000);
+        let base = mixer.next_u64();
+        let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+        self.clock_sigma * Rng::new(agent.next_u64()).normal()
+    }
+
+    /// Agent `i`'s clock offset from the shared time, s.
+    #[must_use]
+    pub fn clock_offset(&self, i: usize) -> f64 {
+        self.clock_offsets.get(i).copied().unwrap_or(0.0)
+    }
+
     /// Filters for agents up to `n` (a newcomer starts from the prior).
     pub fn ensure(&mut self, n: usize) {
         while self.trackers.len() < n {
@@ -89,6 +119,7 @@ impl TeamEstimates {
             self.trackers.push(tracker);
             self.streams.push(stream(self.seed, i));
             self.positions.push(self.prior.point().position);
+            self.clock_offsets.push(self.clock_offset_of(i));
         }
     }
 

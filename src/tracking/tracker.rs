@@ -67,6 +67,9 @@ pub struct TrackingSpec {
     pub initial_sigma: PriorSigma,
     /// One team filter, or one per agent.
     pub fusion: Fusion,
+    /// σ of each agent's clock offset, s (per-agent estimates only): the
+    /// spin phase of its leaders is read off its own clock.
+    pub clock_sigma: f64,
 }
 
 /// What the tracker needs of a [`TrackingSpec`], and the step.

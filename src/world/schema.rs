@@ -131,6 +131,8 @@ pub struct TrackingSection {
     pub fusion: Option<Spanned<String>>,
     /// `"determinant"` or `"trace"`: what covariance intersection minimises.
     pub criterion: Option<Spanned<String>>,
+    /// s, σ of each agent's clock offset (per-agent estimates).
+    pub clock_sigma: Option<Number>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -23,6 +23,7 @@ pub const TRACKING_DEFAULTS: TrackingSpec = TrackingSpec {
     turn_noise: 5.0 * PI / 180.0,
     initial_sigma: PriorSigma { position: 0.5, heading: 5.0 * PI / 180.0, speed: 0.2, turn_rate: 1.0 * PI / 180.0 },
     fusion: Fusion::Shared,
+    clock_sigma: 0.0,
 };
 
 pub(super) fn resolve_tracking(
@@ -110,6 +111,16 @@ pub(super) fn resolve_tracking(
         }
     };
     let fusion = resolve_fusion(c, t)?;
+    let clock_sigma = c.or(t.clock_sigma.as_ref(), 0.0, |v| {
+        c.check(v, "tracking.clock_sigma", |x| (0.0..=60.0).contains(&x), "0 ≤ clock_sigma ≤ 60 s")
+    })?;
+    if let (Some(v), false) = (&t.clock_sigma, fusion.per_agent()) {
+        return Err(c.fail(
+            v.span(),
+            "tracking.clock_sigma",
+            "each agent's clock offsets its own leaders: set fusion = \"local\" or \"ci\"",
+        ));
+    }
     Ok(TrackingSpec {
         detection: DetectionModel { range_sigma, bearing_sigma, drop },
         latency_steps,
@@ -118,6 +129,7 @@ pub(super) fn resolve_tracking(
         turn_noise,
         initial_sigma,
         fusion,
+        clock_sigma,
     })
 }
 

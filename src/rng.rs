@@ -41,6 +41,18 @@ impl Rng {
     }
 }
 
+/// Agent `i`'s own stream for the world's `seed`, apart from every other
+/// use of the seed (`salt` names the use): two SplitMix64 outputs mixed
+/// apart, so streams for neighbouring seeds or agents do not overlap in any
+/// run length that matters, and agent i's stream is the same whatever N.
+#[must_use]
+pub fn agent_stream(seed: u64, salt: u64, i: usize) -> Rng {
+    let mut mixer = Rng::new(seed ^ salt);
+    let base = mixer.next_u64();
+    let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+    Rng::new(agent.next_u64())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

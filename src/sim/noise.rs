@@ -46,12 +46,7 @@ pub struct NoiseStreams {
 
 /// The stream of agent `i` for world seed `seed`.
 fn stream(seed: u64, i: usize) -> Rng {
-    // Two SplitMix64 outputs mixed apart: streams for neighbouring seeds or
-    // agents do not overlap in any run length that matters.
-    let mut mixer = Rng::new(seed ^ 0x6E6F_6973_6500_0000);
-    let base = mixer.next_u64();
-    let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
-    Rng::new(agent.next_u64())
+    crate::rng::agent_stream(seed, 0x6E6F_6973_6500_0000, i)
 }
 
 impl NoiseStreams {

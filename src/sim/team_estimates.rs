@@ -52,10 +52,7 @@ pub struct TeamEstimates {
 
 /// The detection stream of agent `i` for world seed `seed`.
 fn stream(seed: u64, i: usize) -> Rng {
-    let mut mixer = Rng::new(seed ^ 0x6465_7465_6374_0000);
-    let base = mixer.next_u64();
-    let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
-    Rng::new(agent.next_u64())
+    crate::rng::agent_stream(seed, 0x6465_7465_6374_0000, i)
 }
 
 impl TeamEstimates {
@@ -98,10 +95,7 @@ impl TeamEstimates {
         if self.clock_sigma == 0.0 {
             return 0.0;
         }
-        let mut mixer = Rng::new(self.seed ^ 0x636C_6F63_6B00_0000);
-        let base = mixer.next_u64();
-        let mut agent = Rng::new(base ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
-        self.clock_sigma * Rng::new(agent.next_u64()).normal()
+        self.clock_sigma * crate::rng::agent_stream(self.seed, 0x636C_6F63_6B00_0000, i).normal()
     }
 
     /// Agent `i`'s clock offset from the shared time, s.

@@ -33,6 +33,8 @@ struct TrajectoryColumns {
     e_dist: Vec<f64>,
     e_angle_deg: Vec<f64>,
     sees_target: Vec<bool>,
+    /// Each agent's own estimate's distance from the target, m (per-agent estimates).
+    estimate_error: Vec<f64>,
     filtered: Vec<u8>,
 }
 
@@ -70,6 +72,7 @@ impl Recorder {
                 target: PointRows::default(),
                 estimate: PointRows::default(),
                 has_sees: false,
+                has_estimate_error: columns.estimate_error,
                 has_filtered: columns.filtered,
             },
         }
@@ -99,6 +102,7 @@ pub(crate) struct TrajectoryRows {
     target: PointRows,
     estimate: PointRows,
     has_sees: bool,
+    has_estimate_error: bool,
     has_filtered: bool,
 }
 
@@ -125,6 +129,13 @@ impl TrajectoryRows {
             c.e_angle_deg.push(v.angle_error[i].to_degrees());
             if let Some(s) = v.sees_target {
                 c.sees_target.push(s[i]);
+            }
+            if self.has_estimate_error {
+                let error = match (v.agent_estimates, &v.target) {
+                    (Some(e), Some(t)) => e.positions.get(i).map_or(f64::NAN, |p| (p - t.position).norm()),
+                    _ => f64::NAN,
+                };
+                c.estimate_error.push(error);
             }
             if self.has_filtered {
                 c.filtered.push(v.filtered.and_then(|f| f.get(i)).copied().unwrap_or(0));
@@ -176,6 +187,9 @@ impl TrajectoryRows {
                 }
                 if columns.tracking {
                     put(py, &d, "position_sigma", vec![f64::NAN; n])?;
+                }
+                if columns.estimate_error {
+                    put(py, &d, "estimate_error", c.estimate_error)?;
                 }
                 if columns.filtered {
                     put(py, &d, "filtered", c.filtered)?;

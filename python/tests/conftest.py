@@ -294,6 +294,17 @@ def assert_trajectory_equal(py: dict, csv_traj: Trajectory, label: str) -> None:
     else:
         assert "position_sigma" not in py, f"{label}: position_sigma without [tracking]"
 
+    if "estimate_error" in header:
+        # Per-agent estimates: each agent's own estimate's distance from the target.
+        expected_keys.add("estimate_error")
+        got = np.asarray(py["estimate_error"])
+        want = csv_traj.floats("estimate_error")
+        assert got.shape == (n,) and np.array_equal(got, want, equal_nan=True), (
+            f"{label}: estimate_error differs from trajectory.csv"
+        )
+    else:
+        assert "estimate_error" not in py, f"{label}: estimate_error without per-agent estimates"
+
     if "filtered" in header:
         expected_keys.add("filtered")
         want = csv_traj.ints("filtered")

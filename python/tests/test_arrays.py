@@ -27,6 +27,7 @@ AGENT_DTYPES = {
     "agent": np.int64,
     "sees_target": np.bool_,
     "position_sigma": np.float64,
+    "estimate_error": np.float64,
     "filtered": np.uint8,
 }
 POINT_KEYS = ("t", "x", "y", "heading_deg", "speed", "turn_rate_deg_s")
@@ -51,7 +52,7 @@ def assert_owns(a, what):
 @pytest.fixture(scope="module")
 def runs():
     out = {}
-    for name, dur in (("hexagon.toml", 5.0), ("ring-paper-tracked.toml", 5.0), ("crossing.toml", 5.0)):
+    for name, dur in (("hexagon.toml", 5.0), ("ring-paper-tracked.toml", 5.0), ("crossing.toml", 5.0), ("ring-paper-radio.toml", 5.0)):
         out[name] = vigil.run(vigil.World.load(world_path(name)), duration=dur)
     return out
 
@@ -59,9 +60,10 @@ def runs():
 @pytest.mark.parametrize(
     "name,extra,absent",
     [
-        ("hexagon.toml", set(), {"sees_target", "position_sigma", "filtered"}),
-        ("ring-paper-tracked.toml", {"sees_target", "position_sigma"}, {"filtered"}),
-        ("crossing.toml", {"filtered"}, {"sees_target", "position_sigma"}),
+        ("hexagon.toml", set(), {"sees_target", "position_sigma", "filtered", "estimate_error"}),
+        ("ring-paper-tracked.toml", {"sees_target", "position_sigma"}, {"filtered", "estimate_error"}),
+        ("crossing.toml", {"filtered"}, {"sees_target", "position_sigma", "estimate_error"}),
+        ("ring-paper-radio.toml", {"sees_target", "position_sigma", "estimate_error"}, {"filtered"}),
     ],
 )
 def test_trajectory_dtypes_and_shapes(runs, name, extra, absent):

@@ -76,8 +76,9 @@ class Run:
         ``t``, ``x``, ``y``, ``heading_deg``, ``speed``, ``turn_rate_deg_s``,
         ``accel``, ``e_dist``, ``e_angle_deg`` (float64), ``agent`` (int64),
         ``sees_target`` (bool; absent without a target and sensor),
-        ``position_sigma`` (float64, with ``[tracking]``), ``filtered``
-        (uint8, with ``[safety]``); ``target`` and ``estimate``: dicts of the
+        ``position_sigma`` (float64, with ``[tracking]``), ``estimate_error``
+        (float64, with per-agent estimates: ``fusion`` "local" or "ci"),
+        ``filtered`` (uint8, with ``[safety]``); ``target`` and ``estimate``: dicts of the
         target's and the estimate's rows (``t``, ``x``, ``y``,
         ``heading_deg``, ``speed``, ``turn_rate_deg_s``, and for the estimate
         ``position_sigma``), or None. None when run with ``trajectory=False``."""

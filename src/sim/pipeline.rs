@@ -8,9 +8,11 @@
 //! ```text
 //!  state at t ─► observe:  1. events due at t (failures, blind sensors, joins; the ring relays)
 //!                          2. the plant reads its agents back (physics: bodies, slip, footprints)
-//!                          3. the detections fused → the team's estimate → the leaders at t (eq. 2)
+//!                          3. the detections fused → the team's estimate → the leaders at t (eq. 2);
+//!                             with per-agent estimates, each agent's own (its detections and what the
+//!                             radio brings) → its own leaders; then the law's plan for the whole team
 //!             ─► control:  4. the law (eq. 5) on what each agent reads of itself (truth + noise),
-//!                             clamped by the limits over the controller's hold
+//!                             clamped by the limits over the controller's hold (from the plan)
 //!                          5. the controller's period and latency (commands held and delayed);
 //!                             a late or noisy command clamped again, over the step, as it acts
 //!                          6. the safety filter (`[safety]`), and the limits on what it gives;

@@ -8,9 +8,10 @@
 //! draws do not depend on N), and, with `ci`, fuses by covariance
 //! intersection each neighbour's filter the radio ([`crate::comms`])
 //! brings. What an agent broadcasts is its *fused* filter (the one that
-//! has taken its detections up to the detection latency), with the step it
-//! stands at; the receiver predicts it to its own fused filter's step and
-//! intersects the two, so the detections in flight are never fused twice
+//! has taken its detections up to the detection latency), predicted over
+//! the radio's latency once by the sender, with the step it then stands at:
+//! the receiver's own fused filter's step when it arrives (the receiver
+//! predicts any remainder, early in a run) and intersects the two, so the detections in flight are never fused twice
 //! by one filter and the time stamps agree. Its estimate now is its fused
 //! filter predicted to the step, as for the shared filter.
 //!
@@ -146,9 +147,20 @@ impl TeamEstimates {
             let trackers = &mut self.trackers;
             let obstacles = &self.obstacles;
             let blocked = |a: Vec2, b: Vec2| obstacles.iter().any(|o| o.blocks(a, b));
+            // Each sender predicts its filter over the radio's latency once,
+            // for all its receivers: it arrives at their fused filters' step.
+            // (A receiver's fused filter stands at the arrival step less the
+            // detection latency, and at 0 before that.)
+            let (dt, detection_latency) = (self.config.dt, self.config.latency_steps);
+            let arrival = step + radio.spec().latency_steps;
+            let arrives_at = arrival.saturating_sub(detection_latency);
             radio.broadcast(step, n, &position, &alive, blocked, |i| {
                 let (filter, at) = trackers[i].fused();
-                (filter.clone(), at)
+                let mut sent = filter.clone();
+                for _ in at..arrives_at {
+                    sent.predict(dt);
+                }
+                (sent, at.max(arrives_at))
             });
             let heard = &mut self.heard;
             heard.clear();

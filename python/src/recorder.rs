@@ -131,11 +131,7 @@ impl TrajectoryRows {
                 c.sees_target.push(s[i]);
             }
             if self.has_estimate_error {
-                let error = match (v.agent_estimates, &v.target) {
-                    (Some(e), Some(t)) => e.positions.get(i).map_or(f64::NAN, |p| (p - t.position).norm()),
-                    _ => f64::NAN,
-                };
-                c.estimate_error.push(error);
+                c.estimate_error.push(v.estimate_error(i).unwrap_or(f64::NAN));
             }
             if self.has_filtered {
                 c.filtered.push(v.filtered.and_then(|f| f.get(i)).copied().unwrap_or(0));

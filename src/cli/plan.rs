@@ -155,9 +155,8 @@ struct Depths {
 impl crate::sim::Observer for Depths {
     fn observe(&mut self, v: &crate::sim::StepView<'_>) -> Result<(), String> {
         let Some(target) = v.target.filter(|_| v.time >= self.settle_time) else { return Ok(()) };
-        let live = |i: usize| v.active.is_none_or(|a| a[i]);
         let deepest = (0..v.x.len())
-            .filter(|&i| live(i))
+            .filter(|&i| v.live(i))
             .map(|i| self.sensor.depth(Vec2::new(v.x[i], v.y[i]), v.heading.angle(i), target.position))
             .fold(0.0, f64::max);
         if self.least.is_none_or(|(d, _)| deepest < d) {

@@ -154,11 +154,7 @@ impl Observer for TrajectoryCsv {
                 self.tracking_cell,
             );
             if !self.estimate_error_cell.is_empty() {
-                let error = match (v.agent_estimates, &v.target) {
-                    (Some(e), Some(t)) => e.positions.get(i).map(|p| (p - t.position).norm()),
-                    _ => None,
-                };
-                match error {
+                match v.estimate_error(i) {
                     Some(e) => {
                         let _ = write!(self.line, ",{}", Num(e));
                     }

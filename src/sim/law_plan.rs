@@ -54,14 +54,13 @@ impl LawPlan {
         step: u64,
         time: f64,
     ) {
-        let still = ring.is_still();
         let (common, own) = leaders;
         self.entries.resize(agents.agent_count(), Planned::NONE);
         parallel::fill(&mut self.entries, |i| {
             if !ring.lives(i) {
                 return Planned::NONE;
             }
-            let slot = if still { agents.fixed_slot(i) } else { ring.slot(i, time) };
+            let slot = ring.slot_or_built(i, time, agents.fixed_slot(i));
             let at = agents.law_state(i);
             let (wanted, error) = match own.get(i) {
                 None => law.evaluate(&slot, &at, common),

@@ -34,7 +34,7 @@ impl ViewBuffers {
         mut noise: Option<&mut NoiseStreams>,
         at: &TickContext<'_>,
     ) {
-        let (n, still) = (agents.agent_count(), at.ring.is_still());
+        let n = agents.agent_count();
         self.readings.clear();
         self.turn_rates.clear();
         self.alive.clear();
@@ -48,7 +48,7 @@ impl ViewBuffers {
             });
             self.turn_rates.push(agents.turn_rate(i));
             self.alive.push(alive);
-            self.slots.push(if still { agents.fixed_slot(i) } else { at.ring.slot(i, at.time) });
+            self.slots.push(at.ring.slot_or_built(i, at.time, agents.fixed_slot(i)));
         }
     }
 

@@ -182,12 +182,12 @@ impl Pipeline {
         self.apply_events(plant, clock);
         plant.read_back(&self.ring);
         let estimate = self.sensing.as_mut().and_then(|s| plant.detect(s, &self.ring, clock.step, clock.time));
-        if let Some(sensing) = self.sensing.as_mut().filter(|s| s.team().is_some()) {
-            // Each agent's own estimate, and its leaders around it.
+        if let Some(sensing) = self.sensing.as_mut() {
+            // Each agent's own estimate (per-agent fusion), and its leaders around it.
             let (agents, ring) = (plant.agents(), &self.ring);
             let n = agents.agent_count();
-            sensing.advance_team(clock.step, n, |i| agents.law_state(i).position, |i| ring.lives(i));
-            if let Some(team) = sensing.team() {
+            let position = |i: usize| agents.law_state(i).position;
+            if let Some(team) = sensing.advance_team(clock.step, n, position, |i| ring.lives(i)) {
                 self.agent_leaders.clear();
                 let leaders = &self.leaders;
                 let own = |i: usize| leaders.around(team.estimate(i), clock.time + team.clock_offset(i));
@@ -333,7 +333,7 @@ impl Pipeline {
                 continue;
             }
             let speed = plant.agents().speed(i);
-            let slot = if still { plant.agents().fixed_slot(i) } else { ring.slot(i, time) };
+            let slot = ring.slot_or_built(i, time, plant.agents().fixed_slot(i));
             // 4. The law: the true state's command only at a tick without
             // noise; otherwise the true state's error (for the metrics)
             // and, at a tick, the command for what the agent believes.
@@ -376,7 +376,7 @@ impl Pipeline {
                     }
                     tick.then(|| {
                         let believed = plant.agents().believed_state(i, &noise.draw(i));
-                        let own = agent_leaders.get(i).unwrap_or(leaders);
+                        let own = leaders_of(agent_leaders, leaders, i);
                         limits.saturate(law.evaluate(&slot, &believed, own).0, believed.speed, hold)
                     })
                 };
@@ -397,7 +397,7 @@ impl Pipeline {
                 // Held for the filter, with how far the agent is from its
                 // task (for its deadlock watch).
                 acting[i] = Some(command);
-                let own = agent_leaders.get(i).unwrap_or(leaders);
+                let own = leaders_of(agent_leaders, leaders, i);
                 to_go[i] = (slot.point(own).position - plant.agents().law_state(i).position).norm();
             } else {
                 actuate(plant, grip.as_ref(), limits, i, command, dt);
@@ -475,12 +475,11 @@ impl Pipeline {
     /// the next [`control`](Self::control) would evaluate it; a failed
     /// agent's coasting command over `dt` (s).
     pub fn law_commands<A: AgentView>(&self, agents: &A, time: f64, dt: f64) -> Vec<Controls> {
-        let still = self.ring.is_still();
         (0..agents.agent_count())
             .map(|i| {
                 let c = if self.ring.lives(i) {
-                    let slot = if still { agents.fixed_slot(i) } else { self.ring.slot(i, time) };
-                    let leaders = self.agent_leaders.get(i).unwrap_or(&self.leader_now);
+                    let slot = self.ring.slot_or_built(i, time, agents.fixed_slot(i));
+                    let leaders = leaders_of(&self.agent_leaders, &self.leader_now, i);
                     self.law.evaluate(&slot, &agents.law_state(i), leaders).0
                 } else {
                     coast(agents.speed(i), dt)
@@ -489,6 +488,12 @@ impl Pipeline {
             })
             .collect()
     }
+}
+
+/// The leaders agent `i` steers by: its own, with per-agent estimates
+/// (`own` holds one per agent), else the team's (`common`).
+fn leaders_of<'a>(own: &'a [LeaderState], common: &'a LeaderState, i: usize) -> &'a LeaderState {
+    own.get(i).unwrap_or(common)
 }
 
 /// The target as the team knows it: its estimate with `[tracking]` (the

@@ -67,6 +67,14 @@ impl LiveRing {
         Slot::moving(self.distance[i], alpha, rate, accel)
     }
 
+    /// Agent `i`'s slot at `t` (s): `built` (its slot as built or as it
+    /// joined) while nothing has happened, else [`slot`](Self::slot).
+    #[must_use]
+    #[inline]
+    pub fn slot_or_built(&self, i: usize, t: f64, built: Slot) -> Slot {
+        if self.still { built } else { self.slot(i, t) }
+    }
+
     /// Whether nothing has happened yet (every slot fixed as built).
     #[must_use]
     pub fn is_still(&self) -> bool {
@@ -89,6 +97,13 @@ impl LiveRing {
     #[must_use]
     pub fn can_see(&self, i: usize) -> bool {
         self.alive[i] && self.sensor[i]
+    }
+
+    /// [`can_see`](Self::can_see) for any agent of the plant: an agent the
+    /// ring does not hold (a plant built without one) can.
+    #[must_use]
+    pub fn sensor_works(&self, i: usize) -> bool {
+        i >= self.len() || self.can_see(i)
     }
 
     /// Who is alive, by agent index.

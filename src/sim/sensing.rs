@@ -81,15 +81,12 @@ impl TargetSensing {
         };
         let filter = TargetFilter::new(spec.model, spec.process_noise, spec.turn_noise, &prior);
         let config = TrackerConfig { detection: spec.detection, latency_steps: spec.latency_steps, dt };
+        let own = |criterion| TeamEstimates::new(config, filter.clone(), seed, criterion, spec.clock_sigma);
         let team = match spec.fusion {
             Fusion::Shared => None,
-            Fusion::Local => Some(TeamEstimates::new(config, filter.clone(), seed, None)),
-            Fusion::Intersection(criterion) => Some(TeamEstimates::new(config, filter.clone(), seed, Some(criterion))),
+            Fusion::Local => Some(own(None)),
+            Fusion::Intersection(criterion) => Some(own(Some(criterion))),
         };
-        let team = team.map(|mut t| {
-            t.clock_sigma(spec.clock_sigma);
-            t
-        });
         Self { tracker: Tracker::new(config, filter), rng, target, footprint, team }
     }
 
@@ -162,17 +159,18 @@ impl TargetSensing {
 
     /// With per-agent fusion, brings every agent's filter to `step` after
     /// [`sense`](Self::sense): its own detections, then what the radio
-    /// brings (the `n` agents at `position(i)`, the live ones `alive(i)`).
+    /// brings (the `n` agents at `position(i)`, the live ones `alive(i)`);
+    /// returns the agents' estimates (None with one shared filter).
     pub fn advance_team(
         &mut self,
         step: u64,
         n: usize,
         position: impl Fn(usize) -> Vec2,
         alive: impl Fn(usize) -> bool,
-    ) {
-        if let Some(team) = &mut self.team {
-            team.advance(step, n, position, alive);
-        }
+    ) -> Option<&TeamEstimates> {
+        let team = self.team.as_mut()?;
+        team.advance(step, n, position, alive);
+        Some(team)
     }
 
     /// The estimate now, for the outputs (agent 0's with per-agent fusion).

@@ -38,7 +38,8 @@ pub struct TeamEstimates {
     seed: u64,
     trackers: Vec<Tracker>,
     streams: Vec<Rng>,
-    /// Each agent's estimate of the target's position now, m.
+    /// Each agent's estimate of the target now, and its position (m) alone.
+    points: Vec<PointState>,
     positions: Vec<Vec2>,
     /// With `ci`: what the radio brings is fused by this criterion.
     criterion: Option<Criterion>,
@@ -59,18 +60,26 @@ fn stream(seed: u64, i: usize) -> Rng {
 impl TeamEstimates {
     /// Per-agent filters starting at `prior`, with detections as `config`
     /// says, from the world's `seed`; `criterion` fuses neighbours'
-    /// filters (None: each agent alone).
+    /// filters (None: each agent alone); each agent's clock is off the
+    /// shared time by a draw of N(0, `clock_sigma`²), s.
     #[must_use]
-    pub fn new(config: TrackerConfig, prior: TargetFilter, seed: u64, criterion: Option<Criterion>) -> Self {
+    pub fn new(
+        config: TrackerConfig,
+        prior: TargetFilter,
+        seed: u64,
+        criterion: Option<Criterion>,
+        clock_sigma: f64,
+    ) -> Self {
         Self {
             config,
             prior,
             seed,
             trackers: Vec::new(),
             streams: Vec::new(),
+            points: Vec::new(),
             positions: Vec::new(),
             criterion,
-            clock_sigma: 0.0,
+            clock_sigma,
             clock_offsets: Vec::new(),
             radio: None,
             obstacles: Vec::new(),
@@ -83,12 +92,6 @@ impl TeamEstimates {
     pub fn radio(&mut self, spec: RadioSpec, obstacles: Vec<Obstacle>) {
         self.radio = Some(Radio::new(spec, self.seed));
         self.obstacles = obstacles;
-    }
-
-    /// Each agent's clock off the shared time by a draw of N(0, σ²), σ in s.
-    pub fn clock_sigma(&mut self, sigma: f64) {
-        self.clock_sigma = sigma;
-        self.clock_offsets = (0..self.clock_offsets.len()).map(|i| self.clock_offset_of(i)).collect();
     }
 
     /// Agent `i`'s clock offset, s: one draw from its own stream.
@@ -113,7 +116,9 @@ impl TeamEstimates {
             tracker.reserve_for(1);
             self.trackers.push(tracker);
             self.streams.push(stream(self.seed, i));
-            self.positions.push(self.prior.point().position);
+            let prior = self.prior.point();
+            self.points.push(prior);
+            self.positions.push(prior.position);
             self.clock_offsets.push(self.clock_offset_of(i));
         }
     }
@@ -175,15 +180,16 @@ impl TeamEstimates {
                 tracker.refresh(step);
             }
         }
-        for (p, tracker) in self.positions.iter_mut().zip(&self.trackers) {
-            *p = tracker.estimate().point().position;
+        for ((point, p), tracker) in self.points.iter_mut().zip(&mut self.positions).zip(&self.trackers) {
+            *point = tracker.estimate().point();
+            *p = point.position;
         }
     }
 
     /// Agent `i`'s estimate of the target now.
     #[must_use]
     pub fn estimate(&self, i: usize) -> PointState {
-        self.trackers.get(i).map_or_else(|| self.prior.point(), |t| t.estimate().point())
+        self.points.get(i).copied().unwrap_or_else(|| self.prior.point())
     }
 
     /// Agent `i`'s tracker.

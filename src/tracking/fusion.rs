@@ -109,18 +109,6 @@ fn log_det<const N: usize>(m: &SMatrix<f64, N, N>) -> Option<f64> {
     Some(product.ln())
 }
 
-#[cfg(test)]
-/// What the criterion measures of a covariance: log det P (from its
-/// Cholesky factor, +∞ if not positive definite) or tr P.
-fn measure<const N: usize>(p: &SMatrix<f64, N, N>, criterion: Criterion) -> f64 {
-    match criterion {
-        Criterion::Determinant => {
-            p.cholesky().map_or(f64::INFINITY, |c| 2.0 * c.l_dirty().diagonal().iter().map(|d| d.ln()).sum::<f64>())
-        }
-        Criterion::Trace => p.trace(),
-    }
-}
-
 /// The minimiser of a convex `f` on [0, 1] by golden-section search, the
 /// ends included (one estimate alone may be best).
 fn golden_minimum(f: impl Fn(f64) -> f64) -> f64 {
@@ -154,6 +142,18 @@ mod tests {
     use super::*;
     use crate::rng::Rng;
     use nalgebra::{Matrix2, Matrix4, Vector2, Vector4};
+
+    /// What the criterion measures of a covariance, computed apart from
+    /// `intersect`'s search: log det P from its Cholesky factor (+∞ if not
+    /// positive definite), or tr P.
+    fn measure<const N: usize>(p: &SMatrix<f64, N, N>, criterion: Criterion) -> f64 {
+        match criterion {
+            Criterion::Determinant => {
+                p.cholesky().map_or(f64::INFINITY, |c| 2.0 * c.l_dirty().diagonal().iter().map(|d| d.ln()).sum::<f64>())
+            }
+            Criterion::Trace => p.trace(),
+        }
+    }
 
     fn plain<const N: usize>(b: &SVector<f64, N>, a: &SVector<f64, N>) -> SVector<f64, N> {
         b - a

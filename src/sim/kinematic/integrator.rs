@@ -147,7 +147,7 @@ impl Plant for States<'_> {
         seen.clear();
         for (i, (z, &trig)) in self.agents.state.iter().zip(&self.agents.trig).enumerate() {
             let p = z.position();
-            if (i >= ring.len() || ring.can_see(i)) && sensing.sees(p, trig, target) {
+            if ring.sensor_works(i) && sensing.sees(p, trig, target) {
                 seen.push((i, p, trig));
             }
         }

@@ -74,14 +74,14 @@ impl AgentsNow<'_> {
     /// Agent `i`'s slot now (moving while the ring respaces).
     #[must_use]
     pub fn slot(&self, i: usize) -> Slot {
-        if self.ring.is_still() { self.slots[i] } else { self.ring.slot(i, self.time) }
+        self.ring.slot_or_built(i, self.time, self.slots[i])
     }
 
     /// Whether agent `i` is alive and its sensor works (every agent's
     /// until something has happened).
     #[must_use]
     pub fn sees(&self, i: usize) -> bool {
-        self.ring.is_still() || i >= self.ring.len() || self.ring.can_see(i)
+        self.ring.is_still() || self.ring.sensor_works(i)
     }
 
     /// Whether agent `i` is alive (every agent until something has happened).
@@ -295,15 +295,13 @@ impl KinematicPlant {
     /// Agent `i`'s slot now (moving while the ring respaces).
     #[must_use]
     pub fn slot_now(&self, i: usize) -> Slot {
-        let ring = &self.pipeline.ring;
-        if ring.is_still() { self.agents.slots[i] } else { ring.slot(i, self.time) }
+        self.pipeline.ring.slot_or_built(i, self.time, self.agents.slots[i])
     }
 
     /// Whether agent `i` is alive and its sensor works.
     #[must_use]
     pub fn can_see(&self, i: usize) -> bool {
-        let ring = &self.pipeline.ring;
-        i >= ring.len() || ring.can_see(i)
+        self.pipeline.ring.sensor_works(i)
     }
 
     /// The live ring: who is alive and can see, each slot over time.

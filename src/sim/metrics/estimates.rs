@@ -78,20 +78,8 @@ fn diameter(points: &mut [Vec2], hull: &mut Vec<Vec2>) -> f64 {
     }
     points.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     hull.clear();
-    for pass in 0..2 {
-        let start = hull.len();
-        let ordered: Box<dyn Iterator<Item = &Vec2>> =
-            if pass == 0 { Box::new(points.iter()) } else { Box::new(points.iter().rev()) };
-        for &p in ordered {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 1] - hull[hull.len() - 2], p - hull[hull.len() - 1]) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
+    half_hull(hull, points.iter());
+    half_hull(hull, points.iter().rev());
     let mut best_sq: f64 = 0.0;
     for (k, a) in hull.iter().enumerate() {
         for b in &hull[k + 1..] {
@@ -101,6 +89,22 @@ fn diameter(points: &mut [Vec2], hull: &mut Vec<Vec2>) -> f64 {
     // A hull of collinear points may be empty of pairs: the ends are the sorted extremes.
     best_sq = best_sq.max((points[points.len() - 1] - points[0]).norm_squared());
     best_sq.sqrt()
+}
+
+/// One chain of Andrew's monotone hull over `ordered` (sorted points, or
+/// the same reversed), appended to `hull`, its last point left for the
+/// other chain to start from.
+fn half_hull<'p>(hull: &mut Vec<Vec2>, ordered: impl Iterator<Item = &'p Vec2>) {
+    let start = hull.len();
+    for &p in ordered {
+        while hull.len() >= start + 2
+            && cross(hull[hull.len() - 1] - hull[hull.len() - 2], p - hull[hull.len() - 1]) <= 0.0
+        {
+            hull.pop();
+        }
+        hull.push(p);
+    }
+    hull.pop();
 }
 
 #[cfg(test)]

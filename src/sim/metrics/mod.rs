@@ -229,7 +229,7 @@ impl MetricsRecorder {
         self.driving.begin_step();
         let mut filter = view.filtered.map(|verdicts| (verdicts, self.safety.get_or_insert_default()));
         for i in 0..n {
-            if view.active.is_some_and(|a| !a[i]) {
+            if !view.live(i) {
                 // A failed agent: out of the formation, still a body.
                 self.driving.body(view.slip[i], view.ground_speed[i]);
                 continue;
@@ -256,7 +256,7 @@ impl MetricsRecorder {
         if settled {
             self.run.settled_agent_steps += live_agents;
         }
-        let live = |i: usize| view.active.is_none_or(|a| a.get(i).copied().unwrap_or(true));
+        let live = |i: usize| view.live(i);
         self.tracking.record(view.estimate, view.agent_estimates.as_ref(), live, view.target, settled);
         self.estimates.record(view.agent_estimates.as_ref(), live, settled);
         if let Some(a) = self.arrival.as_mut() {

@@ -94,6 +94,20 @@ impl StepView<'_> {
         }
     }
 
+    /// How far agent `i`'s own estimate is from the target, m, with
+    /// per-agent estimates and a target.
+    #[must_use]
+    pub fn estimate_error(&self, i: usize) -> Option<f64> {
+        let (estimates, target) = (self.agent_estimates.as_ref()?, self.target.as_ref()?);
+        estimates.positions.get(i).map(|p| (p - target.position).norm())
+    }
+
+    /// Whether agent `i` is alive (every agent without an alive mask).
+    #[must_use]
+    pub fn live(&self, i: usize) -> bool {
+        self.active.is_none_or(|a| a.get(i).copied().unwrap_or(true))
+    }
+
     /// Whether some footprint holds the target (`coverage`'s test; None
     /// without a target or sensors).
     #[must_use]

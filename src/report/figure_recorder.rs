@@ -50,6 +50,8 @@ fn compact(d: &mut FigureData) {
         d.times[k] = d.times[a];
         d.seen_rows[k] = d.seen_rows[a] | d.seen_rows[b];
         d.seen_count[k] = d.seen_count[a].min(d.seen_count[b]);
+        d.hidden_rows[k] = d.hidden_rows[a] | d.hidden_rows[b];
+        d.occluded[k] = d.occluded[a] || d.occluded[b];
         d.errors[k] = (d.errors[a].0.max(d.errors[b].0), d.errors[a].1.max(d.errors[b].1));
     }
     let keep = if d.times.len() % 2 == 1 {
@@ -57,6 +59,8 @@ fn compact(d: &mut FigureData) {
         d.times[pairs] = d.times[last];
         d.seen_rows[pairs] = d.seen_rows[last];
         d.seen_count[pairs] = d.seen_count[last];
+        d.hidden_rows[pairs] = d.hidden_rows[last];
+        d.occluded[pairs] = d.occluded[last];
         d.errors[pairs] = d.errors[last];
         pairs + 1
     } else {
@@ -65,6 +69,8 @@ fn compact(d: &mut FigureData) {
     d.times.truncate(keep);
     d.seen_rows.truncate(keep);
     d.seen_count.truncate(keep);
+    d.hidden_rows.truncate(keep);
+    d.occluded.truncate(keep);
     d.errors.truncate(keep);
 }
 
@@ -167,6 +173,13 @@ impl Observer for FigureRecorder {
             rows |= 1 << i;
         }
         let count = sees.iter().filter(|&&s| s).count() as u32;
+        let blocked = v.blocked.unwrap_or(&[]);
+        d.occlusion |= v.blocked.is_some();
+        let mut hidden = 0u64;
+        for (i, _) in blocked.iter().enumerate().take(MAX_RASTER_ROWS).filter(|&(_, &b)| b) {
+            hidden |= 1 << i;
+        }
+        let occluded = count == 0 && blocked.iter().any(|&b| b);
         let worst_distance = if d.goals.is_empty() {
             v.distance_error.iter().zip(v.slot_distance).map(|(e, dist)| (e / dist).abs()).fold(0.0, f64::max)
         } else {
@@ -178,13 +191,22 @@ impl Observer for FigureRecorder {
             d.times.push(v.time);
             d.seen_rows.push(rows);
             d.seen_count.push(count);
+            d.hidden_rows.push(hidden);
+            d.occluded.push(occluded);
             d.errors.push((worst_distance, worst_angle));
-        } else if let (Some(r), Some(c), Some(e)) =
-            (d.seen_rows.last_mut(), d.seen_count.last_mut(), d.errors.last_mut())
-        {
-            // Merge into the open column: anyone who saw, the fewest who saw, the worst errors.
+        } else if let (Some(r), Some(c), Some(e), Some(h), Some(o)) = (
+            d.seen_rows.last_mut(),
+            d.seen_count.last_mut(),
+            d.errors.last_mut(),
+            d.hidden_rows.last_mut(),
+            d.occluded.last_mut(),
+        ) {
+            // Merge into the open column: anyone who saw, the fewest who saw,
+            // anyone hidden, any step seen only through walls, the worst errors.
             *r |= rows;
             *c = (*c).min(count);
+            *h |= hidden;
+            *o |= occluded;
             *e = (e.0.max(worst_distance), e.1.max(worst_angle));
         }
         self.filled = (self.filled + 1) % self.bin;
@@ -204,6 +226,7 @@ impl Observer for FigureRecorder {
                     position: Vec2::new(v.x[i], v.y[i]),
                     heading: v.heading.angle(i),
                     sees_target: v.sees_target.is_some_and(|s| s[i]),
+                    blocked: v.blocked.is_some_and(|b| b[i]),
                     estimate: v.agent_estimates.and_then(|e| e.positions.get(i).copied()),
                 })
                 .collect();

@@ -12,6 +12,8 @@
 //! | `law_plan` | the law's commands and errors for the whole team, planned in one pass |
 //! | [`parallel`] | per-agent passes on every core, with one thread's bits |
 //! | [`noise`] | Gaussian errors on what each agent's law reads of itself, one stream per agent |
+//! | [`obstacle_shape`] | an obstacle as parry's shapes: the physics plant's colliders, what sight is cast against |
+//! | [`sight`] | line of sight: obstacles and robots between a sensor and the target |
 //! | [`sensing`] | detections of the target and the team's estimate, with `[tracking]` |
 //! | [`team_estimates`] | each agent's own estimate, fused with its neighbours' over the radio (`fusion` "local" or "ci") |
 //! | [`timing`] | the controller's period and latency: commands held and delayed |
@@ -30,6 +32,7 @@ pub mod kinematic;
 mod law_plan;
 pub mod metrics;
 pub mod noise;
+pub mod obstacle_shape;
 mod own_controller;
 pub mod parallel;
 pub mod physics;
@@ -39,6 +42,7 @@ pub mod ring;
 pub mod run;
 pub mod safety;
 pub mod sensing;
+pub mod sight;
 pub mod team_estimates;
 pub mod timing;
 

@@ -15,6 +15,7 @@ use super::drive::DriveTrain;
 use super::metrics::{KinematicProbe, MetricsRecorder, StepSink, StepView, Summary};
 use super::noise::SelfNoise;
 use super::physics::{AgentBody, BuildError, PhysicsPlant};
+use super::sight::Sight;
 use super::timing::ControlTiming;
 use crate::control::Controller;
 use crate::formation::grip::Tyres;
@@ -292,7 +293,7 @@ pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>)
         .noise(noise(s), s.seed)
         .dt(s.dt);
     if let Some(sensor) = a.sensor {
-        builder = builder.sensor(sensor);
+        builder = builder.sensor(sensor).occlusion(a.occlusion);
     }
     if let Some(t) = &s.target {
         builder = builder.target(Path::Unicycle(t.track.clone()), t.radius);
@@ -360,7 +361,8 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         .grip(grip(s))
         .goal_law(goal_law(s))
         .timing(timing(s))
-        .noise(noise(s), s.seed);
+        .noise(noise(s), s.seed)
+        .sight(a.sensor.and_then(|_| Sight::new(&s.obstacles, a.occlusion, a.radius)));
     if let Some(radio) = s.communication {
         plant = plant.communication(radio, s.obstacles.clone());
     }

@@ -23,7 +23,7 @@ pub mod validate;
 pub use error::{Source, WorldError};
 pub use scenario::{
     AgentSpec, Bound, DriveKind, EXPECTABLE_KEYS, Event, EventKind, Expectation, FailurePolicy, GripMode, Navigation,
-    NoSlip, Obstacle, RingChoice, Scenario, TargetSpec,
+    NoSlip, Obstacle, Occlusion, RingChoice, Scenario, TargetSpec,
 };
 
 /// Largest world file accepted, bytes.

@@ -159,6 +159,26 @@ pub struct AgentSpec {
     /// (rad), speed (m/s); zeros for none.
     pub noise: [f64; 3],
     pub sensor: Option<Sensor>,
+    /// What blocks the sensor's line of sight (nothing without a sensor).
+    pub occlusion: Occlusion,
+}
+
+/// `[agent] sensor = { occlusion, occluded_by_agents }`: what stands
+/// between a sensor and the target so that it does not see it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Occlusion {
+    /// Obstacles block the line (default: when the world has obstacles).
+    pub by_obstacles: bool,
+    /// Other robots' bodies block it.
+    pub by_agents: bool,
+}
+
+impl Occlusion {
+    /// Whether anything can block a line of sight.
+    #[must_use]
+    pub fn any(self) -> bool {
+        self.by_obstacles || self.by_agents
+    }
 }
 
 impl AgentSpec {
@@ -319,6 +339,8 @@ pub const EXPECTABLE_KEYS: &[&str] = &[
     "messages_sent",
     "messages_delivered",
     "link_fraction",
+    "occluded_s",
+    "los_blocked",
     "filter_active",
     "filter_active_settled",
     "filter_infeasible",

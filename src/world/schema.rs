@@ -82,6 +82,10 @@ pub struct SensorSection {
     pub range_min: Option<Number>,
     pub range_max: Number,
     pub axis_deg: Option<Number>,
+    /// Obstacles block the line of sight (default: when the world has any).
+    pub occlusion: Option<Spanned<bool>>,
+    /// Other robots' bodies block it too (default false).
+    pub occluded_by_agents: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -1,12 +1,14 @@
 //! The bottom panel of a run with a target: who saw it when. One row per
 //! agent (up to [`MAX_RASTER_ROWS`]) marked where that agent saw the
 //! target, above them a row for "any agent" green where someone saw it and
-//! red in the gaps; the settle time and the `[[event]]`s as vertical lines.
+//! red in the gaps (orange where a footprint held it only behind an
+//! obstacle or a robot, and in an agent's row where its line was blocked);
+//! the settle time and the `[[event]]`s as vertical lines.
 
 use std::fmt::Write;
 
 use super::data::{FigureData, MAX_RASTER_ROWS};
-use super::page::{MARGIN, PALETTE};
+use super::page::{HIDDEN_COLOUR, MARGIN, PALETTE};
 use super::svg::{TimeAxis, escape};
 
 /// Event marks on the timeline.
@@ -29,9 +31,12 @@ pub(super) fn draw(svg: &mut String, data: &FigureData, top: f64, row_h: f64) {
             );
         }
     };
-    // "Any agent" row: green where covered, red gaps.
+    // "Any agent" row: green where covered, red gaps, orange where the
+    // target was in a footprint only behind something.
     let covered = axis.runs(&data.times, |i| data.seen_count[i] > 0);
-    let gaps = axis.runs(&data.times, |i| data.seen_count[i] == 0);
+    let hidden = |i: usize| data.occlusion && data.occluded[i];
+    let gaps = axis.runs(&data.times, |i| data.seen_count[i] == 0 && !hidden(i));
+    let occluded = axis.runs(&data.times, |i| data.seen_count[i] == 0 && hidden(i));
     let _ = writeln!(
         svg,
         r#"<text x="{:.1}" y="{:.1}" text-anchor="end">any agent</text>"#,
@@ -40,6 +45,7 @@ pub(super) fn draw(svg: &mut String, data: &FigureData, top: f64, row_h: f64) {
     );
     bar(svg, first, &covered, "#2ca02c");
     bar(svg, first, &gaps, "#d62728");
+    bar(svg, first, &occluded, HIDDEN_COLOUR);
     for r in 0..rows {
         let y = first + (r + 1) as f64 * row_h;
         if row_h >= 10.0 || r % 4 == 0 {
@@ -50,6 +56,10 @@ pub(super) fn draw(svg: &mut String, data: &FigureData, top: f64, row_h: f64) {
                 y + row_h - 2.0,
                 if row_h >= 10.0 { 11 } else { 8 }
             );
+        }
+        if data.occlusion {
+            let behind = axis.runs(&data.times, |i| data.hidden_rows[i] >> r & 1 == 1);
+            bar(svg, y, &behind, HIDDEN_COLOUR);
         }
         let runs = axis.runs(&data.times, |i| data.seen_rows[i] >> r & 1 == 1);
         bar(svg, y, &runs, PALETTE[r % PALETTE.len()]);

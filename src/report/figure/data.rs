@@ -19,6 +19,8 @@ pub struct AgentPose {
     pub position: Vec2,
     pub heading: f64,
     pub sees_target: bool,
+    /// Its footprint holds the target but the line of sight is blocked.
+    pub blocked: bool,
     /// Its own estimate of the target, with per-agent estimates.
     pub estimate: Option<Vec2>,
 }
@@ -55,6 +57,13 @@ pub struct FigureData {
     pub seen_rows: Vec<u64>,
     /// Per recorded time, how many agents saw the target.
     pub seen_count: Vec<u32>,
+    /// With occlusion: per recorded time, which agents' footprints held the
+    /// target behind something (bit i), and whether the target was covered
+    /// only by blocked lines of sight then.
+    pub hidden_rows: Vec<u64>,
+    pub occluded: Vec<bool>,
+    /// Lines of sight can be blocked in this run.
+    pub occlusion: bool,
     /// Per recorded time, the largest |distance error| / dᵢ and |angle error|
     /// (deg); for a navigation task the largest distance to a goal (m) and 0.
     pub errors: Vec<(f64, f64)>,

@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use super::data::FigureData;
-use super::page::{ESTIMATE_COLOUR, FILTER_COLOUR, LEGEND_WIDTH, MARGIN, WIDTH};
+use super::page::{ESTIMATE_COLOUR, FILTER_COLOUR, HIDDEN_COLOUR, LEGEND_WIDTH, MARGIN, WIDTH};
 
 /// Draws the legend beside the plan view.
 pub(super) fn draw(svg: &mut String, data: &FigureData) {
@@ -65,6 +65,17 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) {
             },
             "footprint that does not",
         ));
+        if data.occlusion {
+            items.push((
+                |x, y| {
+                    format!(
+                        r##"<rect x="{x}" y="{}" width="20" height="8" fill="{HIDDEN_COLOUR}" fill-opacity="0.4"/>"##,
+                        y - 4.0
+                    )
+                },
+                "holds it, line of sight blocked",
+            ));
+        }
     } else {
         items.push((
             |x, y| {

@@ -14,5 +14,7 @@ pub(super) const PALETTE: [&str; 10] =
     ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
 /// Where the safety filter acted.
 pub(super) const FILTER_COLOUR: &str = "#e6550d";
+/// A footprint holding the target behind an obstacle or a robot.
+pub(super) const HIDDEN_COLOUR: &str = "#f0a30a";
 /// The estimate's path and ellipses.
 pub(super) const ESTIMATE_COLOUR: &str = "#d6307a";

@@ -8,7 +8,7 @@
 use std::fmt::Write;
 
 use super::data::{FigureData, Snapshot};
-use super::page::{ESTIMATE_COLOUR, PALETTE};
+use super::page::{ESTIMATE_COLOUR, HIDDEN_COLOUR, PALETTE};
 use super::svg::View;
 use crate::geometry::{Vec2, unit};
 use crate::surveillance::Sensor;
@@ -46,12 +46,27 @@ pub(super) fn draw(
     let _ = writeln!(svg, r#"<g class="snapshot" data-t="{:.2}">"#, snap.time);
     if let Some(sensor) = &data.sensor {
         for a in &snap.agents {
-            let (fill, opacity) = if a.sees_target { ("#2ca02c", 0.45) } else { ("#bbb", 0.25) };
+            let (fill, opacity) = match (a.sees_target, a.blocked) {
+                (true, _) => ("#2ca02c", 0.45),
+                (false, true) => (HIDDEN_COLOUR, 0.4),
+                (false, false) => ("#bbb", 0.25),
+            };
             let _ = writeln!(
                 svg,
                 r#"<polygon points="{}" fill="{fill}" fill-opacity="{opacity}" stroke="{fill}" stroke-width="0.5"/>"#,
                 view.polyline(&sector_outline(sensor, a.position, a.heading))
             );
+            if let (true, Some(target)) = (a.blocked, snap.target) {
+                // The blocked line of sight.
+                let _ = writeln!(
+                    svg,
+                    r#"<line class="blocked" x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{HIDDEN_COLOUR}" stroke-width="1.2" stroke-dasharray="3 2"/>"#,
+                    view.x(a.position),
+                    view.y(a.position),
+                    view.x(target),
+                    view.y(target)
+                );
+            }
         }
     }
     let navigating = !data.goals.is_empty();

@@ -38,6 +38,8 @@ pub const SEES_TARGET: u8 = 1;
 pub const FILTER_SHIFT: u8 = 1;
 /// The agent has failed (its actuators are off).
 pub const FAILED: u8 = 8;
+/// Its footprint holds the target but the line of sight is blocked.
+pub const BLOCKED: u8 = 16;
 
 /// What touched what.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -299,7 +301,8 @@ impl Observer for ReplayRecorder {
             let sees = v.sees_target.is_some_and(|s| s[i]);
             let filtered = v.filtered.and_then(|f| f.get(i)).copied().unwrap_or(0).min(3);
             let failed = v.active.is_some_and(|alive| !alive[i]);
-            a.status.push(u8::from(sees) | (filtered << FILTER_SHIFT) | if failed { FAILED } else { 0 });
+            let blocked = if v.blocked.is_some_and(|b| b[i]) { BLOCKED } else { 0 };
+            a.status.push(u8::from(sees) | (filtered << FILTER_SHIFT) | if failed { FAILED } else { 0 } | blocked);
         }
         if let (Some(streams), Some(t)) = (d.target.as_mut(), &v.target) {
             streams.push(t.position, t.heading);

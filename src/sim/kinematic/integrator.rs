@@ -18,6 +18,7 @@ use crate::sim::pipeline::{AgentView, Plant};
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::Surroundings;
 use crate::sim::sensing::TargetSensing;
+use crate::sim::sight::Sight;
 use crate::sim::timing::IDLE;
 use crate::small_angle;
 use rayon::prelude::*;
@@ -122,6 +123,7 @@ pub(super) struct States<'a> {
     pub seen: &'a mut Vec<(usize, Vec2, (f64, f64))>,
     pub safety_state: &'a Snapshot,
     pub target_path: Option<&'a Path>,
+    pub sight: Option<&'a Sight>,
 }
 
 impl Plant for States<'_> {
@@ -145,9 +147,13 @@ impl Plant for States<'_> {
         let target = sensing.target_position(time);
         let seen = &mut *self.seen;
         seen.clear();
-        for (i, (z, &trig)) in self.agents.state.iter().zip(&self.agents.trig).enumerate() {
+        let state = &self.agents.state;
+        let clear = |i: usize, p: Vec2| {
+            self.sight.is_none_or(|s| !s.blocked(p, target, i, state.len(), |j| state[j].position()))
+        };
+        for (i, (z, &trig)) in state.iter().zip(&self.agents.trig).enumerate() {
             let p = z.position();
-            if ring.sensor_works(i) && sensing.sees(p, trig, target) {
+            if ring.sensor_works(i) && sensing.sees(p, trig, target) && clear(i, p) {
                 seen.push((i, p, trig));
             }
         }

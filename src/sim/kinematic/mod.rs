@@ -46,6 +46,7 @@ use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Le
 use crate::geometry::Vec2;
 use crate::navigation::GoalLaw;
 use crate::safety::Settings;
+use crate::sim::sight::Sight;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
 use crate::world::{Event, FailurePolicy, Obstacle};
@@ -68,6 +69,8 @@ pub(crate) struct AgentsNow<'a> {
     /// The law's plan for the next step (None: stage 4 is not the
     /// formation law): each agent's formation error now.
     pub planned: Option<&'a [Planned]>,
+    /// What blocks the sensors' lines of sight (None: nothing).
+    pub sight: Option<&'a Sight>,
 }
 
 impl AgentsNow<'_> {
@@ -82,6 +85,14 @@ impl AgentsNow<'_> {
     #[must_use]
     pub fn sees(&self, i: usize) -> bool {
         self.ring.is_still() || self.ring.sensor_works(i)
+    }
+
+    /// Whether agent `i`'s line of sight to `target` is blocked.
+    #[must_use]
+    pub fn blocked(&self, i: usize, target: Vec2) -> bool {
+        self.sight.is_some_and(|s| {
+            s.blocked(self.state[i].position(), target, i, self.state.len(), |j| self.state[j].position())
+        })
     }
 
     /// Whether agent `i` is alive (every agent until something has happened).
@@ -112,6 +123,8 @@ pub struct KinematicPlant {
     target_path: Option<Path>,
     /// The radio for per-agent estimates, until [`track`](Self::track) takes it.
     radio: Option<(RadioSpec, Vec<Obstacle>)>,
+    /// What blocks the sensors' lines of sight (None: nothing).
+    sight: Option<Sight>,
 }
 
 impl KinematicPlant {
@@ -149,6 +162,7 @@ impl KinematicPlant {
             safety_state: Snapshot::default(),
             target_path: None,
             radio: None,
+            sight: None,
         }
     }
 
@@ -229,6 +243,14 @@ impl KinematicPlant {
         self
     }
 
+    /// What blocks the sensors' lines of sight, for detections and the
+    /// probe's footprints (default: nothing).
+    #[must_use]
+    pub fn sight(mut self, sight: Option<Sight>) -> Self {
+        self.sight = sight;
+        self
+    }
+
     /// The agents' drive train (default [`DriveTrain::IDEAL`]: eq. 1).
     #[must_use]
     pub fn drive_train(mut self, train: DriveTrain) -> Self {
@@ -288,6 +310,7 @@ impl KinematicPlant {
             seen: &mut self.seen,
             safety_state: &self.safety_state,
             target_path: self.target_path.as_ref(),
+            sight: self.sight.as_ref(),
         };
         (&mut self.pipeline, plant)
     }
@@ -427,6 +450,7 @@ impl KinematicPlant {
             ring: &self.pipeline.ring,
             time: self.time,
             planned: self.pipeline.planned(self.steps, self.len()),
+            sight: self.sight.as_ref(),
         }
     }
 

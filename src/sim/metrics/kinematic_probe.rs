@@ -44,6 +44,7 @@ pub struct KinematicProbe {
     distance_error: Vec<f64>,
     angle_error: Vec<f64>,
     sees_target: Vec<bool>,
+    blocked: Vec<bool>,
     saturated: Vec<bool>,
     slip: Vec<f64>,
     ground_speed: Vec<f64>,
@@ -74,6 +75,7 @@ impl KinematicProbe {
             distance_error: Vec::new(),
             angle_error: Vec::new(),
             sees_target: Vec::new(),
+            blocked: Vec::new(),
             saturated: Vec::new(),
             slip: Vec::new(),
             ground_speed: Vec::new(),
@@ -169,6 +171,7 @@ impl KinematicProbe {
             v.resize(n, 0.0);
         }
         self.sees_target.resize(n, false);
+        self.blocked.resize(n, false);
         self.saturated.resize(n, false);
         let target = self.target.as_ref().map(|p| p.at(plant.time()));
         let ring = plant.ring();
@@ -194,11 +197,13 @@ impl KinematicProbe {
             accel: &mut self.accel,
             saturated: &mut self.saturated,
             sees_target: &mut self.sees_target,
+            blocked: &mut self.blocked,
         };
         parallel::by_runs(columns, n, &|start, c: Columns<'_>| c.fill(start, &at));
         self.proximity.update(&self.x, &self.y, self.radius, self.safety_distance);
         let contacts_started = self.contacts(target.map(|t| t.position));
         let has_target = self.sensor.is_some() && target.is_some();
+        let occluded = has_target && plant.now().sight.is_some();
         let (obstacle_clearance, target_clearance) = surface_clearances(
             &self.x,
             &self.y,
@@ -212,6 +217,7 @@ impl KinematicProbe {
             distance_error: &self.distance_error,
             angle_error: &self.angle_error,
             sees_target: has_target.then_some(&self.sees_target[..]),
+            blocked: occluded.then_some(&self.blocked[..]),
             saturated: &self.saturated,
             slip: &self.slip,
             ground_speed: &self.ground_speed,
@@ -266,6 +272,7 @@ struct Columns<'a> {
     accel: &'a mut [f64],
     saturated: &'a mut [bool],
     sees_target: &'a mut [bool],
+    blocked: &'a mut [bool],
 }
 
 impl parallel::Columns for Columns<'_> {
@@ -282,6 +289,7 @@ impl parallel::Columns for Columns<'_> {
         let (accel, accel_b) = self.accel.split_at_mut(mid);
         let (saturated, saturated_b) = self.saturated.split_at_mut(mid);
         let (sees_target, sees_target_b) = self.sees_target.split_at_mut(mid);
+        let (blocked, blocked_b) = self.blocked.split_at_mut(mid);
         let a = Columns {
             slot_distance,
             distance_error,
@@ -295,6 +303,7 @@ impl parallel::Columns for Columns<'_> {
             accel,
             saturated,
             sees_target,
+            blocked,
         };
         let b = Columns {
             slot_distance: slot_distance_b,
@@ -309,6 +318,7 @@ impl parallel::Columns for Columns<'_> {
             accel: accel_b,
             saturated: saturated_b,
             sees_target: sees_target_b,
+            blocked: blocked_b,
         };
         (a, b)
     }
@@ -341,10 +351,15 @@ impl Columns<'_> {
             self.ground_speed[k] = z.speed.abs().max((z.speed - command.accel * at.dt).abs());
             self.accel[k] = command.accel;
             self.saturated[k] = command.saturation.any() || now.actuator[i].any();
-            self.sees_target[k] = match (at.sensor, at.target) {
-                (Some(s), Some(t)) => now.sees(i) && s.contains(t - Vec2::new(z.x, z.y), trig),
-                _ => false,
+            let (sees, blocked) = match (at.sensor, at.target) {
+                (Some(s), Some(t)) if now.sees(i) && s.contains(t - Vec2::new(z.x, z.y), trig) => {
+                    let blocked = now.blocked(i, t);
+                    (!blocked, blocked)
+                }
+                _ => (false, false),
             };
+            self.sees_target[k] = sees;
+            self.blocked[k] = blocked;
         }
     }
 }

@@ -20,6 +20,7 @@
 //! | `driving.rs` | saturation, slip, ground speed, traction, reversing | `saturation`, `max_slip`, `max_ground_speed`, `traction_limited`, `reversed` |
 //! | `tracking.rs` | the team's estimate (or the worst agent's) against the target | `track_error_max`, `track_error_rms`, `track_lost_s` |
 //! | `estimates.rs` | per-agent estimates: their disagreement, the radio's traffic | `estimate_disagreement_max`, `estimate_disagreement_rms`, `messages_sent`, `messages_delivered`, `link_fraction` |
+//! | `occlusion.rs` | footprints holding the target behind something | `occluded_s`, `los_blocked` |
 //! | `safety.rs` | the safety filter's verdicts | `filter_active`, `filter_active_settled`, `filter_infeasible`, `filter_deadlocks` |
 //! | `events.rs` | coverage around agents failing and joining | `events` |
 //! | `trajectory.rs` | the optional in-memory rows ([`TrajectoryRow`]) | |
@@ -54,6 +55,7 @@ mod estimates;
 mod events;
 mod formation;
 mod kinematic_probe;
+mod occlusion;
 mod safety;
 mod tracking;
 mod trajectory;
@@ -74,6 +76,7 @@ use driving::DrivingMetrics;
 use estimates::EstimateMetrics;
 use events::EventCoverage;
 use formation::FormationMetrics;
+use occlusion::OcclusionMetrics;
 pub use safety::InfeasibleAt;
 use safety::SafetyFilterCounts;
 use serde::Serialize;
@@ -112,6 +115,9 @@ pub struct Summary {
     pub messages_sent: Option<u64>,
     pub messages_delivered: Option<u64>,
     pub link_fraction: Option<f64>,
+    /// With occlusion (null without it or without a target).
+    pub occluded_s: Option<f64>,
+    pub los_blocked: Option<f64>,
     pub filter_active: Option<f64>,
     pub filter_active_settled: Option<f64>,
     pub filter_infeasible: Option<u64>,
@@ -148,6 +154,7 @@ pub struct MetricsRecorder {
     driving: DrivingMetrics,
     tracking: TrackingMetrics,
     estimates: EstimateMetrics,
+    occlusion: OcclusionMetrics,
     /// From the first view with the filter's verdicts (null without `[safety]`).
     safety: Option<SafetyFilterCounts>,
     events: EventCoverage,
@@ -172,6 +179,7 @@ impl MetricsRecorder {
             driving: DrivingMetrics::default(),
             tracking: TrackingMetrics::default(),
             estimates: EstimateMetrics::default(),
+            occlusion: OcclusionMetrics::default(),
             safety: None,
             events: EventCoverage::default(),
             arrival: None,
@@ -223,6 +231,7 @@ impl MetricsRecorder {
         self.run.agents = n;
         let settled = view.time >= self.settle_time - 1e-9 * self.dt;
         let covered = self.coverage.record(view.covered(), settled);
+        self.occlusion.record(view.sees_target, view.blocked, settled);
         self.events.record(covered, self.run.steps);
         let mut all_within = true;
         let mut live_agents = 0u64;
@@ -305,6 +314,8 @@ impl MetricsRecorder {
             messages_sent: self.estimates.radio().0,
             messages_delivered: self.estimates.radio().1,
             link_fraction: self.estimates.radio().2,
+            occluded_s: self.occlusion.occluded_s(self.dt),
+            los_blocked: self.occlusion.los_blocked(),
             filter_active: self.safety.and_then(|f| f.filter_active(run.agent_steps)),
             filter_active_settled: self.safety.and_then(|f| f.filter_active_settled(samples)),
             filter_infeasible: self.safety.map(|f| f.filter_infeasible()),

@@ -33,8 +33,12 @@ pub struct StepView<'a> {
     pub distance_error: &'a [f64],
     /// e_θ, rad.
     pub angle_error: &'a [f64],
-    /// Footprint holds the target point; None without a target.
+    /// Footprint holds the target point and the line of sight to it is
+    /// clear; None without a target.
     pub sees_target: Option<&'a [bool]>,
+    /// The footprint holds the target but its line of sight is blocked;
+    /// None without occlusion (or without a target).
+    pub blocked: Option<&'a [bool]>,
     /// Any control at its bound this step.
     pub saturated: &'a [bool],
     /// Lateral speed over the ground, m/s.

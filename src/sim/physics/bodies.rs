@@ -52,6 +52,8 @@ pub(super) struct Agents {
     /// What the law asks of them over the next step, already set on the bodies.
     pub planned: Effort,
     pub sees_target: Vec<bool>,
+    /// The footprint holds the target but the line of sight is blocked.
+    pub blocked: Vec<bool>,
     /// ‖r̃‖ − dᵢ (m) and e_θ (rad) now, from the law's evaluation.
     pub distance_error: Vec<f64>,
     pub angle_error: Vec<f64>,
@@ -124,6 +126,7 @@ impl Spawn {
         agents.applied.push_idle();
         agents.planned.push_idle();
         agents.sees_target.push(false);
+        agents.blocked.push(false);
         agents.distance_error.push(0.0);
         agents.angle_error.push(0.0);
         agents.saturated.push(false);

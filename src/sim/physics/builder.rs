@@ -20,17 +20,19 @@ use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
 use crate::sim::noise::NoiseStreams;
 use crate::sim::noise::SelfNoise;
+use crate::sim::obstacle_shape::ObstacleShape;
 use crate::sim::own_controller::OwnController;
 use crate::sim::pipeline::Pipeline;
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::SafetyLayer;
 use crate::sim::sensing::TargetSensing;
+use crate::sim::sight::Sight;
 use crate::sim::timing::CommandDelay;
 use crate::sim::timing::ControlTiming;
 use crate::surveillance::FootprintTest;
 use crate::surveillance::{Sensor, SensorError};
 use crate::tracking::TrackingSpec;
-use crate::world::{DriveKind, Event, FailurePolicy};
+use crate::world::{DriveKind, Event, FailurePolicy, Occlusion};
 use rapier2d_f64::prelude::*;
 use std::fmt;
 
@@ -100,6 +102,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) body: AgentBody,
     pub(super) no_slip: NoSlip,
     pub(super) sensor: Option<Sensor>,
+    pub(super) occlusion: Occlusion,
     pub(super) target: Option<(Path, f64)>,
     pub(super) obstacles: Vec<Obstacle>,
     pub(super) agents: Vec<(Slot, AgentState)>,
@@ -130,6 +133,7 @@ impl PhysicsPlantBuilder {
             body: AgentBody::default(),
             no_slip: NoSlip::Ideal,
             sensor: None,
+            occlusion: Occlusion::default(),
             target: None,
             obstacles: Vec::new(),
             agents: Vec::new(),
@@ -184,6 +188,13 @@ impl PhysicsPlantBuilder {
     /// Every agent's sensor footprint (default: none).
     pub fn sensor(mut self, sensor: Sensor) -> Self {
         self.sensor = Some(sensor);
+        self
+    }
+
+    /// What blocks the sensors' lines of sight (default: nothing): the
+    /// builder's obstacles, other robots.
+    pub fn occlusion(mut self, occlusion: Occlusion) -> Self {
+        self.occlusion = occlusion;
         self
     }
 
@@ -361,16 +372,9 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
     let (friction, restitution) = (b.body.contact_friction, b.body.restitution);
     let bumper = |c: ColliderBuilder| c.friction(friction).restitution(restitution);
     for o in &b.obstacles {
-        let (body, collider) = match *o {
-            Obstacle::Box { center, half_extents, angle } => (
-                RigidBodyBuilder::fixed().translation(vector(center)).rotation(angle),
-                ColliderBuilder::cuboid(half_extents.x, half_extents.y),
-            ),
-            Obstacle::Circle { center, radius } => {
-                (RigidBodyBuilder::fixed().translation(vector(center)), ColliderBuilder::ball(radius))
-            }
-        };
-        world.insert(body, bumper(collider));
+        let ObstacleShape { shape, center, angle } = ObstacleShape::of(o);
+        let body = RigidBodyBuilder::fixed().translation(vector(center)).rotation(angle);
+        world.insert(body, bumper(ColliderBuilder::new(shape)));
     }
     let target = b.target.map(|(path, radius)| {
         let start = path.at(0.0);
@@ -461,6 +465,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
         },
         body: b.body,
         sensor: b.sensor.as_ref().map(FootprintTest::new),
+        sight: b.sensor.and_then(|_| Sight::new(&b.obstacles, b.occlusion, b.body.radius)),
         target,
         dt: b.dt,
         steps: 0,

@@ -106,6 +106,7 @@ use super::metrics::{Headings, StepSink, StepView, surface_clearances};
 use crate::formation::Controls;
 use crate::geometry::Vec2;
 use crate::sim::pipeline::{Clock, Pipeline, Stages};
+use crate::sim::sight::Sight;
 use crate::surveillance::FootprintTest;
 use actuation::Actuation;
 use bodies::{Agents, Spawn, Target};
@@ -125,6 +126,8 @@ pub struct PhysicsPlant {
     actuation: Actuation,
     body: AgentBody,
     sensor: Option<FootprintTest>,
+    /// What blocks the sensors' lines of sight (None: nothing).
+    sight: Option<Sight>,
     target: Option<Target>,
     dt: f64,
     steps: u64,
@@ -173,6 +176,7 @@ impl PhysicsPlant {
             contact_map: &self.contact_map,
             spawn: &self.spawn,
             sensor: self.sensor.as_ref(),
+            sight: self.sight.as_ref(),
             target: self.target.as_ref(),
             target_position: self.target.as_ref().map(|t| t.path.at(self.time).position),
             stepped,
@@ -257,6 +261,7 @@ impl PhysicsPlant {
             distance_error: &a.distance_error,
             angle_error: &a.angle_error,
             sees_target: has_target.then_some(&a.sees_target[..]),
+            blocked: self.sight.as_ref().and(has_target.then_some(&a.blocked[..])),
             saturated: &a.saturated,
             slip: &a.slip,
             ground_speed: &a.ground_speed,

@@ -45,6 +45,7 @@ use super::convert::{vec2, vector};
 use super::no_slip::NoSlip;
 use crate::geometry::Vec2;
 use crate::sim::ring::LiveRing;
+use crate::sim::sight::Sight;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::parry::query;
 use rapier2d_f64::parry::shape::Ball;
@@ -61,7 +62,7 @@ pub(super) fn read_back(
     world: &mut PhysicsWorld,
     a: &mut Agents,
     actuation: &Actuation,
-    sensor: Option<&FootprintTest>,
+    (sensor, sight): (Option<&FootprintTest>, Option<&Sight>),
     target: Option<Vec2>,
     ring: &LiveRing,
     (stepped, map, apart): (bool, &ContactMap, &mut Vec<Vec2>),
@@ -159,6 +160,21 @@ pub(super) fn read_back(
             (Some(sensor), Some(t)) => sensor.contains(t - p, (sin, cos)) && ring.can_see(i),
             _ => false,
         };
+    }
+    if let (Some(sight), Some(t)) = (sight, target) {
+        block_sightings(sight, a, t);
+    }
+}
+
+/// Takes back the sightings whose line to the target at `target` is
+/// blocked, once every agent is where the step left it (robots occlude).
+fn block_sightings(sight: &Sight, a: &mut Agents, target: Vec2) {
+    let n = a.handle.len();
+    let (x, y) = (&a.x, &a.y);
+    for i in 0..n {
+        let blocked = a.sees_target[i] && sight.blocked(Vec2::new(x[i], y[i]), target, i, n, |j| Vec2::new(x[j], y[j]));
+        a.blocked[i] = blocked;
+        a.sees_target[i] &= !blocked;
     }
 }
 

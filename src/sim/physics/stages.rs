@@ -15,6 +15,7 @@ use crate::sim::pipeline::Plant;
 use crate::sim::ring::LiveRing;
 use crate::sim::safety::Surroundings;
 use crate::sim::sensing::TargetSensing;
+use crate::sim::sight::Sight;
 use crate::surveillance::FootprintTest;
 use rapier2d_f64::prelude::*;
 
@@ -30,6 +31,7 @@ pub(super) struct Bodies<'a> {
     pub contact_map: &'a ContactMap,
     pub spawn: &'a Spawn,
     pub sensor: Option<&'a FootprintTest>,
+    pub sight: Option<&'a Sight>,
     pub target: Option<&'a Target>,
     /// The target's position now, for footprints and detections.
     pub target_position: Option<Vec2>,
@@ -60,7 +62,15 @@ impl Plant for Bodies<'_> {
 
     fn read_back(&mut self, ring: &LiveRing) {
         let stepped = (self.stepped, self.contact_map, &mut *self.apart);
-        read_back(self.world, self.agents, self.actuation, self.sensor, self.target_position, ring, stepped);
+        read_back(
+            self.world,
+            self.agents,
+            self.actuation,
+            (self.sensor, self.sight),
+            self.target_position,
+            ring,
+            stepped,
+        );
     }
 
     fn detect(&mut self, sensing: &mut TargetSensing, _ring: &LiveRing, step: u64, _time: f64) -> Option<PointState> {

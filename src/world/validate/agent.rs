@@ -10,13 +10,21 @@ use crate::formation::Limits;
 use crate::geometry::wrap_angle;
 use crate::surveillance::Sensor;
 use crate::world::limits::MIN_POSITIVE;
-use crate::world::scenario::{AgentSpec, DriveKind, NoSlip};
+use crate::world::scenario::{AgentSpec, DriveKind, NoSlip, Occlusion};
 use crate::world::schema::{self, Number};
 
 /// `[agent]`, V_min defaulting to `default_speed_min` (m/s: 1 for a
 /// formation, as the paper's agents; 0 for a navigation task, whose agents
 /// stop at their goals).
-pub(super) fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection, default_speed_min: f64) -> Result<AgentSpec> {
+///
+/// A sensor's lines of sight are blocked by obstacles when `has_obstacles`,
+/// unless its `occlusion` says otherwise.
+pub(super) fn resolve_agent(
+    c: &Checker<'_>,
+    a: &schema::AgentSection,
+    default_speed_min: f64,
+    has_obstacles: bool,
+) -> Result<AgentSpec> {
     let radius = c.or(a.radius.as_ref(), 0.25, |v| c.positive(v, "agent.radius"))?;
     let mass = c.or(a.mass.as_ref(), 1.0, |v| c.positive(v, "agent.mass"))?;
     let speed_min = c.or(a.speed_min.as_ref(), default_speed_min, |v| c.non_negative(v, "agent.speed_min"))?;
@@ -62,6 +70,13 @@ pub(super) fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection, default_s
         }
     };
     let sensor = a.sensor.as_ref().map(|s| resolve_sensor(c, s)).transpose()?;
+    let occlusion = a.sensor.as_ref().map_or(Occlusion::default(), |s| {
+        let flag = |v: &Option<Spanned<bool>>, default: bool| v.as_ref().map_or(default, |b| *b.get_ref());
+        Occlusion {
+            by_obstacles: flag(&s.get_ref().occlusion, has_obstacles),
+            by_agents: flag(&s.get_ref().occluded_by_agents, false),
+        }
+    });
     Ok(AgentSpec {
         radius,
         mass,
@@ -74,6 +89,7 @@ pub(super) fn resolve_agent(c: &Checker<'_>, a: &schema::AgentSection, default_s
         drive,
         noise,
         sensor,
+        occlusion,
     })
 }
 

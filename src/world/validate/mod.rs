@@ -118,7 +118,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
 
     let navigating = file.navigation.is_some() || file.scenario.is_some();
     // A navigation task drives to its goals and stops: V_min defaults to 0.
-    let agent = resolve_agent(&c, &file.agent, if navigating { 0.0 } else { 1.0 })?;
+    let agent = resolve_agent(&c, &file.agent, if navigating { 0.0 } else { 1.0 }, !file.obstacle.is_empty())?;
     let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
     let grip = resolve_grip(&c, &file.controller)?;
     let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;

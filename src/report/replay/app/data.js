@@ -9,6 +9,7 @@
     seen: "rgba(44,160,44,0.35)", unseen: "rgba(150,150,150,0.16)", target: "#111", targetPath: "#999",
     estimate: "#d6307a", vl1: "#1f77b4", vl2: "#ff7f0e", slot: "#555", filter: "#e6550d", infeasible: "#b00020",
     contact: "#d62728", failed: "#c4c4c4", event: "#8a2be2", obstacle: "#c9c9c9",
+    hidden: "rgba(240,163,10,0.4)", hiddenLine: "#f0a30a",
   };
   const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16];
   const TRAIL_S = 12; // seconds of trail behind each agent

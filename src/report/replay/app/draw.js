@@ -135,19 +135,30 @@
     } else if (!full) path.lineTo(x, y);
     path.closePath();
   }
-  function drawFootprints(agents) {
-    const seen = new Path2D(), unseen = new Path2D(), off = new Path2D();
+  function drawFootprints(agents, t) {
+    const seen = new Path2D(), unseen = new Path2D(), off = new Path2D(), hidden = new Path2D(), lines = new Path2D();
     const box = visibleBox(sensor.range_max);
+    const goal = target ? pointAt(target, t) : null;
     let anyOff = false;
     for (const a of agents) {
-      // A failed agent has no footprint; a failed sensor's is only outlined.
+      // A failed agent has no footprint; a failed sensor's is only outlined;
+      // one holding the target behind something is amber, its line dashed.
       if (a.failed || !inBox(box, a.x, a.y)) continue;
-      if (a.sensor_failed) { sector(off, a.x, a.y, a.heading_deg); anyOff = true; } else sector(a.sees_target ? seen : unseen, a.x, a.y, a.heading_deg);
+      if (a.sensor_failed) { sector(off, a.x, a.y, a.heading_deg); anyOff = true; continue; }
+      sector(a.sees_target ? seen : a.blocked ? hidden : unseen, a.x, a.y, a.heading_deg);
+      if (a.blocked && goal) { lines.moveTo(a.x, a.y); lines.lineTo(goal.x, goal.y); }
     }
     ctx.fillStyle = COLOURS.unseen;
     ctx.fill(unseen, "nonzero");
     ctx.fillStyle = COLOURS.seen;
     ctx.fill(seen, "nonzero");
+    ctx.fillStyle = COLOURS.hidden;
+    ctx.fill(hidden, "nonzero");
+    ctx.setLineDash([px(4), px(3)]);
+    ctx.strokeStyle = COLOURS.hiddenLine;
+    ctx.lineWidth = px(1.5);
+    ctx.stroke(lines);
+    ctx.setLineDash([]);
     if (anyOff) {
       ctx.setLineDash([px(4), px(3)]);
       ctx.strokeStyle = "#888";
@@ -380,7 +391,7 @@
     t1 = lap("setup", t0);
     if (layers.trails) drawTrails(t, f, agents);
     t1 = lap("trails", t1);
-    if (sensor && layers.footprints) drawFootprints(agents);
+    if (sensor && layers.footprints) drawFootprints(agents, t);
     t1 = lap("footprints", t1);
     if (RADIO && layers.radio) drawRadio(agents);
     if (layers.slots) drawSlots(agents, pointAt(vl1, t));

@@ -32,7 +32,7 @@
       ["heading", `${fmt(a.heading_deg, 1)} \u00b0`],
       ["position", `${fmt(a.x + ORIGIN.x, 3)}, ${fmt(a.y + ORIGIN.y, 3)} m`],
     ];
-    if (hasCoverage) rows.push(["sees the target", a.sees_target ? "yes" : "no"]);
+    if (hasCoverage) rows.push(["sees the target", a.sees_target ? "yes" : a.blocked ? "no: line of sight blocked" : "no"]);
     if (a.sensor_failed) rows.push(["sensor", "failed"]);
     if (DATA.filter) rows.push(["safety filter", ["left alone", "changed", "infeasible"][a.filtered] || "—"]);
     if (a.failed) rows.push(["state", "failed"]);

@@ -51,6 +51,7 @@
     const legend = fold("legend", "legend");
     const keys = [["agents (colour per agent)", `linear-gradient(90deg, ${PALETTE.slice(0, 5).map((c, k) => `${c} ${k * 20}% ${(k + 1) * 20}%`).join(", ")})`]];
     if (sensor) keys.push(["footprint holding the target", COLOURS.seen], ["footprint without it", "rgba(150,150,150,0.35)"]);
+    if (anyBlocked) keys.push(["holding it, line of sight blocked (dashed)", COLOURS.hiddenLine]);
     if (target) keys.push(["target", COLOURS.target]);
     if (estimate) keys.push([OWN ? "agent 0's estimate, 2\u03c3 ellipse" : "estimate, 2\u03c3 ellipse", COLOURS.estimate]);
     if (OWN) keys.push(["an agent's own estimate (a cross in its colour)", PALETTE[1]]);

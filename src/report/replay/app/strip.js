@@ -39,24 +39,31 @@
         const [fa, fb] = columnFrames(c, cols);
         let gap = false;
         for (let row = 0; row < agentsShown; row++) {
-          let seen = false, present = false, failed = true;
+          let seen = false, present = false, failed = true, blocked = false;
           for (let g = fa; g < fb && g < F; g++) {
             if (row >= count[g]) continue;
             present = true;
             const s = A.status[offset[g] + row];
             if (s & 1) seen = true;
+            if (s & 16) blocked = true;
             if (!(s & 8)) failed = false;
           }
           if (!present) continue;
-          sctx.fillStyle = seen ? "#2ca02c" : failed ? "#c8c8c8" : "#f1f1f1";
+          sctx.fillStyle = seen ? "#2ca02c" : blocked ? COLOURS.hiddenLine : failed ? "#c8c8c8" : "#f1f1f1";
           sctx.fillRect(STRIP_LABEL + c, top + ANY_ROW + row * rowH, 1, rowH - (rowH > 3 ? 1 : 0));
         }
+        // A gap is amber where some footprint held the target behind something.
+        let hiddenGap = false;
         for (let g = fa; g < fb && g < F; g++) {
-          let any = false;
-          for (let i = 0; i < count[g]; i++) if (A.status[offset[g] + i] & 1) { any = true; break; }
-          if (!any) gap = true;
+          let any = false, behind = false;
+          for (let i = 0; i < count[g]; i++) {
+            const s = A.status[offset[g] + i];
+            if (s & 1) { any = true; break; }
+            if (s & 16) behind = true;
+          }
+          if (!any) { gap = true; hiddenGap = hiddenGap || behind; }
         }
-        sctx.fillStyle = gap ? "#d62728" : "#2ca02c";
+        sctx.fillStyle = gap ? (hiddenGap ? COLOURS.hiddenLine : "#d62728") : "#2ca02c";
         sctx.fillRect(STRIP_LABEL + c, top, 1, ANY_ROW - 2);
       }
       sctx.fillStyle = "#333";

@@ -5,6 +5,8 @@
 
   // ---- layers -----------------------------------------------------------
   const anyFailed = A.status.some((s) => s & 8);
+  // Some footprint held the target behind an obstacle or a robot.
+  const anyBlocked = A.status.some((s) => s & 16);
   const LAYERS = [
     ["trails", "trails", true, true],
     ["footprints", "sensor footprints", !!sensor, true],
@@ -71,7 +73,8 @@
     const out = {
       agent: i, x: A.x[k], y: A.y[k], heading_deg: A.heading[k], speed: A.speed[k], turn_rate_deg_s: A.turn[k],
       e_dist: A.eDist[k], e_angle_deg: A.eAngle[k], sees_target: (A.status[k] & 1) === 1,
-      filtered: (A.status[k] >> 1) & 3, failed: (A.status[k] & 8) !== 0, frame: f, time: times[f],
+      filtered: (A.status[k] >> 1) & 3, failed: (A.status[k] & 8) !== 0, blocked: (A.status[k] & 16) !== 0,
+      frame: f, time: times[f],
       sensor_failed: anySensorEvent && sensorFailed(i, times[f]),
     };
     if (w > 0 && i < count[f + 1]) {

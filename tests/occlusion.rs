@@ -1,6 +1,6 @@
 //! Line of sight (`[agent] sensor = { occlusion, occluded_by_agents }`):
 //! both plants against a segment–shape test written here, at 10,000
-//! random poses among random boxes, circles and robots; a target walled in
+//! random poses among random boxes, circles, concave polygons and robots; a target walled in
 //! from every agent is never covered, and with `occlusion = false` the run
 //! is the one without walls; the courtyard's figures.
 
@@ -49,6 +49,23 @@ fn segment_crosses_box(a: Vec2, b: Vec2, centre: Vec2, half: Vec2, angle: f64) -
     inside(a) || inside(b) || (0..4).any(|k| segments_cross(a, b, corners[k], corners[(k + 1) % 4]))
 }
 
+/// Whether the segment meets the simple polygon `outline`: an end inside
+/// it (even–odd rule), or a crossing of one of its edges.
+fn segment_crosses_polygon(a: Vec2, b: Vec2, outline: &[Vec2]) -> bool {
+    let n = outline.len();
+    let inside = |p: Vec2| {
+        let mut odd = false;
+        for k in 0..n {
+            let (u, v) = (outline[k], outline[(k + 1) % n]);
+            if (u.y > p.y) != (v.y > p.y) && p.x < u.x + (p.y - u.y) / (v.y - u.y) * (v.x - u.x) {
+                odd = !odd;
+            }
+        }
+        odd
+    };
+    inside(a) || inside(b) || (0..n).any(|k| segments_cross(a, b, outline[k], outline[(k + 1) % n]))
+}
+
 /// One step's sightings as a plant reports them.
 #[derive(Default)]
 struct Sightings {
@@ -65,7 +82,8 @@ impl StepSink for Sightings {
 }
 
 /// A world of `agents` robots at random poses round a target at the
-/// origin, among six random boxes and circles, with a sensor that holds
+/// origin, among six random boxes, circles and star-shaped (concave)
+/// polygons, with a sensor that holds
 /// the target from anywhere within 40 m; robots occlude when `by_agents`.
 fn random_world(rng: &mut Rng, agents: usize, by_agents: bool) -> String {
     let mut w = format!(
@@ -81,14 +99,23 @@ fn random_world(rng: &mut Rng, agents: usize, by_agents: bool) -> String {
     w.push_str("]\n");
     for k in 0..6 {
         let (x, y) = (rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0));
-        if k % 2 == 0 {
+        if k % 3 == 0 {
             let (sx, sy, a) = (rng.uniform(0.2, 4.0), rng.uniform(0.2, 4.0), rng.uniform(-180.0, 180.0));
             w.push_str(&format!(
                 "\n[[obstacle]]\nshape = \"box\"\ncenter = [{x}, {y}]\nsize = [{sx}, {sy}]\nangle_deg = {a}\n"
             ));
-        } else {
+        } else if k % 3 == 1 {
             let r = rng.uniform(0.2, 2.0);
             w.push_str(&format!("\n[[obstacle]]\nshape = \"circle\"\ncenter = [{x}, {y}]\nradius = {r}\n"));
+        } else {
+            // Corners at increasing angles, random radii: simple, mostly concave.
+            let corners: Vec<String> = (0..7)
+                .map(|c| {
+                    let (a, r) = (f64::from(c) * std::f64::consts::TAU / 7.0, rng.uniform(0.4, 2.5));
+                    format!("[{}, {}]", x + r * a.cos(), y + r * a.sin())
+                })
+                .collect();
+            w.push_str(&format!("\n[[obstacle]]\nshape = \"polygon\"\npoints = [{}]\n", corners.join(", ")));
         }
     }
     w
@@ -101,6 +128,7 @@ fn expected_blocked(s: &Scenario, i: usize, by_agents: bool) -> bool {
     let walls = s.obstacles.iter().any(|o| match *o {
         Obstacle::Circle { center, radius } => segment_crosses_circle(p, target, center, radius),
         Obstacle::Box { center, half_extents, angle } => segment_crosses_box(p, target, center, half_extents, angle),
+        Obstacle::Polygon(ref polygon) => segment_crosses_polygon(p, target, polygon.outline()),
     });
     let robots = by_agents
         && (0..s.initial.len())
@@ -136,7 +164,7 @@ fn both_plants_block_exactly_the_lines_an_independent_test_blocks_at_10_000_pose
     }
     assert_eq!(checked, 10_000);
     assert!(mismatches.is_empty(), "{} mismatches: {:?}", mismatches.len(), &mismatches[..mismatches.len().min(5)]);
-    // Both outcomes are well represented (measured: 4,920 blocked).
+    // Both outcomes are well represented (measured: 5,309 blocked).
     assert!((2_000..8_000).contains(&blocked_lines), "{blocked_lines} blocked");
 }
 

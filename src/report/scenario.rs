@@ -54,6 +54,9 @@ pub fn scenario_json(s: &Scenario) -> Value {
                 "shape": "box", "center": pair(center), "size": pair(2.0 * half_extents), "angle_deg": angle.to_degrees()
             }),
             Obstacle::Circle { center, radius } => json!({ "shape": "circle", "center": pair(center), "radius": radius }),
+            Obstacle::Polygon(ref polygon) => json!({
+                "shape": "polygon", "points": polygon.outline().iter().map(|&p| pair(p)).collect::<Vec<_>>()
+            }),
         })
         .collect();
     let g = &s.law.gains;

@@ -9,22 +9,27 @@
 //!   face: zero curvature. Off a corner it is the corner: curved. Kept at
 //!   r + margin.
 //!
-//! An agent whose centre is inside the box has no nearest point outside it
-//! to keep away from: none (the engine's contact pushes it out).
+//! - A polygon: the nearest point of its outline: on an edge, flat; at a
+//!   corner, curved (only a convex corner can be nearest from outside).
+//!
+//! An agent whose centre is inside the box or polygon has no nearest point
+//! outside it to keep away from: none (the engine's contact pushes it out).
 //!
 //! The filter has its own [`Shape`]: the world file's obstacles are turned
 //! into it where the world meets the plants ([`crate::sim::safety`]).
 
 use super::barrier::Other;
-use crate::geometry::Vec2;
+use crate::geometry::{Polygon, Vec2};
 
 /// A fixed obstacle's geometry, as the filter keeps away from it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// A box of half extents (m) about its centre, turned by `angle` (rad).
     Box { center: Vec2, half_extents: Vec2, angle: f64 },
     /// A circle of `radius` (m).
     Circle { center: Vec2, radius: f64 },
+    /// A simple polygon, convex or not.
+    Polygon(std::sync::Arc<Polygon>),
 }
 
 /// The barrier's other side for `obstacle` seen from an agent's centre
@@ -57,6 +62,13 @@ pub fn nearest(obstacle: &Shape, p: Vec2, clearance: f64) -> Option<Other> {
             );
             let world = center + Vec2::new(foot.x * cos - foot.y * sin, foot.x * sin + foot.y * cos);
             Some(fixed(world, outside_x && outside_y, clearance))
+        }
+        Shape::Polygon(ref polygon) => {
+            if polygon.contains(p) {
+                return None;
+            }
+            let (foot, corner) = polygon.nearest_on_boundary(p);
+            Some(fixed(foot, corner, clearance))
         }
     }
 }

@@ -299,7 +299,7 @@ pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>)
         builder = builder.target(Path::Unicycle(t.track.clone()), t.radius);
     }
     for o in &s.obstacles {
-        builder = builder.obstacle(*o);
+        builder = builder.obstacle(o.clone());
     }
     for (slot, state) in s.slots.iter().zip(&s.initial) {
         builder = builder.agent(*slot, *state);

@@ -48,6 +48,7 @@ use crate::safety::deadlock::{Watch, detour};
 use crate::safety::obstacle::{Shape, nearest};
 use crate::safety::{Agent, Bounds, Decision, Neighbours, Other, Settings, Verdict, Workspace, capability, decide};
 use crate::sim::coast::coast;
+use crate::sim::obstacle_shape::safety_shapes;
 use crate::sim::physics::proximity::Proximity;
 use crate::world::Obstacle;
 
@@ -162,7 +163,7 @@ impl SafetyLayer {
         Self {
             settings,
             radius,
-            obstacles: obstacles.iter().map(shape).collect(),
+            obstacles: obstacles.iter().flat_map(safety_shapes).collect(),
             target_radius,
             turn_accel_max,
             dt: 0.0,
@@ -478,14 +479,6 @@ impl SafetyLayer {
     }
 }
 
-/// The world file's obstacle as the filter's geometry.
-fn shape(obstacle: &Obstacle) -> Shape {
-    match *obstacle {
-        Obstacle::Box { center, half_extents, angle } => Shape::Box { center, half_extents, angle },
-        Obstacle::Circle { center, radius } => Shape::Circle { center, radius },
-    }
-}
-
 /// A failed agent's acceleration along its heading (rolling resistance), m/s².
 fn coast_decel(speed: f64, dt: f64) -> f64 {
     coast(speed, dt).accel
@@ -557,36 +550,5 @@ impl Neighbours for Near<'_> {
 
     fn clearance(&self) -> f64 {
         self.clearance
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The barrier's h is the obstacle's surface distance (the world's
-    /// [`Obstacle::gap`]) less the clearance, everywhere outside it, for
-    /// circles and turned boxes: the filter's shapes are the world's.
-    #[test]
-    fn h_is_the_surface_distance_less_the_clearance() {
-        let mut rng = crate::rng::Rng::new(5);
-        let obstacles = [
-            Obstacle::Circle { center: Vec2::new(1.0, -2.0), radius: 1.5 },
-            Obstacle::Box { center: Vec2::new(-1.0, 0.5), half_extents: Vec2::new(0.3, 0.8), angle: 1.0 },
-        ];
-        for _ in 0..2000 {
-            let p = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-6.0, 6.0));
-            for o in &obstacles {
-                let gap = o.gap(p);
-                match nearest(&shape(o), p, 0.45) {
-                    Some(_) if gap == 0.0 => {}
-                    Some(other) => {
-                        let h = (p - other.point).norm() - other.clearance;
-                        assert!((h - (gap - 0.45)).abs() < 1e-12, "{o:?} at {p:?}: {h} against {gap}");
-                    }
-                    None => assert_eq!(gap, 0.0),
-                }
-            }
-        }
     }
 }

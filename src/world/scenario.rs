@@ -235,10 +235,19 @@ impl TargetSpec {
 }
 
 /// A static obstacle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Obstacle {
-    Box { center: Vec2, half_extents: Vec2, angle: f64 },
-    Circle { center: Vec2, radius: f64 },
+    Box {
+        center: Vec2,
+        half_extents: Vec2,
+        angle: f64,
+    },
+    Circle {
+        center: Vec2,
+        radius: f64,
+    },
+    /// A simple polygon, convex or not (its convex parts make the collider).
+    Polygon(std::sync::Arc<crate::geometry::Polygon>),
 }
 
 impl Obstacle {
@@ -255,6 +264,7 @@ impl Obstacle {
                 let q = Vec2::new(local.x.abs() - half_extents.x, local.y.abs() - half_extents.y);
                 Vec2::new(q.x.max(0.0), q.y.max(0.0)).norm() + q.x.max(q.y).min(0.0)
             }
+            Obstacle::Polygon(ref polygon) => polygon.signed_distance(p),
         }
     }
 
@@ -266,6 +276,7 @@ impl Obstacle {
             Obstacle::Box { center, half_extents, angle } => {
                 crate::geometry::segment_meets_box(a, b, center, half_extents, angle)
             }
+            Obstacle::Polygon(ref polygon) => polygon.meets_segment(a, b),
         }
     }
 
@@ -280,6 +291,7 @@ impl Obstacle {
                 let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
                 Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0)).norm()
             }
+            Obstacle::Polygon(ref polygon) => polygon.signed_distance(p).max(0.0),
         }
     }
 }

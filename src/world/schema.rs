@@ -306,8 +306,13 @@ pub struct EventSection {
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSection {
     pub shape: Spanned<String>,
-    pub center: Spanned<[f64; 2]>,
+    /// A box's or circle's.
+    pub center: Option<Spanned<[f64; 2]>>,
     pub size: Option<Spanned<[f64; 2]>>,
     pub radius: Option<Number>,
     pub angle_deg: Option<Number>,
+    /// A polygon's corners or a polyline's points.
+    pub points: Option<Spanned<Vec<[f64; 2]>>>,
+    /// A polyline's wall width, m.
+    pub thickness: Option<Number>,
 }

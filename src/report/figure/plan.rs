@@ -30,6 +30,10 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) -> f64 {
             [center - Vec2::repeat(r), center + Vec2::repeat(r)]
         }
         Obstacle::Circle { center, radius } => [center - Vec2::repeat(radius), center + Vec2::repeat(radius)],
+        Obstacle::Polygon(ref polygon) => {
+            let (lo, hi) = polygon.bounds();
+            [lo, hi]
+        }
     });
     let all = data
         .agent_paths
@@ -78,6 +82,7 @@ pub(super) fn draw(svg: &mut String, data: &FigureData) -> f64 {
             Obstacle::Circle { center, radius } => {
                 (0..48).map(|k| center + radius * unit(f64::from(k) * 0.1309)).collect()
             }
+            Obstacle::Polygon(ref polygon) => polygon.outline().to_vec(),
         };
         let _ = writeln!(svg, r##"<polygon points="{}" fill="#555" fill-opacity="0.6"/>"##, view.polyline(&outline));
     }

@@ -57,6 +57,8 @@ pub fn document(d: &ReplayData, plant: &str, controller: &str, metrics: &Map<Str
             Obstacle::Box { center, half_extents, angle } => json!({"box": {
                 "x": center.x, "y": center.y, "half_x": half_extents.x, "half_y": half_extents.y,
                 "angle_deg": angle.to_degrees()}}),
+            Obstacle::Polygon(ref polygon) => json!({"polygon": {
+                "points": polygon.outline().iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()}}),
         })
         .collect();
     let contacts: Vec<Value> = d

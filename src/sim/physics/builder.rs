@@ -330,6 +330,7 @@ impl PhysicsPlantBuilder {
             let ok = match *o {
                 Obstacle::Box { half_extents, .. } => half_extents.x > 0.0 && half_extents.y > 0.0,
                 Obstacle::Circle { radius, .. } => radius > 0.0,
+                Obstacle::Polygon(_) => true,
             };
             if !ok {
                 return Err(BuildError::Obstacle { index });

@@ -212,6 +212,22 @@ const OVERLAP_KEPT: f64 = 1e-3;
 /// the surface pushes it across its heading instead.
 const GRAZING: f64 = 0.1;
 
+/// The deepest contact of `ball` at `at` with `shape` at `pose`, within 0
+/// (touching or overlapping): of the shape itself, or of the part of a
+/// compound (a concave polygon's convex parts) it overlaps most.
+fn deepest_contact(at: &Pose, ball: &Ball, pose: &Pose, shape: &dyn Shape) -> Option<query::Contact> {
+    match shape.as_compound() {
+        None => query::contact(at, ball, pose, shape, 0.0).ok().flatten(),
+        Some(compound) => compound
+            .shapes()
+            .iter()
+            .filter_map(|(part_pose, part)| {
+                query::contact(at, ball, &(*pose * *part_pose), &**part, 0.0).ok().flatten()
+            })
+            .min_by(|a, b| a.dist.total_cmp(&b.dist)),
+    }
+}
+
 /// Holds an ideal agent at `p` (its `collider` a ball) clear of the fixed
 /// bodies and the target it touches. Each overlap of depth δ (beyond
 /// [`OVERLAP_KEPT`]) with escape direction n (out of the other body) is
@@ -245,7 +261,7 @@ fn hold_clear(
                 continue;
             }
             let at = Pose::from_translation(vector(*p));
-            let Ok(Some(c)) = query::contact(&at, &ball, surface.position(), surface.shape(), 0.0) else { continue };
+            let Some(c) = deepest_contact(&at, &ball, surface.position(), surface.shape()) else { continue };
             let escape = -vec2(c.normal1);
             let along = heading.dot(&escape);
             let rolls = along.abs() >= GRAZING;

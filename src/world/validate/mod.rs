@@ -182,7 +182,15 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         ));
     }
     let safety = file.safety.as_ref().map(|s| resolve_safety(&c, s)).transpose()?.flatten();
-    let obstacles = file.obstacle.iter().enumerate().map(|(i, o)| resolve_obstacle(&c, o, i)).collect::<Result<_>>()?;
+    let obstacles: Vec<_> = file
+        .obstacle
+        .iter()
+        .enumerate()
+        .map(|(i, o)| resolve_obstacle(&c, o, i))
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .flatten()
+        .collect();
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     let events = resolve_events(&c, &file.event, duration, slots.len())?;
     // Bound the commands in flight under a latency: one per agent per tick.

@@ -95,6 +95,7 @@
   const vl1 = point("vl1_x", "vl1_y", null), vl2 = point("vl2_x", "vl2_y", null);
   const OBSTACLES = DATA.obstacles.map((o) => o.circle
     ? { circle: { ...o.circle, x: o.circle.x - ORIGIN.x, y: o.circle.y - ORIGIN.y } }
+    : o.polygon ? { polygon: o.polygon.points.map(([x, y]) => [x - ORIGIN.x, y - ORIGIN.y]) }
     : { box: { ...o.box, x: o.box.x - ORIGIN.x, y: o.box.y - ORIGIN.y } });
   // A navigation task's goals, relative (null for a formation).
   const GOALS = DATA.goals ? DATA.goals.map((g) => [g[0] - ORIGIN.x, g[1] - ORIGIN.y]) : null;

@@ -49,7 +49,11 @@
     for (const o of OBSTACLES) {
       ctx.beginPath();
       if (o.circle) ctx.arc(o.circle.x, o.circle.y, o.circle.radius, 0, 2 * Math.PI);
-      else {
+      else if (o.polygon) {
+        ctx.moveTo(o.polygon[0][0], o.polygon[0][1]);
+        for (const p of o.polygon.slice(1)) ctx.lineTo(p[0], p[1]);
+        ctx.closePath();
+      } else {
         const b = o.box, a = (b.angle_deg * Math.PI) / 180, c = Math.cos(a), s = Math.sin(a);
         const corners = [[-1, -1], [1, -1], [1, 1], [-1, 1]].map(([u, v]) => [b.x + c * u * b.half_x - s * v * b.half_y, b.y + s * u * b.half_x + c * v * b.half_y]);
         ctx.moveTo(corners[0][0], corners[0][1]);

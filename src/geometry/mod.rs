@@ -1,8 +1,13 @@
 //! Plane geometry shared by every layer: angle wrapping, the paper's angle
-//! function ∠ (Def. 2.2), and small 2-D helpers.
+//! function ∠ (Def. 2.2), small 2-D helpers, and simple polygons
+//! ([`polygon`]).
 //!
 //! Angles are radians inside the library; degrees appear only at the edges
 //! (world files, command line, outputs), in names that end in `_deg`.
+
+pub mod polygon;
+
+pub use polygon::{Polygon, PolygonError};
 
 use std::f64::consts::{PI, TAU};
 use std::fmt;

@@ -15,6 +15,7 @@
 
 pub mod error;
 mod limits;
+pub mod map;
 mod ring;
 pub mod scenario;
 pub mod schema;

@@ -28,6 +28,7 @@ pub struct WorldFile {
     pub safety: Option<Spanned<SafetySection>>,
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
+    pub map: Option<Spanned<MapSection>>,
     #[serde(default)]
     pub event: Vec<Spanned<EventSection>>,
     pub expect: Option<Spanned<toml::Table>>,
@@ -315,4 +316,17 @@ pub struct ObstacleSection {
     pub points: Option<Spanned<Vec<[f64; 2]>>>,
     /// A polyline's wall width, m.
     pub thickness: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSection {
+    /// An occupancy image (PNG or PGM), relative to the world file.
+    pub image: Spanned<String>,
+    /// m per pixel.
+    pub resolution: Number,
+    /// The image's lower-left corner, m [0, 0].
+    pub origin: Option<Spanned<[f64; 2]>>,
+    /// Darkness above which a pixel is occupied, 0–1 [0.65].
+    pub threshold: Option<Number>,
 }

@@ -43,6 +43,7 @@ mod expect;
 mod feasibility;
 mod formation;
 mod initial;
+mod map;
 mod navigation;
 mod obstacle;
 mod rules;
@@ -118,7 +119,8 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
 
     let navigating = file.navigation.is_some() || file.scenario.is_some();
     // A navigation task drives to its goals and stops: V_min defaults to 0.
-    let agent = resolve_agent(&c, &file.agent, if navigating { 0.0 } else { 1.0 }, !file.obstacle.is_empty())?;
+    let has_obstacles = !file.obstacle.is_empty() || file.map.is_some();
+    let agent = resolve_agent(&c, &file.agent, if navigating { 0.0 } else { 1.0 }, has_obstacles)?;
     let law = resolve_controller(&c, &file.controller, agent.limits.speed_max)?;
     let grip = resolve_grip(&c, &file.controller)?;
     let (control_period_steps, control_latency_steps) = resolve_timing(&c, &file.controller, dt)?;
@@ -190,6 +192,7 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         .collect::<Result<Vec<_>>>()?
         .into_iter()
         .flatten()
+        .chain(file.map.as_ref().map(|m| map::resolve_map(&c, m)).transpose()?.unwrap_or_default())
         .collect();
     let expect = file.expect.as_ref().map(|e| resolve_expect(&c, e)).transpose()?.unwrap_or_default();
     let events = resolve_events(&c, &file.event, duration, slots.len())?;

@@ -6,7 +6,6 @@
 
 use std::path::Path;
 
-use vigil::formation::Path as Track;
 use vigil::sim::run::{kinematic_plant, run};
 use vigil::sim::{PlantKind, Summary};
 use vigil::world::{self, Overrides, Scenario};
@@ -75,7 +74,7 @@ fn ci_on_a_complete_lossless_radio_keeps_the_ring_as_the_shared_filter_does() {
 fn consistency(s: &Scenario) -> (f64, usize, f64) {
     let (mut plant, mut probe) = kinematic_plant(s);
     let mut recorder = vigil::sim::run::recorder(s);
-    let truth = Track::Unicycle(s.target.as_ref().unwrap().track.clone());
+    let truth = s.target.as_ref().unwrap().path.clone();
     let (mut sum, mut count, mut dimension) = (0.0, 0usize, 0);
     let steps = (s.duration / s.dt).round() as usize;
     for k in 1..=steps {

@@ -139,7 +139,7 @@ fn the_view_holds_the_team_the_target_and_neighbours_in_range() {
         let seen = seen.lock().unwrap();
         let truth: Vec<(f64, f64)> = s.initial.iter().map(|z| (z.x, z.y)).collect();
         assert_eq!(seen.positions, truth, "{}: the first view is the start", plant.name());
-        let target = vigil::formation::Path::Unicycle(s.target.as_ref().unwrap().track.clone()).at(0.0).position;
+        let target = s.target.as_ref().unwrap().path.at(0.0).position;
         assert_eq!(seen.target, Some((target.x, target.y)), "{}: the target's truth", plant.name());
         for (i, near) in seen.neighbours.iter().enumerate() {
             let expected: Vec<usize> = (0..truth.len())

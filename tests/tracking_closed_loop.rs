@@ -141,7 +141,7 @@ fn the_closed_loop_filter_is_consistent() {
         // Other seeds draw other detections (and priors) round the same start.
         let s = Scenario { seed, ..variant("ring-paper.toml", tracking, None) };
         let (mut plant, _) = kinematic_plant(&s);
-        let track = s.target.as_ref().unwrap().track.clone();
+        let track = s.target.as_ref().unwrap().path.clone();
         let mut next = 0;
         for _ in 0..vigil::sim::run::step_count(&s) {
             plant.step(s.dt);

@@ -82,10 +82,16 @@ fn ring_rules_lay_out_the_papers_numbers() {
     assert!((ring.spacing - PI / slow.slots.len() as f64).abs() < 1e-12, "{ring:?}");
 }
 
+/// The world files under `worlds/` (beside them, `tracks/` holds logs).
+fn shipped_worlds() -> Vec<std::path::PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds");
+    let paths = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path());
+    paths.filter(|p| p.extension().is_some_and(|e| e == "toml")).collect()
+}
+
 #[test]
 fn every_shipped_world_checks() {
-    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds")).unwrap() {
-        let path = entry.unwrap().path();
+    for path in shipped_worlds() {
         let s = world::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(s.slots.len(), s.initial.len());
         assert!(!s.expect.is_empty(), "{}: no [expect]", path.display());
@@ -106,8 +112,7 @@ fn errors_point_at_the_value() {
 
 #[test]
 fn slots_the_speed_window_cannot_hold_are_reported() {
-    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds")).unwrap() {
-        let path = entry.unwrap().path();
+    for path in shipped_worlds() {
         let s = world::load(&path).unwrap();
         assert!(s.unreachable_slots().is_empty(), "{}: {:?}", path.display(), s.unreachable_slots());
     }

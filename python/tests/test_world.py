@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
+from pathlib import Path
 import sys
 
 try:
@@ -120,10 +122,15 @@ def test_to_toml_round_trips(cli, tmp_path, name):
     text = w.to_toml()
     assert isinstance(text, str)
     tomllib.loads(text)  # valid TOML
-    again = vigil.World.from_toml(text)
+    # Named as the file, its relative paths (a recorded track) resolve beside it.
+    named = str(world_path(name))
+    again = vigil.World.from_toml(text, named)
     assert again.check() == w.check()
-    assert again.to_toml() == text or vigil.World.from_toml(again.to_toml()).check() == w.check()
-    # the CLI reads the text as the same world
+    assert again.to_toml() == text or vigil.World.from_toml(again.to_toml(), named).check() == w.check()
+    # the CLI reads the text as the same world (its logs copied beside it)
+    tracks = Path(world_path(name)).parent / "tracks"
+    if tracks.is_dir():
+        shutil.copytree(tracks, tmp_path / "tracks")
     f = tmp_path / "w.toml"
     f.write_text(text)
     assert cli.json("check", str(f), "--json") == w.check()
@@ -133,6 +140,10 @@ def test_to_toml_round_trips(cli, tmp_path, name):
 def test_from_dict_equals_file(name):
     with open(world_path(name), "rb") as f:
         d = tomllib.load(f)
+    # A dict has no file: its relative paths resolve in the working
+    # directory, so a recorded track is named from the world file's.
+    if "track" in d.get("target", {}):
+        d["target"]["track"] = str(Path(world_path(name)).parent / d["target"]["track"])
     w = vigil.World.from_dict(d)
     assert w.check() == vigil.World.load(world_path(name)).check()
 

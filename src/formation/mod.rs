@@ -31,7 +31,9 @@ pub mod grip;
 pub mod law;
 pub mod leaders;
 pub mod limits;
+pub mod live_track;
 pub mod path;
+pub mod recorded;
 pub mod respace;
 pub mod slot;
 
@@ -42,5 +44,7 @@ pub use grip::Grip;
 pub use law::{Gains, Law};
 pub use leaders::{LeaderState, Leaders};
 pub use limits::Limits;
+pub use live_track::LiveTrack;
 pub use path::{Maneuver, Path, PointState, UnicycleTrack};
+pub use recorded::{RecordedTrack, Sample};
 pub use slot::Slot;

@@ -9,7 +9,11 @@
 //! | [`Path::Line`] | p₀ + v·t |
 //! | [`Path::Circle`] | c + R·(cos ψ, sin ψ), ψ = ψ₀ + (V/R)·t |
 //! | [`Path::Unicycle`] | eq. (7) for the target: arcs of constant speed and turn rate, switched at timed maneuvers |
+//! | [`Path::Recorded`] | a logged path: cubic Hermite segments through its samples ([`super::recorded`]) |
+//! | [`Path::Live`] | a unicycle track its owner steers as the run goes: an evading target ([`super::live_track`]) |
 
+use super::live_track::LiveTrack;
+use super::recorded::RecordedTrack;
 use crate::geometry::{Vec2, perp, unit};
 
 /// Position, velocity and acceleration of a moving point at one instant.
@@ -114,6 +118,23 @@ impl UnicycleTrack {
         let index = self.arcs.partition_point(|arc| arc.start <= t).max(1) - 1;
         self.arcs[index].at(t)
     }
+
+    /// From time `at` on (s, no earlier than the last arc's start), moves at
+    /// `speed` (m/s) turning at `turn_rate` (rad/s): a maneuver decided as
+    /// the track goes. At the last arc's own start it replaces that arc.
+    pub fn steer(&mut self, at: f64, speed: f64, turn_rate: f64) {
+        let last = self.arcs[self.arcs.len() - 1];
+        if at <= last.start {
+            let index = self.arcs.len() - 1;
+            self.arcs[index] = Arc { speed, turn_rate, ..last };
+            return;
+        }
+        if (last.speed, last.turn_rate) == (speed, turn_rate) {
+            return;
+        }
+        let end = last.at(at);
+        self.arcs.push(Arc { start: at, position: end.position, heading: end.heading, speed, turn_rate });
+    }
 }
 
 /// The motion of a point in the plane, analytic in time.
@@ -125,6 +146,11 @@ pub enum Path {
     Circle { center: Vec2, radius: f64, speed: f64, phase: f64 },
     /// The target's unicycle track (eq. 7).
     Unicycle(UnicycleTrack),
+    /// A recorded path, through its samples.
+    Recorded(RecordedTrack),
+    /// A unicycle track steered as the run goes (an evading target),
+    /// shared by everyone who reads it.
+    Live(LiveTrack),
 }
 
 impl Path {
@@ -151,6 +177,8 @@ impl Path {
                 }
             }
             Path::Unicycle(track) => track.at(t),
+            Path::Recorded(track) => track.at(t),
+            Path::Live(track) => track.at(t),
         }
     }
 
@@ -161,6 +189,8 @@ impl Path {
             Path::Line { velocity, .. } => velocity.norm(),
             Path::Circle { speed, .. } => speed.abs(),
             Path::Unicycle(track) => track.arcs.iter().map(|a| a.speed.abs()).fold(0.0, f64::max),
+            Path::Recorded(track) => track.speed_range().1,
+            Path::Live(track) => track.speed(),
         }
     }
 }

@@ -2,7 +2,6 @@
 //! formation snapshots at four instants, and per-step coverage and errors.
 
 use super::figure::{AgentPose, FigureData, MAX_FILTER_MARKS, MAX_RASTER_ROWS, Snapshot};
-use crate::formation::Leaders;
 use crate::geometry::Vec2;
 use crate::sim::{Observer, StepView};
 use crate::world::Scenario;
@@ -77,7 +76,6 @@ fn compact(d: &mut FigureData) {
 /// An [`Observer`] that fills a [`FigureData`].
 pub struct FigureRecorder {
     data: FigureData,
-    leaders: Leaders,
     snapshot_times: Vec<f64>,
     next_snapshot: usize,
     stride: usize,
@@ -123,7 +121,6 @@ impl FigureRecorder {
         };
         Self {
             data,
-            leaders: s.leaders.clone(),
             snapshot_times: vec![0.0, settle, 0.5 * (settle + end), end],
             next_snapshot: 0,
             stride: views.div_ceil(MAX_PATH_POINTS),
@@ -143,7 +140,7 @@ impl FigureRecorder {
 impl Observer for FigureRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
         let d = &mut self.data;
-        let leaders = v.leaders_used(&self.leaders);
+        let leaders = v.leaders_used();
         let keep_point = self.seen.is_multiple_of(self.stride);
         self.seen += 1;
         if keep_point {

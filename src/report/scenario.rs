@@ -31,7 +31,7 @@ pub fn scenario_json(s: &Scenario) -> Value {
         Path::Circle { center, radius, speed, phase } => json!({
             "kind": "circle", "center": pair(*center), "radius": radius, "speed": speed, "phase_deg": phase.to_degrees()
         }),
-        Path::Unicycle(_) => json!({ "kind": "target" }),
+        Path::Unicycle(_) | Path::Recorded(_) | Path::Live(_) => json!({ "kind": "target" }),
     };
     let target = s.target.as_ref().map(|t| {
         json!({
@@ -41,6 +41,7 @@ pub fn scenario_json(s: &Scenario) -> Value {
             "speed": t.speed,
             "turn_rate_deg_s": t.turn_rate.to_degrees(),
             "radius": t.radius,
+            "behaviour": if matches!(t.path, Path::Recorded(_)) { "track" } else { "script" },
             "maneuvers": t.maneuvers.iter().map(|m| json!({
                 "at": m.at, "speed": m.speed, "turn_rate_deg_s": m.turn_rate.to_degrees()
             })).collect::<Vec<_>>(),

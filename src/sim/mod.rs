@@ -7,6 +7,7 @@
 //! | [`kinematic`] | eq. (1) integrated exactly (RK4), the ground truth |
 //! | [`physics`] | agents as Rapier bodies with actuators, no-slip, footprints and proximity |
 //! | [`drive`] | the drive train both plants share: unicycle or differential, its force, torque and wheel bounds |
+//! | [`evader`] | an evading target's decisions, steered into its shared path each step |
 //! | [`rate_loop`] | the turn-rate loop both plants share: bounded dω/dt, exact heading |
 //! | `own_controller` | a controller of the user's own at stage 4: the team's view gathered at a tick, its commands held |
 //! | `law_plan` | the law's commands and errors for the whole team, planned in one pass |
@@ -28,6 +29,7 @@ mod agent_view;
 pub mod coast;
 pub mod constants;
 pub mod drive;
+pub mod evader;
 pub mod kinematic;
 mod law_plan;
 pub mod metrics;

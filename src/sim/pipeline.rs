@@ -57,6 +57,7 @@ use crate::formation::{
 };
 use crate::geometry::Vec2;
 use crate::navigation::GoalLaw;
+use crate::sim::evader::Evader;
 use crate::world::EventKind;
 
 /// What a plant supplies to the pipeline: its agents, its read-back and
@@ -173,6 +174,8 @@ pub(crate) struct Pipeline {
     /// The law's commands and errors for the step about to be taken (the
     /// formation law only).
     pub plan: LawPlan,
+    /// An evading target's decisions (`[target] behaviour = "evade"`).
+    pub evader: Option<Evader>,
 }
 
 impl Pipeline {
@@ -181,6 +184,11 @@ impl Pipeline {
     pub fn observe<P: Plant>(&mut self, plant: &mut P, clock: Clock) {
         self.apply_events(plant, clock);
         plant.read_back(&self.ring);
+        if let Some(evader) = self.evader.as_mut() {
+            // The target's turn for the step from here, before anyone reads it.
+            let agents = plant.agents();
+            evader.decide(clock.time, (0..agents.agent_count()).map(|i| agents.law_state(i).position));
+        }
         let estimate = self.sensing.as_mut().and_then(|s| plant.detect(s, &self.ring, clock.step, clock.time));
         if let Some(sensing) = self.sensing.as_mut() {
             // Each agent's own estimate (per-agent fusion), and its leaders around it.

@@ -19,8 +19,10 @@ use super::sight::Sight;
 use super::timing::ControlTiming;
 use crate::control::Controller;
 use crate::formation::grip::Tyres;
-use crate::formation::{Grip, Path};
+use crate::formation::{Grip, Leaders, Path};
 use crate::navigation::GoalLaw;
+use crate::sim::evader::Evader;
+use crate::world::TargetSpec;
 use crate::world::{DriveKind, GripMode, NoSlip, Scenario};
 
 /// Which plant integrates the agents.
@@ -276,7 +278,8 @@ pub fn physics_plant(s: &Scenario) -> Result<PhysicsPlant, BuildError> {
 pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>) -> Result<PhysicsPlant, BuildError> {
     check_controller(s, controller.is_some())?;
     let a = &s.agent;
-    let mut builder = PhysicsPlant::builder(s.leaders.clone(), s.law, a.limits)
+    let (target_path, leaders, evader) = run_target(s);
+    let mut builder = PhysicsPlant::builder(leaders, s.law, a.limits)
         .body(AgentBody {
             radius: a.radius,
             mass: a.mass,
@@ -295,8 +298,11 @@ pub fn physics_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>>)
     if let Some(sensor) = a.sensor {
         builder = builder.sensor(sensor).occlusion(a.occlusion);
     }
-    if let Some(t) = &s.target {
-        builder = builder.target(Path::Unicycle(t.track.clone()), t.radius);
+    if let (Some(t), Some(path)) = (&s.target, &target_path) {
+        builder = builder.target(path.clone(), t.radius);
+    }
+    if let Some(evader) = evader {
+        builder = builder.evader(evader);
     }
     for o in &s.obstacles {
         builder = builder.obstacle(o.clone());
@@ -356,7 +362,8 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         gyration_sq: 0.5 * a.radius * a.radius,
         coast_turn_decel: coast_turn_decel(DriveTrain::yaw_lever(a.drive, a.radius), 0.5 * a.radius * a.radius),
     };
-    let mut plant = KinematicPlant::new(s.leaders.clone(), s.law, a.limits)
+    let (target_path, leaders, evader) = run_target(s);
+    let mut plant = KinematicPlant::new(leaders, s.law, a.limits)
         .drive_train(train)
         .grip(grip(s))
         .goal_law(goal_law(s))
@@ -366,8 +373,11 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
     if let Some(radio) = s.communication {
         plant = plant.communication(radio, s.obstacles.clone());
     }
-    if let Some(t) = &s.target {
-        plant = plant.target(Path::Unicycle(t.track.clone()));
+    if let Some(path) = &target_path {
+        plant = plant.target(path.clone());
+    }
+    if let Some(evader) = evader {
+        plant = plant.evader(evader);
     }
     if let Some(controller) = controller {
         plant = plant.controller(controller, sensing_range(s));
@@ -382,16 +392,33 @@ pub fn kinematic_plant_with(s: &Scenario, controller: Option<Box<dyn Controller>
         plant.safety(settings, a.radius, s.obstacles.clone(), s.target.as_ref().map(|t| t.radius));
     }
     if let (Some(spec), Some(t)) = (&s.tracking, &s.target) {
-        plant.track(spec, Path::Unicycle(t.track.clone()), s.agent.sensor.as_ref(), s.seed, s.dt);
+        let path = target_path.clone().unwrap_or_else(|| t.path.clone());
+        plant.track(spec, path, s.agent.sensor.as_ref(), s.seed, s.dt);
     }
     let mut probe = KinematicProbe::new(s.agent.radius, s.agent.safety_distance).navigation(s.navigation.is_some());
     if let Some(sensor) = s.agent.sensor {
         probe = probe.sensor(sensor);
     }
-    if let Some(t) = &s.target {
-        probe = probe.target(Path::Unicycle(t.track.clone())).target_radius(t.radius);
+    if let (Some(t), Some(path)) = (&s.target, target_path) {
+        probe = probe.target(path).target_radius(t.radius);
     }
     (plant, probe.obstacles(&s.obstacles))
+}
+
+/// One run's target path, leaders and evader: an evader's path is new
+/// for each run ([`TargetSpec::path_for_run`]), steered by the run's
+/// [`Evader`], and leaders riding on the target ride on it.
+fn run_target(s: &Scenario) -> (Option<Path>, Leaders, Option<Evader>) {
+    let path = s.target.as_ref().map(TargetSpec::path_for_run);
+    let mut leaders = s.leaders.clone();
+    let mut evader = None;
+    if let (Some(t), Some(Path::Live(live))) = (&s.target, &path) {
+        if s.leaders.path == t.path {
+            leaders.path = Path::Live(live.clone());
+        }
+        evader = t.evasion.map(|rule| Evader::new(rule, live.clone(), s.seed, s.dt));
+    }
+    (path, leaders, evader)
 }
 
 /// The ring's radius (m): its smallest slot distance. An estimate farther

@@ -65,6 +65,7 @@
 
 pub mod arcs;
 pub mod envelope;
+pub mod evasion;
 pub mod fault;
 pub mod feasible;
 pub mod layout;

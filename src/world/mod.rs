@@ -16,9 +16,11 @@
 pub mod error;
 mod limits;
 pub mod map;
+pub mod obstacle;
 mod ring;
 pub mod scenario;
 pub mod schema;
+pub mod track_file;
 pub mod validate;
 
 pub use error::{Source, WorldError};

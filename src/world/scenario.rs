@@ -2,10 +2,11 @@
 //! value checked, every random choice (initial poses) already drawn from the
 //! seed. This is what the plants are built from.
 
-use crate::formation::{AgentState, Law, Leaders, Limits, Maneuver, Slot, UnicycleTrack};
+use crate::formation::{AgentState, Law, Leaders, Limits, Maneuver, Path, Slot};
 use crate::geometry::Vec2;
 use crate::surveillance::Sensor;
 use crate::tracking::TrackingSpec;
+pub use crate::world::obstacle::Obstacle;
 
 /// A complete, valid scenario.
 #[derive(Debug, Clone)]
@@ -221,78 +222,38 @@ pub struct TargetSpec {
     pub maneuvers: Vec<Maneuver>,
     /// m, the kinematic body's collider
     pub radius: f64,
-    pub track: UnicycleTrack,
+    /// The path it follows: its unicycle track (the fields above), or a
+    /// recorded one (`behaviour = "track"`; the fields above are then its
+    /// start, and no maneuvers).
+    pub path: Path,
+    /// `behaviour = "evade"`: the rules it steers by (its path is then a
+    /// straight start, steered as the run goes: see [`TargetSpec::path_for_run`]).
+    pub evasion: Option<crate::surveillance::evasion::Evasion>,
 }
 
 impl TargetSpec {
+    /// The path one run's target follows: its own, or, for an evader, a
+    /// new live track from its start that the run steers.
+    #[must_use]
+    pub fn path_for_run(&self) -> Path {
+        match self.evasion {
+            Some(e) => Path::Live(crate::formation::LiveTrack::new(
+                crate::formation::UnicycleTrack::new(self.position, self.heading, e.speed, 0.0, &[]),
+                e.speed,
+            )),
+            None => self.path.clone(),
+        }
+    }
+
     /// The slowest and fastest speeds of the run (m/s): the initial speed and
     /// every maneuver's.
     #[must_use]
     pub fn speed_range(&self) -> (f64, f64) {
+        if let Path::Recorded(track) = &self.path {
+            return track.speed_range();
+        }
         let speeds = || std::iter::once(self.speed).chain(self.maneuvers.iter().map(|m| m.speed));
         (speeds().fold(f64::INFINITY, f64::min), speeds().fold(0.0, f64::max))
-    }
-}
-
-/// A static obstacle.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Obstacle {
-    Box {
-        center: Vec2,
-        half_extents: Vec2,
-        angle: f64,
-    },
-    Circle {
-        center: Vec2,
-        radius: f64,
-    },
-    /// A simple polygon, convex or not (its convex parts make the collider).
-    Polygon(std::sync::Arc<crate::geometry::Polygon>),
-}
-
-impl Obstacle {
-    /// Signed distance from `p` to the obstacle's surface, m: negative
-    /// inside, as deep as `p` is below the nearest face.
-    #[must_use]
-    pub fn signed_gap(&self, p: Vec2) -> f64 {
-        match *self {
-            Obstacle::Circle { center, radius } => (p - center).norm() - radius,
-            Obstacle::Box { center, half_extents, angle } => {
-                let (sin, cos) = angle.sin_cos();
-                let d = p - center;
-                let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
-                let q = Vec2::new(local.x.abs() - half_extents.x, local.y.abs() - half_extents.y);
-                Vec2::new(q.x.max(0.0), q.y.max(0.0)).norm() + q.x.max(q.y).min(0.0)
-            }
-            Obstacle::Polygon(ref polygon) => polygon.signed_distance(p),
-        }
-    }
-
-    /// Whether the obstacle stands between `a` and `b` (cuts the segment).
-    #[must_use]
-    pub fn blocks(&self, a: Vec2, b: Vec2) -> bool {
-        match *self {
-            Obstacle::Circle { center, radius } => crate::geometry::segment_meets_disc(a, b, center, radius),
-            Obstacle::Box { center, half_extents, angle } => {
-                crate::geometry::segment_meets_box(a, b, center, half_extents, angle)
-            }
-            Obstacle::Polygon(ref polygon) => polygon.meets_segment(a, b),
-        }
-    }
-
-    /// Distance from `p` to the obstacle's surface, m (0 inside).
-    #[must_use]
-    pub fn gap(&self, p: Vec2) -> f64 {
-        match *self {
-            Obstacle::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
-            Obstacle::Box { center, half_extents, angle } => {
-                let (sin, cos) = angle.sin_cos();
-                let d = p - center;
-                let local = Vec2::new(d.x * cos + d.y * sin, -d.x * sin + d.y * cos);
-                Vec2::new((local.x.abs() - half_extents.x).max(0.0), (local.y.abs() - half_extents.y).max(0.0)).norm()
-            }
-            Obstacle::Polygon(ref polygon) => polygon.signed_distance(p).max(0.0),
-        }
     }
 }
 

@@ -107,10 +107,23 @@ pub struct ControllerSection {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TargetSection {
+    /// `script` (the default: start, speed, turn rate, maneuvers) or
+    /// `track` (a recorded path from `track`).
+    pub behaviour: Option<Spanned<String>>,
+    /// A CSV of t, x, y[, heading_deg, speed], relative to the world file.
+    pub track: Option<Spanned<String>>,
+    /// `evade`: robots nearer than this are run from, m.
+    pub evade_range: Option<Number>,
+    /// `evade`: the turn-rate bound, °/s.
+    pub turn_rate_max_deg_s: Option<Number>,
+    /// `evade`: the box it stays in.
+    pub arena: Option<Spanned<RegionSection>>,
+    /// `evade`: σ of its wander angle's walk, °/√s.
+    pub wander_deg: Option<Number>,
     pub x: Option<Number>,
     pub y: Option<Number>,
     pub heading_deg: Option<Number>,
-    pub speed: Number,
+    pub speed: Option<Number>,
     pub turn_rate_deg_s: Option<Number>,
     pub radius: Option<Number>,
     #[serde(default)]

@@ -9,7 +9,6 @@
 //! step, recorded or not, so the page shows as many as summary.json counts.
 
 use super::encode::{AgentStream, Stream, quantise};
-use crate::formation::Leaders;
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sim::{Observer, StepView};
 use crate::world::{Obstacle, Scenario};
@@ -148,7 +147,6 @@ pub struct ReplayData {
 /// An [`Observer`] that fills a [`ReplayData`].
 pub struct ReplayRecorder {
     data: ReplayData,
-    leaders: Leaders,
     /// Views seen so far, and the number the run will give.
     seen: usize,
     views: usize,
@@ -197,15 +195,7 @@ impl ReplayRecorder {
             contacts_dropped: 0,
             contacts_unplaced: 0,
         };
-        Self {
-            data,
-            leaders: s.leaders.clone(),
-            seen: 0,
-            views,
-            touching: Vec::new(),
-            touching_now: Vec::new(),
-            candidates: Vec::new(),
-        }
+        Self { data, seen: 0, views, touching: Vec::new(), touching_now: Vec::new(), candidates: Vec::new() }
     }
 
     /// The replay's data, complete.
@@ -322,7 +312,7 @@ impl Observer for ReplayRecorder {
             ellipse.minor.push(quantise(minor, POSITION_QUANTUM));
             ellipse.angle.push(quantise(angle.to_degrees(), ANGLE_QUANTUM_DEG));
         }
-        let leaders = v.leaders_used(&self.leaders);
+        let leaders = v.leaders_used();
         for (streams, p) in d.leaders.iter_mut().zip([leaders.first.position, leaders.second.position]) {
             streams.x.push(quantise(p.x, POSITION_QUANTUM));
             streams.y.push(quantise(p.y, POSITION_QUANTUM));

@@ -46,6 +46,7 @@ use crate::formation::{AgentState, Command, Controls, Grip, Law, LeaderState, Le
 use crate::geometry::Vec2;
 use crate::navigation::GoalLaw;
 use crate::safety::Settings;
+use crate::sim::evader::Evader;
 use crate::sim::sight::Sight;
 use crate::surveillance::{FootprintTest, Sensor};
 use crate::tracking::TrackingSpec;
@@ -150,6 +151,7 @@ impl KinematicPlant {
                 acting: Vec::new(),
                 to_go: Vec::new(),
                 plan: Default::default(),
+                evader: None,
             },
             agents: Agents::default(),
             train: DriveTrain::IDEAL,
@@ -224,6 +226,14 @@ impl KinematicPlant {
     #[must_use]
     pub fn goal_law(mut self, law: Option<GoalLaw>) -> Self {
         self.pipeline.goal_law = law;
+        self
+    }
+
+    /// An evading target's decisions, steering the target's live path
+    /// (taken at the next observation: call before adding agents).
+    #[must_use]
+    pub fn evader(mut self, evader: Evader) -> Self {
+        self.pipeline.evader = Some(evader);
         self
     }
 

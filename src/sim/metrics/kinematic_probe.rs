@@ -230,6 +230,7 @@ impl KinematicProbe {
             accel: &self.accel,
             active: (!still).then_some(ring.alive_mask()),
             target,
+            leaders: plant.leaders(),
             estimate: plant.estimate(),
             agent_estimates: plant.agent_estimates(),
             min_separation: self.proximity.min_separation(),

@@ -61,6 +61,8 @@ pub struct StepView<'a> {
     /// formation metric, only in contacts, slip and ground speed.
     pub active: Option<&'a [bool]>,
     pub target: Option<PointState>,
+    /// The leaders the plant runs (an evader's ride on its live path).
+    pub leaders: &'a Leaders,
     /// The team's estimate of the target, with `[tracking]` (agent 0's
     /// with per-agent fusion).
     pub estimate: Option<EstimateView>,
@@ -88,13 +90,13 @@ pub struct StepView<'a> {
 }
 
 impl StepView<'_> {
-    /// The leaders the law used at this step: `leaders` around the team's
+    /// The leaders the law used at this step: the plant's around the team's
     /// estimate of the target when tracking, on their own path otherwise.
     #[must_use]
-    pub fn leaders_used(&self, leaders: &Leaders) -> LeaderState {
+    pub fn leaders_used(&self) -> LeaderState {
         match &self.estimate {
-            Some(e) => leaders.around(e.point, self.time),
-            None => leaders.at(self.time),
+            Some(e) => self.leaders.around(e.point, self.time),
+            None => self.leaders.at(self.time),
         }
     }
 

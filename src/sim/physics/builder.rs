@@ -18,6 +18,7 @@ use crate::navigation::GoalLaw;
 use crate::safety::Settings;
 use crate::sim::coast::coast_turn_decel;
 use crate::sim::drive::DriveTrain;
+use crate::sim::evader::Evader;
 use crate::sim::noise::NoiseStreams;
 use crate::sim::noise::SelfNoise;
 use crate::sim::obstacle_shape::ObstacleShape;
@@ -119,6 +120,7 @@ pub struct PhysicsPlantBuilder {
     pub(super) on_failure: FailurePolicy,
     pub(super) respace_rate: f64,
     pub(super) safety: Option<Settings>,
+    pub(super) evader: Option<Evader>,
 }
 
 impl PhysicsPlantBuilder {
@@ -129,6 +131,7 @@ impl PhysicsPlantBuilder {
             limits,
             grip: None,
             goal_law: None,
+            evader: None,
             own: None,
             body: AgentBody::default(),
             no_slip: NoSlip::Ideal,
@@ -169,6 +172,12 @@ impl PhysicsPlantBuilder {
     /// navigation task; default: the formation law).
     pub fn goal_law(mut self, law: Option<GoalLaw>) -> Self {
         self.goal_law = law;
+        self
+    }
+
+    /// An evading target's decisions, steering the target's live path.
+    pub fn evader(mut self, evader: Evader) -> Self {
+        self.evader = Some(evader);
         self
     }
 
@@ -440,6 +449,7 @@ fn assemble(b: PhysicsPlantBuilder) -> PhysicsPlant {
             acting: Vec::new(),
             to_go: Vec::new(),
             plan: Default::default(),
+            evader: b.evader,
         },
         actuation: Actuation {
             train: DriveTrain {

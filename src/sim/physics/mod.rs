@@ -274,6 +274,7 @@ impl PhysicsPlant {
             accel: &a.applied.accel,
             active: (!self.pipeline.ring.is_still()).then_some(self.pipeline.ring.alive_mask()),
             target,
+            leaders: &self.pipeline.leaders,
             estimate: self.pipeline.estimate(),
             agent_estimates: self.pipeline.agent_estimates(),
             min_separation,

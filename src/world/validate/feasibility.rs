@@ -30,13 +30,22 @@ pub(super) fn check_feasible(
         let span = file.agent.speed_min.as_ref().map_or(0..0, Spanned::span);
         c.fail(span, "agent.speed_min", e.to_string())
     })?;
-    let target_section = file.target.as_ref().map(|t| &t.speed);
-    let speeds = std::iter::once((target.speed, "target.speed".to_owned(), target_section.map(Spanned::span))).chain(
-        target.maneuvers.iter().enumerate().map(|(i, m)| {
-            let span = file.target.as_ref().and_then(|t| t.maneuvers.get(i)).map(Spanned::span);
-            (m.speed, format!("target.maneuvers[{i}].speed"), span)
-        }),
-    );
+    let target_section = file.target.as_ref().and_then(|t| t.speed.as_ref());
+    // A recorded track: its slowest and fastest speeds, at its `track` key.
+    let recorded = match &target.path {
+        crate::formation::Path::Recorded(_) => {
+            let (lo, hi) = target.speed_range();
+            let span = file.target.as_ref().and_then(|t| t.track.as_ref()).map(Spanned::span);
+            vec![(lo, "target.track".to_owned(), span.clone()), (hi, "target.track".to_owned(), span)]
+        }
+        _ => Vec::new(),
+    };
+    let scripted =
+        recorded.is_empty().then(|| (target.speed, "target.speed".to_owned(), target_section.map(Spanned::span)));
+    let speeds = scripted.into_iter().chain(recorded).chain(target.maneuvers.iter().enumerate().map(|(i, m)| {
+        let span = file.target.as_ref().and_then(|t| t.maneuvers.get(i)).map(Spanned::span);
+        (m.speed, format!("target.maneuvers[{i}].speed"), span)
+    }));
     let mut case = None;
     for (v_t, key, span) in speeds {
         for slot in slots {

@@ -33,7 +33,7 @@ pub(super) fn resolve_formation(
             if f.path.is_some() {
                 return Err(c.fail(f.leader.span(), "formation.path", "leader = \"target\" takes no [formation.path]"));
             }
-            Path::Unicycle(t.track.clone())
+            t.path.clone()
         }
         "path" => {
             let p = c.required(

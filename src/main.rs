@@ -47,6 +47,9 @@ enum Command {
         /// [the cores available].
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
         threads: Option<u16>,
+        /// Also write run.mcap (Foxglove's schemas, JSON, zstd chunks) in --out.
+        #[arg(long, requires = "out")]
+        mcap: bool,
     },
     /// Run a study: every point of its axes, on every core; resumable and
     /// shardable (`vigil sweep merge SHARD... --out DIR` joins shards).
@@ -189,16 +192,19 @@ fn main() -> ExitCode {
         }
     };
     let result = match args.command {
-        Command::Run { world, out, plant, seed, duration, json, quiet, threads } => cli::run::run(&cli::run::RunArgs {
-            world,
-            out,
-            kinematic: plant == PlantArg::Kinematic,
-            seed,
-            duration,
-            json,
-            quiet,
-            threads: threads.map(usize::from),
-        }),
+        Command::Run { world, out, plant, seed, duration, json, quiet, threads, mcap } => {
+            cli::run::run(&cli::run::RunArgs {
+                world,
+                out,
+                kinematic: plant == PlantArg::Kinematic,
+                seed,
+                duration,
+                json,
+                quiet,
+                threads: threads.map(usize::from),
+                mcap,
+            })
+        }
         Command::Check { world, json } => cli::check::check(&world, json),
         Command::Sweep { merge: Some(SweepCommand::Merge { shards, out, quiet }), .. } => {
             cli::sweep::merge(&shards, &out, quiet)

@@ -20,7 +20,7 @@ venv="$(mktemp -d -t vigil-venv.XXXXXX)"
 trap 'rm -rf "$venv"' EXIT
 "$python" -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet './python[env]' pytest 'tomli; python_version < "3.11"'
+"$venv/bin/python" -m pip install --quiet './python[env]' pytest mcap 'tomli; python_version < "3.11"'
 # The CLI the tests compare against: the release build cargo's tests made.
 VIGIL_BIN="$(tests/release-bin.sh)" "$venv/bin/python" -m pytest python/tests -q
 echo "python test: passed"

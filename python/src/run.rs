@@ -78,7 +78,7 @@ impl Run {
             let path = locked.path().join("trajectory.csv");
             let trajectory = prepare(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             let (svg, replay, summary) = (self.svg.as_bytes(), self.replay.as_bytes(), self.summary_text.as_bytes());
-            put_in_place(locked.path(), trajectory, svg, replay, summary).map_err(|e| e.to_string())
+            put_in_place(locked.path(), (trajectory, None), svg, replay, summary).map_err(|e| e.to_string())
         })
         .map_err(run_error)
     }

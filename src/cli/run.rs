@@ -8,10 +8,11 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
-use crate::report::RUN_OUTPUTS;
 use crate::report::atomic::{OutputDir, OutputDirError};
+use crate::report::mcap::McapRun;
 use crate::report::run_files::{FileError, RunFiles};
 use crate::report::summary::{check_expectations, metrics_json, summary_json};
+use crate::report::{RUN_OUTPUTS, RUN_OUTPUTS_MCAP};
 use crate::sim::PlantKind;
 use crate::sim::run::RunError;
 use crate::sim::run::run as run_scenario;
@@ -30,6 +31,8 @@ pub struct RunArgs {
     pub quiet: bool,
     /// The threads sharing a step's per-agent work (None: every core).
     pub threads: Option<usize>,
+    /// Also write run.mcap.
+    pub mcap: bool,
 }
 
 /// Draws a progress bar on stderr once a run has taken more than a second,
@@ -80,10 +83,10 @@ pub(super) fn output_dir_error(dir: &Path, e: OutputDirError) -> CliError {
     }
 }
 
-/// Locks `dir` for this run and checks its outputs can be put in place.
-fn lock_output_dir(dir: &Path) -> Result<OutputDir, CliError> {
+/// Locks `dir` for this run and checks its `outputs` can be put in place.
+fn lock_output_dir(dir: &Path, outputs: &[&str]) -> Result<OutputDir, CliError> {
     let locked = OutputDir::lock(dir).map_err(|e| output_dir_error(dir, e))?;
-    locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
+    locked.check_replaceable(outputs).map_err(|e| output_dir_error(dir, e))?;
     Ok(locked)
 }
 
@@ -150,12 +153,25 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
     // The output folder is this run's until it ends: locked, and checked
     // that every output can be put in place before the run starts.
+    let names: &[&str] = if args.mcap { &RUN_OUTPUTS_MCAP } else { &RUN_OUTPUTS };
     let out_dir = match &args.out {
-        Some(dir) => Some(lock_output_dir(dir)?),
+        Some(dir) => Some(lock_output_dir(dir, names)?),
         None => None,
     };
     let mut outputs = match &out_dir {
-        Some(dir) => Some(RunFiles::create(dir, &scenario).map_err(file_error)?),
+        Some(dir) => {
+            let files = RunFiles::create(dir, &scenario).map_err(file_error)?;
+            Some(if args.mcap {
+                // The world file's text for the recording's metadata (read
+                // again, under the same bound).
+                let bytes = world::read_bounded(&args.world, "world")?;
+                let world = String::from_utf8_lossy(&bytes);
+                let run = McapRun { world: &world, plant: plant.name() };
+                files.with_mcap(dir, &scenario, &run).map_err(file_error)?
+            } else {
+                files
+            })
+        }
         None => None,
     };
     let mut progress = Progress::new(!args.quiet);
@@ -189,7 +205,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
     if let (Some(out_dir), Some(o)) = (&out_dir, outputs) {
         let dir = out_dir.path();
-        out_dir.check_replaceable(&RUN_OUTPUTS).map_err(|e| output_dir_error(dir, e))?;
+        out_dir.check_replaceable(names).map_err(|e| output_dir_error(dir, e))?;
         // All four are written and synced before any is renamed into
         // place, summary.json last; a signal from here on lets the renames
         // finish.

@@ -8,13 +8,14 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
-use super::RUN_OUTPUTS;
 use super::atomic::{OutputDir, Sealed, prepare};
 use super::csv::{Columns, TrajectoryCsv};
 use super::figure::render;
 use super::figure_recorder::FigureRecorder;
+use super::mcap::{McapRecorder, McapRun};
 use super::replay::{self, ReplayRecorder};
 use super::summary::{check_expectations, metrics_json, summary_json_by};
+use super::{RUN_OUTPUTS, RUN_OUTPUTS_MCAP};
 use crate::control::Controller;
 use crate::sim::run::{Observer, run_with};
 use crate::sim::{PlantKind, StepView, Summary};
@@ -42,17 +43,30 @@ pub struct RunFiles {
     csv: TrajectoryCsv,
     figure: FigureRecorder,
     replay: ReplayRecorder,
+    /// With `--mcap`.
+    mcap: Option<McapRecorder>,
+    /// The first error writing the recording between recorded steps.
+    mcap_error: Option<String>,
 }
 
 impl Observer for RunFiles {
     fn observe(&mut self, view: &StepView<'_>) -> Result<(), String> {
+        if let Some(e) = self.mcap_error.take() {
+            return Err(e);
+        }
         self.csv.observe(view)?;
         self.figure.observe(view)?;
+        if let Some(m) = self.mcap.as_mut() {
+            m.observe(view)?;
+        }
         self.replay.observe(view)
     }
 
     fn every_step(&mut self, view: &StepView<'_>) {
         self.replay.every_step(view);
+        if let Some(Err(e)) = self.mcap.as_mut().map(|m| m.every_step(view)) {
+            self.mcap_error.get_or_insert(e);
+        }
     }
 }
 
@@ -66,7 +80,31 @@ impl RunFiles {
             path,
             source,
         })?;
-        Ok(Self { csv, figure: FigureRecorder::new(scenario), replay: ReplayRecorder::new(scenario) })
+        Ok(Self {
+            csv,
+            figure: FigureRecorder::new(scenario),
+            replay: ReplayRecorder::new(scenario),
+            mcap: None,
+            mcap_error: None,
+        })
+    }
+
+    /// Also records `run.mcap` (a temporary file in `dir` until the commit).
+    pub fn with_mcap(mut self, dir: &OutputDir, scenario: &Scenario, run: &McapRun<'_>) -> Result<Self, FileError> {
+        let path = dir.path().join("run.mcap");
+        let recorder = McapRecorder::create(&path, scenario, run).map_err(|source| FileError {
+            what: "the recording",
+            path,
+            source,
+        })?;
+        self.mcap = Some(recorder);
+        Ok(self)
+    }
+
+    /// The names this run puts in place.
+    #[must_use]
+    pub fn outputs(&self) -> &'static [&'static str] {
+        if self.mcap.is_some() { &RUN_OUTPUTS_MCAP } else { &RUN_OUTPUTS }
     }
 
     /// Puts the four files in place: the run on `plant` driven by
@@ -85,9 +123,17 @@ impl RunFiles {
             path: dir.join("trajectory.csv"),
             source,
         })?;
+        let recording = match self.mcap {
+            Some(m) => Some(m.finish().map_err(|source| FileError {
+                what: "the recording",
+                path: dir.join("run.mcap"),
+                source,
+            })?),
+            None => None,
+        };
         let plot = render(&self.figure.finish());
         let page = replay::render(&self.replay.finish(), plant.name(), controller, &metrics_json(summary));
-        put_in_place(dir, trajectory, plot.as_bytes(), page.as_bytes(), summary_text.as_bytes())
+        put_in_place(dir, (trajectory, recording), plot.as_bytes(), page.as_bytes(), summary_text.as_bytes())
     }
 }
 
@@ -97,7 +143,7 @@ impl RunFiles {
 /// in [`RUN_OUTPUTS`]' order, summary.json last.
 pub fn put_in_place(
     dir: &Path,
-    trajectory: Sealed,
+    (trajectory, recording): (Sealed, Option<Sealed>),
     plot: &[u8],
     replay: &[u8],
     summary: &[u8],
@@ -109,7 +155,7 @@ pub fn put_in_place(
     let plot = file("the figure", "plot.svg", plot)?;
     let replay = file("the replay", "replay.html", replay)?;
     let summary = file("the summary", "summary.json", summary)?;
-    for sealed in [trajectory, plot, replay, summary] {
+    for sealed in [Some(trajectory), Some(plot), Some(replay), recording, Some(summary)].into_iter().flatten() {
         let path = sealed.path().to_owned();
         sealed.commit().map_err(|source| FileError { what: "the output", path, source })?;
     }

@@ -142,3 +142,27 @@ fn a_stopped_run_leaves_no_recording() {
         assert!(left.is_empty(), "SIG{signal} left {left:?}");
     }
 }
+
+#[test]
+fn a_world_can_ask_for_its_recording() {
+    let dir = scratch("mcap", "output");
+    let text = std::fs::read_to_string(world("hexagon.toml")).unwrap() + "\n[output]\nmcap = true\n";
+    std::fs::write(dir.join("hexagon.toml"), text.as_bytes()).unwrap();
+    let out = dir.join("out");
+    let run = vigil(&[
+        "run",
+        "--quiet",
+        "--duration",
+        "2",
+        dir.join("hexagon.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(matches!(run.status.code(), Some(0 | 1)), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(mcap::Summary::read(&std::fs::read(out.join("run.mcap")).unwrap()).unwrap().is_some());
+    std::fs::write(dir.join("bad.toml"), text.replace("mcap = true", "mcap = \"yes\"")).unwrap();
+    let bad = vigil(&["check", dir.join("bad.toml").to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("bad.toml:") && stderr.contains("output.mcap"), "{stderr}");
+}

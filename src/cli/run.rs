@@ -153,7 +153,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
     // The output folder is this run's until it ends: locked, and checked
     // that every output can be put in place before the run starts.
-    let names: &[&str] = if args.mcap { &RUN_OUTPUTS_MCAP } else { &RUN_OUTPUTS };
+    let mcap = args.mcap || scenario.mcap;
+    let names: &[&str] = if mcap { &RUN_OUTPUTS_MCAP } else { &RUN_OUTPUTS };
     let out_dir = match &args.out {
         Some(dir) => Some(lock_output_dir(dir, names)?),
         None => None,
@@ -161,7 +162,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let mut outputs = match &out_dir {
         Some(dir) => {
             let files = RunFiles::create(dir, &scenario).map_err(file_error)?;
-            Some(if args.mcap {
+            Some(if mcap {
                 // The world file's text for the recording's metadata (read
                 // again, under the same bound).
                 let bytes = world::read_bounded(&args.world, "world")?;

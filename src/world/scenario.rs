@@ -56,6 +56,8 @@ pub struct Scenario {
     /// Bound on |α̇| of a respacing slot, rad/s.
     pub respace_rate: f64,
     pub expect: Vec<Expectation>,
+    /// `[output] mcap`: a run with `--out` also writes run.mcap.
+    pub mcap: bool,
 }
 
 /// A navigation task: agent i to `goals[i]`, arrived within `tolerance`.

@@ -29,6 +29,7 @@ pub struct WorldFile {
     #[serde(default)]
     pub obstacle: Vec<Spanned<ObstacleSection>>,
     pub map: Option<Spanned<MapSection>>,
+    pub output: Option<Spanned<OutputSection>>,
     #[serde(default)]
     pub event: Vec<Spanned<EventSection>>,
     pub expect: Option<Spanned<toml::Table>>,
@@ -342,4 +343,11 @@ pub struct MapSection {
     pub origin: Option<Spanned<[f64; 2]>>,
     /// Darkness above which a pixel is occupied, 0–1 [0.65].
     pub threshold: Option<Number>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Also write run.mcap with `--out` [false].
+    pub mcap: Option<Spanned<bool>>,
 }

@@ -256,5 +256,6 @@ pub fn resolve(file: &WorldFile, src: Source<'_>, late_settle: bool) -> Result<S
         on_failure,
         respace_rate,
         expect,
+        mcap: file.output.as_ref().and_then(|o| o.get_ref().mcap.as_ref()).is_some_and(|m| *m.get_ref()),
     })
 }

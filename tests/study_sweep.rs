@@ -363,6 +363,69 @@ fn kept_trajectories_are_those_of_vigil_run() {
     }
 }
 
+/// `keep = "mcap"`: one run.mcap per run, its messages those of `vigil
+/// run --mcap` of the same world and seed (its metadata holds the point's
+/// own world text); refused beside `--controller`.
+#[test]
+fn kept_recordings_carry_the_runs_messages() {
+    let dir = scratch("keep-mcap");
+    let base = root().join("worlds/ring-naive.toml");
+    let study = dir.join("keep.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "base = \"{}\"\nplant = \"kinematic\"\nseeds = 2\nkeep = \"mcap\"\n\
+             [[axis]]\nkey = \"world.duration\"\nvalues = [12.0]\n\
+             [[axis]]\nkey = \"world.settle_time\"\nvalues = [4.0]\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    assert_ok(&sweep(&study, &out, &[]), "sweep");
+    let payloads = |bytes: &[u8]| -> Vec<(String, u64, Vec<u8>)> {
+        mcap::MessageStream::new(bytes)
+            .unwrap()
+            .map(Result::unwrap)
+            .map(|m| (m.channel.topic.clone(), m.log_time, m.data.into_owned()))
+            .collect()
+    };
+    for (index, seed) in [(0, "1"), (1, "2")] {
+        let run_dir = dir.join(format!("run-{index}"));
+        let args = [
+            "run",
+            base.to_str().unwrap(),
+            "--plant",
+            "kinematic",
+            "--duration",
+            "12",
+            "--seed",
+            seed,
+            "--out",
+            run_dir.to_str().unwrap(),
+            "--mcap",
+            "--quiet",
+        ];
+        let ran = vigil(&args);
+        assert!(ran.status.code() == Some(0) || ran.status.code() == Some(1));
+        let kept = std::fs::read(out.join(format!("runs/run-{index:06}.mcap"))).unwrap();
+        assert!(payloads(&kept) == payloads(&std::fs::read(run_dir.join("run.mcap")).unwrap()), "run {index}");
+        let world: String = mcap::read::LinearReader::new(&kept)
+            .unwrap()
+            .find_map(|r| match r.unwrap() {
+                mcap::records::Record::Metadata(m) => Some(m.metadata["world"].clone()),
+                _ => None,
+            })
+            .unwrap();
+        assert!(world.contains("duration = 12.0"), "the point's own world text");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(json["study"]["keep"], "mcap");
+    let refused = sweep(&study, &dir.join("out2"), &["--controller", "m:f"]);
+    assert_eq!(refused.status.code(), Some(2), "{}", String::from_utf8_lossy(&refused.stderr));
+}
+
 #[test]
 fn ranges_are_tidy_and_the_seed_is_not_an_axis() {
     let dir = scratch("ranges");

@@ -12,6 +12,7 @@ use pyo3::types::PyDict;
 
 use vigil::report::csv::{Columns, TrajectoryCsv, time_text};
 use vigil::report::figure_recorder::FigureRecorder;
+use vigil::report::mcap::McapRecorder;
 use vigil::report::replay::ReplayRecorder;
 use vigil::sim::StepView;
 use vigil::sim::run::Observer;
@@ -57,6 +58,10 @@ pub(crate) struct Recorder {
     pub(crate) figure: FigureRecorder,
     pub(crate) replay: ReplayRecorder,
     pub(crate) rows: TrajectoryRows,
+    /// run.mcap, with `mcap=True`.
+    pub(crate) mcap: Option<McapRecorder>,
+    /// The first error writing it between recorded steps.
+    pub(crate) mcap_error: Option<String>,
 }
 
 impl Recorder {
@@ -75,6 +80,8 @@ impl Recorder {
                 has_estimate_error: columns.estimate_error,
                 has_filtered: columns.filtered,
             },
+            mcap: None,
+            mcap_error: None,
         }
     }
 }
@@ -82,11 +89,20 @@ impl Recorder {
 impl Observer for Recorder {
     fn every_step(&mut self, v: &StepView<'_>) {
         self.replay.every_step(v);
+        if let Some(Err(e)) = self.mcap.as_mut().map(|m| m.every_step(v)) {
+            self.mcap_error.get_or_insert(e);
+        }
     }
 
     fn observe(&mut self, v: &StepView<'_>) -> Result<(), String> {
+        if let Some(e) = self.mcap_error.take() {
+            return Err(e);
+        }
         if let Some(csv) = self.csv.as_mut() {
             csv.observe(v)?;
+        }
+        if let Some(m) = self.mcap.as_mut() {
+            m.observe(v)?;
         }
         self.figure.observe(v)?;
         self.replay.observe(v)?;

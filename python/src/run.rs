@@ -9,13 +9,14 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 
 use vigil::control::Controller;
-use vigil::report::RUN_OUTPUTS;
 use vigil::report::atomic::{OutputDir, prepare};
 use vigil::report::csv::{Columns, TrajectoryCsv};
 use vigil::report::figure::render;
+use vigil::report::mcap::{McapRecorder, McapRun};
 use vigil::report::replay;
 use vigil::report::run_files::put_in_place;
 use vigil::report::summary::{BUILT_IN, check_expectations, metrics_json, summary_json_by};
+use vigil::report::{RUN_OUTPUTS, RUN_OUTPUTS_MCAP};
 use vigil::sim::run::run_with;
 use vigil::sim::{PlantKind, RunError as CoreRunError, Summary};
 use vigil::world::Scenario;
@@ -35,6 +36,8 @@ pub(crate) struct Run {
     replay: String,
     /// The trajectory's file, in a folder that lives as long as the run.
     csv: TempTrajectory,
+    /// run.mcap's file likewise, with `mcap=True`.
+    mcap: TempTrajectory,
     trajectory: Py<PyAny>,
 }
 
@@ -66,19 +69,30 @@ impl Run {
     /// summary.json) into `dir`, as `vigil run --out` does: the folder
     /// locked while writing, every file checked replaceable first, each
     /// sealed before any is renamed into place, summary.json last.
-    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+    #[pyo3(signature = (dir, mcap = false))]
+    fn write(&self, py: Python<'_>, dir: PathBuf, mcap: bool) -> PyResult<()> {
         let Some((_, csv)) = &self.csv else {
             return Err(run_error("write: this run kept no trajectory (run with trajectory=True)"));
+        };
+        let recording = match (&self.mcap, mcap) {
+            (_, false) => None,
+            (Some((_, path)), true) => Some(path.clone()),
+            (None, true) => return Err(run_error("write: this run kept no recording (run with mcap=True)")),
         };
         py.allow_threads(|| -> Result<(), String> {
             let cannot = |e: &dyn std::fmt::Display| format!("cannot write the outputs to {}: {e}", dir.display());
             let locked = OutputDir::lock(&dir).map_err(|e| cannot(&e))?;
-            locked.check_replaceable(&RUN_OUTPUTS).map_err(|e| cannot(&e))?;
-            let bytes = std::fs::read(csv).map_err(|e| e.to_string())?;
-            let path = locked.path().join("trajectory.csv");
-            let trajectory = prepare(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            let names: &[&str] = if recording.is_some() { &RUN_OUTPUTS_MCAP } else { &RUN_OUTPUTS };
+            locked.check_replaceable(names).map_err(|e| cannot(&e))?;
+            let copy = |from: &PathBuf, name: &str| {
+                let bytes = std::fs::read(from).map_err(|e| e.to_string())?;
+                let path = locked.path().join(name);
+                prepare(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+            };
+            let trajectory = copy(csv, "trajectory.csv")?;
+            let recording = recording.map(|from| copy(&from, "run.mcap")).transpose()?;
             let (svg, replay, summary) = (self.svg.as_bytes(), self.replay.as_bytes(), self.summary_text.as_bytes());
-            put_in_place(locked.path(), (trajectory, None), svg, replay, summary).map_err(|e| e.to_string())
+            put_in_place(locked.path(), (trajectory, recording), svg, replay, summary).map_err(|e| e.to_string())
         })
         .map_err(run_error)
     }
@@ -105,6 +119,21 @@ pub(crate) fn start_recorder(scenario: &Scenario, trajectory: bool) -> PyResult<
     Ok((Recorder::new(scenario, Some(writer), true, columns), Some((dir, path))))
 }
 
+/// Also records run.mcap (into a temporary folder of its own) for the run
+/// of `scenario` on `plant`, its metadata holding the world's `text`.
+pub(crate) fn start_recording(
+    recorder: &mut Recorder,
+    scenario: &Scenario,
+    text: &str,
+    plant: PlantKind,
+) -> PyResult<TempTrajectory> {
+    let dir = tempfile::Builder::new().prefix("vigil-mcap").tempdir().map_err(|e| run_error(e.to_string()))?;
+    let path = dir.path().join("run.mcap");
+    let run = McapRun { world: text, plant: plant.name() };
+    recorder.mcap = Some(McapRecorder::create(&path, scenario, &run).map_err(|e| run_error(e.to_string()))?);
+    Ok(Some((dir, path)))
+}
+
 /// The finished run as `Run`: summary.json's text (driven by `controller`),
 /// the trajectory sealed, the figure and the replay rendered.
 pub(crate) fn finish_run(
@@ -113,7 +142,7 @@ pub(crate) fn finish_run(
     kind: PlantKind,
     summary: &Summary,
     mut recorder: Recorder,
-    csv: TempTrajectory,
+    (csv, mcap): (TempTrajectory, TempTrajectory),
     controller: &str,
 ) -> PyResult<Run> {
     let checked = check_expectations(summary, &scenario.expect);
@@ -123,17 +152,20 @@ pub(crate) fn finish_run(
         let sealed = w.finish().map_err(|e| run_error(e.to_string()))?;
         sealed.commit().map_err(|e| run_error(e.to_string()))?;
     }
+    if let Some(m) = recorder.mcap.take() {
+        m.finish().and_then(|sealed| sealed.commit()).map_err(|e| run_error(e.to_string()))?;
+    }
     let svg = render(&recorder.figure.finish());
     let replay = replay::render(&recorder.replay.finish(), kind.name(), controller, &metrics_json(summary));
     let trajectory = recorder.rows.into_trajectory(py, Columns::of(scenario))?;
-    Ok(Run { summary_text, svg, replay, csv, trajectory })
+    Ok(Run { summary_text, svg, replay, csv, mcap, trajectory })
 }
 
 /// Runs a world on a plant ("physics" or "kinematic"), as `vigil run`,
 /// without the GIL; driven by `controller` (a Python callable) in place of
 /// the world's law when given.
 #[pyfunction]
-#[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None, controller = None))]
+#[pyo3(signature = (world, plant = "physics", seed = None, duration = None, trajectory = true, progress = None, controller = None, mcap = false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run(
     py: Python<'_>,
@@ -144,6 +176,7 @@ pub(crate) fn run(
     trajectory: bool,
     progress: Option<Py<PyAny>>,
     controller: Option<Py<PyAny>>,
+    mcap: bool,
 ) -> PyResult<Run> {
     let kind = plant_kind(plant)?;
     let w = world.get();
@@ -152,6 +185,7 @@ pub(crate) fn run(
     let name = own.as_ref().map_or(BUILT_IN.to_owned(), |c| c.name().to_owned());
     guarded(|| {
         let (mut recorder, csv) = start_recorder(&scenario, trajectory)?;
+        let recording = if mcap { start_recording(&mut recorder, &scenario, w.text(), kind)? } else { None };
         let mut interrupted: Option<PyErr> = None;
         let result = py.allow_threads(|| {
             let mut tick = |f: f64| {
@@ -174,6 +208,6 @@ pub(crate) fn run(
             }
             Err(e) => return Err(run_error(format!("{}: the run failed: {e}", w.name))),
         };
-        finish_run(py, &scenario, kind, &summary, recorder, csv, &name)
+        finish_run(py, &scenario, kind, &summary, recorder, (csv, recording), &name)
     })
 }

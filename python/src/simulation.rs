@@ -351,7 +351,7 @@ impl Simulation {
                 Some(files) => (files, self.csv.take()),
                 None => start_recorder(&self.scenario, false)?,
             };
-            finish_run(py, &self.scenario, self.kind, &summary, recorder, csv, self.driven_by)
+            finish_run(py, &self.scenario, self.kind, &summary, recorder, (csv, None), self.driven_by)
         })
     }
 }

@@ -41,6 +41,11 @@ impl World {
     }
 
     /// The scenario again with world seed `seed` (no Python needed).
+    /// The world's TOML text.
+    pub(crate) fn text(&self) -> &str {
+        &self.text
+    }
+
     pub(crate) fn reseeded(&self, seed: u64) -> Result<Scenario, String> {
         world::parse(&self.text, &self.name, Overrides { seed: Some(seed), duration: None }).map_err(|e| e.to_string())
     }

@@ -65,3 +65,21 @@ def test_every_message_reads_back_and_the_poses_are_the_trajectory(cli, tmp_path
     assert counts["/tf"] == len(times) == counts["/metrics"]
     assert matched == len(rows), f"{matched} of {len(rows)} trajectory rows on /tf"
     assert counts["/scene"] >= 1
+
+
+def test_a_python_run_writes_the_clis_recording_byte_for_byte(cli, tmp_path):
+    import vigil
+    from conftest import world_path
+
+    path = world_path("obstacles-safe.toml")
+    cli_out = tmp_path / "cli"
+    cli.call("run", path, "--duration", "10", "--out", str(cli_out), "--mcap", "--quiet", ok=(0, 1))
+    run = vigil.run(vigil.World.load(path), duration=10.0, mcap=True)
+    run.write(str(tmp_path / "py"), mcap=True)
+    assert (tmp_path / "py" / "run.mcap").read_bytes() == (cli_out / "run.mcap").read_bytes()
+    # Without the recording there is none to write.
+    bare = vigil.run(vigil.World.load(path), duration=1.0)
+    with pytest.raises(vigil.RunError, match="mcap=True"):
+        bare.write(str(tmp_path / "bare"), mcap=True)
+    bare.write(str(tmp_path / "bare"))
+    assert not (tmp_path / "bare" / "run.mcap").exists()

@@ -89,12 +89,14 @@ class Run:
     def replay_html(self) -> str:
         """replay.html's text: one self-contained page (no network) that
         plays the run back in a browser."""
-    def write(self, dir: str) -> None:
+    def write(self, dir: str, mcap: bool = False) -> None:
         """Writes the CLI's files (trajectory.csv, plot.svg, replay.html,
-        summary.json) into ``dir`` as ``vigil run --out`` does: the folder
-        locked while writing, every file checked replaceable first, each
-        sealed before any is renamed into place. Raises RunError when
-        another run holds the folder or something stands in a file's way."""
+        summary.json; with ``mcap``, run.mcap too, as ``vigil run --mcap``:
+        the run must have been made with ``mcap=True``) into ``dir`` as
+        ``vigil run --out`` does: the folder locked while writing, every
+        file checked replaceable first, each sealed before any is renamed
+        into place. Raises RunError when another run holds the folder or
+        something stands in a file's way."""
 
 #: What a controller is given at each of its ticks (``[controller]
 #: period``): a dict of what the team may know. Per agent, float64 arrays of
@@ -130,10 +132,12 @@ def run(
     trajectory: bool = True,
     progress: Optional[Callable[[float], Optional[bool]]] = None,
     controller: Optional[Controller] = None,
+    mcap: bool = False,
 ) -> Run:
     """Runs ``world`` on ``plant`` (``"physics"`` or ``"kinematic"``), as
     ``vigil run``, driven by ``controller`` in place of the world's law when
-    given (summary ``controller``: ``"python"``; ``"law"`` otherwise). The
+    given (summary ``controller``: ``"python"``; ``"law"`` otherwise); with
+    ``mcap``, it also records run.mcap for ``Run.write(dir, mcap=True)``. The
     GIL is released while it runs (a controller takes it back at its
     ticks); ``progress`` is called with the fraction done every 64 steps
     (return False to stop: RunError); Ctrl-C raises KeyboardInterrupt within

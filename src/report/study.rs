@@ -164,7 +164,13 @@ pub fn study_document(study: &Study) -> Value {
             "plant": study.plant.name(),
             "seeds": study.seeds,
             "base_seed": study.base_seed,
-            "keep": if study.keep_trajectory { json!("trajectory") } else { Value::Null },
+            "keep": if study.keep_trajectory {
+                json!("trajectory")
+            } else if study.keep_recording {
+                json!("mcap")
+            } else {
+                Value::Null
+            },
             "axes": study.axes.iter().map(|a| json!({
                 "key": a.key,
                 "values": a.values.iter().map(toml_json).collect::<Vec<_>>(),

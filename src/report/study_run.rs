@@ -11,6 +11,7 @@ use std::path::Path;
 use serde_json::{Map, Value};
 
 use super::csv::{Columns, TrajectoryCsv};
+use super::mcap::{McapRecorder, McapRun};
 use super::summary::{TIMING_KEYS, metrics_json};
 use crate::sim::Summary;
 use crate::study::{RunOutputs, TrajectoryFile};
@@ -26,9 +27,36 @@ impl TrajectoryFile for TrajectoryCsv {
     }
 }
 
+impl TrajectoryFile for McapRecorder {
+    fn commit(self: Box<Self>) -> io::Result<()> {
+        (*self).finish()?.commit()
+    }
+}
+
+impl crate::sim::Observer for McapRecorder {
+    fn observe(&mut self, view: &crate::sim::StepView<'_>) -> Result<(), String> {
+        McapRecorder::observe(self, view)
+    }
+
+    fn every_step(&mut self, view: &crate::sim::StepView<'_>) {
+        // An error here shows at the next recorded step's write.
+        let _ = McapRecorder::every_step(self, view);
+    }
+}
+
 impl RunOutputs for StudyRunOutputs {
     fn trajectory(&self, scenario: &Scenario, path: &Path) -> io::Result<Box<dyn TrajectoryFile>> {
         Ok(Box::new(TrajectoryCsv::create(path, Columns::of(scenario))?))
+    }
+
+    fn recording(
+        &self,
+        scenario: &Scenario,
+        (world, plant): (&str, crate::sim::PlantKind),
+        path: &Path,
+    ) -> io::Result<Box<dyn TrajectoryFile>> {
+        let run = McapRun { world, plant: plant.name() };
+        Ok(Box::new(McapRecorder::create(path, scenario, &run)?))
     }
 
     fn metrics(&self, summary: &Summary) -> Map<String, Value> {

@@ -6,7 +6,7 @@
 //! base = "../worlds/ring-naive.toml"   # relative to the study file
 //! plant = "physics"                    # or "kinematic" [physics]
 //! seeds = 10                           # runs per point: the base seed + 0 … 9 [1]
-//! keep = "trajectory"                  # also write DIR/runs/run-NNNNNN.csv [nothing]
+//! keep = "trajectory"                  # also write DIR/runs/run-NNNNNN.csv ("mcap": run-NNNNNN.mcap) [nothing]
 //!
 //! [[axis]]
 //! key = "formation.agents"             # a dotted world key
@@ -168,12 +168,13 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
         Some(s) if *s.get_ref() >= 1 => *s.get_ref() as u64,
         Some(s) => return Err(fail(s.span(), "seeds", format!("expected a whole number ≥ 1, got {}", s.get_ref()))),
     };
-    let keep_trajectory = match raw.keep.as_ref().map(|k| k.get_ref().as_str()) {
-        None => false,
-        Some("trajectory") => true,
+    let (keep_trajectory, keep_recording) = match raw.keep.as_ref().map(|k| k.get_ref().as_str()) {
+        None => (false, false),
+        Some("trajectory") => (true, false),
+        Some("mcap") => (false, true),
         Some(other) => {
             let span = raw.keep.as_ref().map_or(0..0, Spanned::span);
-            return Err(fail(span, "keep", format!("expected \"trajectory\", got \"{other}\"")));
+            return Err(fail(span, "keep", format!("expected \"trajectory\" or \"mcap\", got \"{other}\"")));
         }
     };
     // The grid's size from its axes, before any value is made: refusing a
@@ -313,6 +314,7 @@ pub fn resolve(text: &str, file: &str, base_path: PathBuf, base_text: String) ->
         sample,
         figures,
         keep_trajectory,
+        keep_recording,
         points,
     };
     check_value_types(&study, &fail)?;

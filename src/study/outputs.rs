@@ -1,5 +1,5 @@
 //! What a study's run writes through the layer above it: its trajectory
-//! (with `keep = "trajectory"`) and its metrics as `summary.json` names
+//! (with `keep = "trajectory"`) or recording (`keep = "mcap"`) and its metrics as `summary.json` names
 //! them.
 //!
 //! `study` sits below `report`: report's study tables and figure read a
@@ -32,6 +32,15 @@ pub trait RunOutputs: Sync {
     /// Starts the trajectory of a run of `scenario` at `path`, with the
     /// columns that scenario has.
     fn trajectory(&self, scenario: &Scenario, path: &Path) -> io::Result<Box<dyn TrajectoryFile>>;
+
+    /// Starts the recording (run.mcap) of a run of `scenario` on `plant`,
+    /// whose world file text is `world`, at `path` (`keep = "mcap"`).
+    fn recording(
+        &self,
+        scenario: &Scenario,
+        run: (&str, crate::sim::PlantKind),
+        path: &Path,
+    ) -> io::Result<Box<dyn TrajectoryFile>>;
 
     /// The run's metrics as a study's tables hold them: summary.json's
     /// metric keys, less the timings (they measure the machine, not the

@@ -75,6 +75,8 @@ pub struct Study {
     pub figures: Vec<Figure>,
     /// One trajectory.csv per run under DIR/runs/.
     pub keep_trajectory: bool,
+    /// One run.mcap recording per run under DIR/runs/ (`keep = "mcap"`).
+    pub keep_recording: bool,
     /// Every point: (key, value) for each axis, then each sampled key.
     pub points: Vec<Vec<(String, toml::Value)>>,
 }

@@ -56,6 +56,12 @@ pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("runs").join(format!("run-{index:06}.csv"))
 }
 
+/// Where a run's recording goes, with `keep = "mcap"`.
+#[must_use]
+pub fn recording_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join("runs").join(format!("run-{index:06}.mcap"))
+}
+
 /// Makes the controller of a run of a scenario: None for the world's own
 /// law (eq. 5, or the go-to-goal law), an error to fail the run.
 pub type ControllerFactory<'a> = dyn FnMut(&Scenario) -> Result<Option<Box<dyn Controller>>, String> + 'a;
@@ -100,8 +106,13 @@ pub fn run_index(
     let mut keep_going = |_: f64| !stop.load(Ordering::Relaxed);
     let (result, file) = match trajectory {
         Some(path) => {
-            let mut file =
-                outputs.trajectory(&scenario, path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            let cannot = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+            let mut file = if study.keep_recording {
+                let text = points::run_text(study, index).map_err(|e| cannot(&e))?;
+                outputs.recording(&scenario, (&text, study.plant), path).map_err(|e| cannot(&e))?
+            } else {
+                outputs.trajectory(&scenario, path).map_err(|e| cannot(&e))?
+            };
             (run_with(&scenario, study.plant, controller, &mut *file, &mut keep_going), Some((file, path)))
         }
         None => (run_with(&scenario, study.plant, controller, &mut NoObserver, &mut keep_going), None),
@@ -142,7 +153,11 @@ pub struct Execution<'a> {
 /// told of it; returns the new records, by index.
 pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + Sync)) -> Result<Vec<RunRecord>, Stop> {
     let Execution { study, jobs, journal, out, strict, stop, outputs, worker } = *e;
-    let keep = study.keep_trajectory.then_some(out);
+    let keep = (study.keep_trajectory || study.keep_recording).then_some(out);
+    if worker.is_some() && study.keep_recording {
+        return Err(Stop::Io("keep = \"mcap\" is not yet available with a controller of your own".to_owned()));
+    }
+    let kept_path = if study.keep_recording { recording_path } else { trajectory_path };
     if let Some(dir) = keep {
         std::fs::create_dir_all(dir.join("runs"))
             .map_err(|e| Stop::Io(format!("cannot create {}/runs: {e}", dir.display())))?;
@@ -189,7 +204,7 @@ pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + S
                 }
                 // A run that panics is a failed run, not the end of the sweep.
                 let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    let trajectory = keep.map(|dir| trajectory_path(dir, index));
+                    let trajectory = keep.map(|dir| kept_path(dir, index));
                     match worker {
                         Some(w) => w.run(index, trajectory.as_deref(), stop),
                         None => run_index(study, outputs, index, trajectory.as_deref(), stop, &mut |_| Ok(None)),

@@ -365,7 +365,7 @@ fn kept_trajectories_are_those_of_vigil_run() {
 
 /// `keep = "mcap"`: one run.mcap per run, its messages those of `vigil
 /// run --mcap` of the same world and seed (its metadata holds the point's
-/// own world text); refused beside `--controller`.
+/// own world text). (With `--controller`: python/tests/test_mcap.py.)
 #[test]
 fn kept_recordings_carry_the_runs_messages() {
     let dir = scratch("keep-mcap");
@@ -422,8 +422,6 @@ fn kept_recordings_carry_the_runs_messages() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
     assert_eq!(json["study"]["keep"], "mcap");
-    let refused = sweep(&study, &dir.join("out2"), &["--controller", "m:f"]);
-    assert_eq!(refused.status.code(), Some(2), "{}", String::from_utf8_lossy(&refused.stderr));
 }
 
 #[test]

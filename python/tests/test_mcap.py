@@ -83,3 +83,40 @@ def test_a_python_run_writes_the_clis_recording_byte_for_byte(cli, tmp_path):
         bare.write(str(tmp_path / "bare"), mcap=True)
     bare.write(str(tmp_path / "bare"))
     assert not (tmp_path / "bare" / "run.mcap").exists()
+
+
+def test_a_controller_study_keeps_one_recording_per_run(tmp_path):
+    import textwrap
+
+    import vigil
+    from conftest import world_path
+
+    (tmp_path / "gains.py").write_text(
+        textwrap.dedent(
+            """\
+            import numpy as np
+
+            def steer(view):
+                ex, ey = view["slot_x"] - view["x"], view["slot_y"] - view["y"]
+                turn = np.arctan2(ey + view["slot_vy"], ex + view["slot_vx"]) - view["theta"]
+                return np.stack([2.0 * np.arctan2(np.sin(turn), np.cos(turn)), 1.0 - view["v"]], axis=1)
+            """
+        )
+    )
+    import sys
+
+    sys.path.insert(0, str(tmp_path))
+    try:
+        world = vigil.World.load(world_path("hexagon.toml")).with_values({"world.duration": 2.0, "world.settle_time": 1.0})
+        (tmp_path / "base.toml").write_text(world.to_toml())
+        study = tmp_path / "study.toml"
+        study.write_text('base = "base.toml"\nplant = "kinematic"\nseeds = 2\nkeep = "mcap"\n[[axis]]\nkey = "agent.speed_max"\nvalues = [2.0]\n')
+        out = tmp_path / "out"
+        vigil.sweep(str(study), out=str(out), jobs=2, controller="gains:steer")
+        for index in range(2):
+            with open(out / "runs" / f"run-{index:06d}.mcap", "rb") as f:
+                reader = mcap_reader.make_reader(f)
+                counts = Counter(channel.topic for _, channel, _ in reader.iter_messages())
+            assert counts["/tf"] > 0 and counts["/tf"] == counts["/metrics"], counts
+    finally:
+        sys.path.remove(str(tmp_path))

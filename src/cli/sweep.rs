@@ -182,12 +182,6 @@ pub const MAX_JOBS: usize = 4096;
 /// SIGTERM; a library caller's own flag, without touching signal handlers).
 pub fn sweep_until(args: &SweepArgs, signal: &std::sync::atomic::AtomicUsize) -> Result<ExitCode, CliError> {
     let study = study::load(&args.study)?;
-    if study.keep_recording && args.controller.is_some() {
-        return Err(CliError::Input(format!(
-            "{}: `keep = \"mcap\"` is not yet available with `--controller` (keep = \"trajectory\" is)",
-            args.study.display()
-        )));
-    }
     let shard = shard(args.shard.as_deref())?;
     let jobs = match args.jobs {
         Some(n) if n == 0 || n > MAX_JOBS => {

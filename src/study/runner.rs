@@ -154,9 +154,6 @@ pub struct Execution<'a> {
 pub fn execute(e: &Execution<'_>, todo: &[usize], done: &(dyn Fn(&RunRecord) + Sync)) -> Result<Vec<RunRecord>, Stop> {
     let Execution { study, jobs, journal, out, strict, stop, outputs, worker } = *e;
     let keep = (study.keep_trajectory || study.keep_recording).then_some(out);
-    if worker.is_some() && study.keep_recording {
-        return Err(Stop::Io("keep = \"mcap\" is not yet available with a controller of your own".to_owned()));
-    }
     let kept_path = if study.keep_recording { recording_path } else { trajectory_path };
     if let Some(dir) = keep {
         std::fs::create_dir_all(dir.join("runs"))

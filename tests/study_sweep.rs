@@ -323,15 +323,17 @@ fn shipped_studies_find_what_they_claim() {
     }
 }
 
-#[test]
-fn kept_trajectories_are_those_of_vigil_run() {
-    let dir = scratch("keep");
+/// Sweeps ring-naive over 12 s, two seeds, keeping `keep` in `tag`'s
+/// folder; returns that folder, the sweep's and, per run (index), the
+/// folder of `vigil run` of the same world and seed with `extra`.
+fn kept_study(tag: &str, keep: &str, extra: &[&str]) -> (PathBuf, Vec<PathBuf>) {
+    let dir = scratch(tag);
     let base = root().join("worlds/ring-naive.toml");
     let study = dir.join("keep.toml");
     std::fs::write(
         &study,
         format!(
-            "base = \"{}\"\nplant = \"kinematic\"\nseeds = 2\nkeep = \"trajectory\"\n\
+            "base = \"{}\"\nplant = \"kinematic\"\nseeds = 2\nkeep = \"{keep}\"\n\
              [[axis]]\nkey = \"world.duration\"\nvalues = [12.0]\n\
              [[axis]]\nkey = \"world.settle_time\"\nvalues = [4.0]\n",
             base.display()
@@ -340,24 +342,27 @@ fn kept_trajectories_are_those_of_vigil_run() {
     .unwrap();
     let out = dir.join("out");
     assert_ok(&sweep(&study, &out, &[]), "sweep");
-    for (index, seed) in [(0, "1"), (1, "2")] {
-        let run_dir = dir.join(format!("run-{index}"));
-        let args = [
-            "run",
-            base.to_str().unwrap(),
-            "--plant",
-            "kinematic",
-            "--duration",
-            "12",
-            "--seed",
-            seed,
-            "--out",
-            run_dir.to_str().unwrap(),
-            "--quiet",
-        ];
-        let ran = vigil(&args);
-        // ring-naive's [expect] does not hold over 12 s; the outputs are still written.
-        assert!(ran.status.code() == Some(0) || ran.status.code() == Some(1));
+    let runs = [(0, "1"), (1, "2")]
+        .iter()
+        .map(|&(index, seed)| {
+            let run_dir = dir.join(format!("run-{index}"));
+            let mut args =
+                vec!["run", base.to_str().unwrap(), "--plant", "kinematic", "--duration", "12", "--seed", seed];
+            args.extend(["--out", run_dir.to_str().unwrap(), "--quiet"]);
+            args.extend_from_slice(extra);
+            let ran = vigil(&args);
+            // ring-naive's [expect] does not hold over 12 s; the outputs are still written.
+            assert!(ran.status.code() == Some(0) || ran.status.code() == Some(1));
+            run_dir
+        })
+        .collect();
+    (out, runs)
+}
+
+#[test]
+fn kept_trajectories_are_those_of_vigil_run() {
+    let (out, runs) = kept_study("keep", "trajectory", &[]);
+    for (index, run_dir) in runs.iter().enumerate() {
         let kept = std::fs::read(out.join(format!("runs/run-{index:06}.csv"))).unwrap();
         assert!(kept == std::fs::read(run_dir.join("trajectory.csv")).unwrap(), "run {index}'s trajectory differs");
     }
@@ -368,21 +373,7 @@ fn kept_trajectories_are_those_of_vigil_run() {
 /// own world text). (With `--controller`: python/tests/test_mcap.py.)
 #[test]
 fn kept_recordings_carry_the_runs_messages() {
-    let dir = scratch("keep-mcap");
-    let base = root().join("worlds/ring-naive.toml");
-    let study = dir.join("keep.toml");
-    std::fs::write(
-        &study,
-        format!(
-            "base = \"{}\"\nplant = \"kinematic\"\nseeds = 2\nkeep = \"mcap\"\n\
-             [[axis]]\nkey = \"world.duration\"\nvalues = [12.0]\n\
-             [[axis]]\nkey = \"world.settle_time\"\nvalues = [4.0]\n",
-            base.display()
-        ),
-    )
-    .unwrap();
-    let out = dir.join("out");
-    assert_ok(&sweep(&study, &out, &[]), "sweep");
+    let (out, runs) = kept_study("keep-mcap", "mcap", &["--mcap"]);
     let payloads = |bytes: &[u8]| -> Vec<(String, u64, Vec<u8>)> {
         mcap::MessageStream::new(bytes)
             .unwrap()
@@ -390,24 +381,7 @@ fn kept_recordings_carry_the_runs_messages() {
             .map(|m| (m.channel.topic.clone(), m.log_time, m.data.into_owned()))
             .collect()
     };
-    for (index, seed) in [(0, "1"), (1, "2")] {
-        let run_dir = dir.join(format!("run-{index}"));
-        let args = [
-            "run",
-            base.to_str().unwrap(),
-            "--plant",
-            "kinematic",
-            "--duration",
-            "12",
-            "--seed",
-            seed,
-            "--out",
-            run_dir.to_str().unwrap(),
-            "--mcap",
-            "--quiet",
-        ];
-        let ran = vigil(&args);
-        assert!(ran.status.code() == Some(0) || ran.status.code() == Some(1));
+    for (index, run_dir) in runs.iter().enumerate() {
         let kept = std::fs::read(out.join(format!("runs/run-{index:06}.mcap"))).unwrap();
         assert!(payloads(&kept) == payloads(&std::fs::read(run_dir.join("run.mcap")).unwrap()), "run {index}");
         let world: String = mcap::read::LinearReader::new(&kept)

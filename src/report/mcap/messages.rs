@@ -169,7 +169,7 @@ impl AgentLook {
 /// Agent `i`'s entity, in its own frame: a disc with a heading arrow, and
 /// its footprint (green seeing the target, amber holding it behind
 /// something, grey not).
-pub fn agent_entity(t: &Value, i: usize, look: AgentLook, radius: f64, sensor: Option<&Sensor>) -> Value {
+pub fn agent_entity(t: &Value, frame: &str, look: AgentLook, radius: f64, sensor: Option<&Sensor>) -> Value {
     let body = if look.live { colour(0.12, 0.47, 0.71, 1.0) } else { colour(0.7, 0.7, 0.7, 1.0) };
     let origin = pose(Vec2::zeros(), 0.0);
     let mut parts = json!({
@@ -185,8 +185,48 @@ pub fn agent_entity(t: &Value, i: usize, look: AgentLook, radius: f64, sensor: O
         parts["lines"] = json!([{ "type": 1, "pose": origin, "thickness": 0.04, "scale_invariant": false,
             "points": footprint(sensor), "color": c, "colors": [], "indices": [] }]);
     }
-    let frame = format!("agent_{i}");
-    entity(t, &frame, &frame, parts)
+    entity(t, frame, frame, parts)
+}
+
+/// Placeholders in an agent entity's template ([`AgentTemplates`]).
+const FRAME_MARK: &str = "@frame@";
+const STAMP_MARK: &str = "\"@stamp@\"";
+
+/// Each agent look's entity as JSON text, made once, with its frame and
+/// timestamp left as marks: a thousand agents' first scene is then a
+/// thousand string substitutions, not a thousand JSON trees.
+#[derive(Debug, Default)]
+pub struct AgentTemplates {
+    made: Vec<(AgentLook, String)>,
+}
+
+impl AgentTemplates {
+    /// Agent `i`'s entity for `look` at `stamp` (its JSON text), in `out`.
+    pub fn write(
+        &mut self,
+        out: &mut String,
+        (i, look): (usize, AgentLook),
+        stamp: &str,
+        (radius, sensor): (f64, Option<&Sensor>),
+    ) {
+        let index = match self.made.iter().position(|(l, _)| *l == look) {
+            Some(k) => k,
+            None => {
+                let template = agent_entity(&json!("@stamp@"), FRAME_MARK, look, radius, sensor).to_string();
+                self.made.push((look, template));
+                self.made.len() - 1
+            }
+        };
+        let frame = format!("agent_{i}");
+        out.push_str(&self.made[index].1.replace(STAMP_MARK, stamp).replace(FRAME_MARK, &frame));
+    }
+}
+
+/// A timestamp's JSON text.
+#[must_use]
+pub fn stamp_text(t: f64) -> String {
+    let ns = nanoseconds(t);
+    format!("{{\"sec\":{},\"nsec\":{}}}", ns / 1_000_000_000, ns % 1_000_000_000)
 }
 
 /// The entities that ride on their frames: the target's ball and the
@@ -223,9 +263,10 @@ pub fn estimate_entity(v: &StepView<'_>) -> Option<Value> {
     Some(entity(&stamp(v.time), "world", "estimate", json!({ "lines": [ring] })))
 }
 
-/// A `/scene` message of `entities`.
-pub fn scene_update(entities: Vec<Value>) -> Value {
-    json!({ "deletions": [], "entities": entities })
+/// A `/scene` message of `entities` (each its JSON text).
+#[must_use]
+pub fn scene_update(entities: &[String]) -> String {
+    format!("{{\"deletions\":[],\"entities\":[{}]}}", entities.join(","))
 }
 
 /// `/metrics`: the step's coverage, errors and filter activity (`vigil.Metrics`).

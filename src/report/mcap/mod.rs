@@ -60,6 +60,7 @@ pub struct McapRecorder {
     obstacles: Option<Vec<Obstacle>>,
     /// Each agent's look as last sent (its entity is re-sent on a change).
     looks: Vec<Option<messages::AgentLook>>,
+    templates: messages::AgentTemplates,
     events: Vec<Event>,
     next_event: usize,
     buffer: Vec<u8>,
@@ -103,6 +104,7 @@ impl McapRecorder {
             sensor: scenario.agent.sensor,
             obstacles: Some(scenario.obstacles.clone()),
             looks: Vec::new(),
+            templates: messages::AgentTemplates::default(),
             events: scenario.events.clone(),
             next_event: 0,
             buffer: Vec::with_capacity(1 << 16),
@@ -134,24 +136,29 @@ impl McapRecorder {
         messages::frame_transforms(v, &mut self.buffer);
         self.write_buffer(0, v.time)?;
         let t = messages::stamp(v.time);
-        let mut entities = Vec::new();
+        let stamp = messages::stamp_text(v.time);
+        let mut entities: Vec<String> = Vec::new();
         if let Some(obstacles) = self.obstacles.take() {
             if !obstacles.is_empty() {
-                entities.push(messages::obstacle_entity(&t, &obstacles));
+                entities.push(messages::obstacle_entity(&t, &obstacles).to_string());
             }
-            entities.extend(messages::frame_entities(&t, v.target.is_some()));
+            entities.extend(messages::frame_entities(&t, v.target.is_some()).iter().map(ToString::to_string));
         }
         self.looks.resize(v.x.len(), None);
         for i in 0..v.x.len() {
             let look = messages::AgentLook::of(v, i);
             if self.looks[i] != Some(look) {
                 self.looks[i] = Some(look);
-                entities.push(messages::agent_entity(&t, i, look, self.radius, self.sensor.as_ref()));
+                let mut text = String::new();
+                self.templates.write(&mut text, (i, look), &stamp, (self.radius, self.sensor.as_ref()));
+                entities.push(text);
             }
         }
-        entities.extend(messages::estimate_entity(v));
+        entities.extend(messages::estimate_entity(v).map(|e| e.to_string()));
         if !entities.is_empty() {
-            self.write(1, v.time, &messages::scene_update(entities))?;
+            self.buffer.clear();
+            self.buffer.extend_from_slice(messages::scene_update(&entities).as_bytes());
+            self.write_buffer(1, v.time)?;
         }
         self.write(2, v.time, &messages::metrics(v))
     }

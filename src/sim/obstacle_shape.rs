@@ -55,12 +55,6 @@ impl ObstacleShape {
     }
 
     /// The frame as parry's pose.
-    ///
-    /// (A rectangle's outline is collided as parry's `Cuboid`, whose
-    /// contacts with a ball are analytic; a `ConvexPolygon`'s go through
-    /// GJK, within about a micrometre: the hexagon of obstacles.toml met a
-    /// polygon wall 1.6 µm off the box wall it outlines, and the contacts
-    /// that followed made that 5 cm.)
     #[must_use]
     pub fn pose(&self) -> Pose {
         Pose::new(Vector::new(self.center.x, self.center.y), self.angle)
@@ -69,6 +63,12 @@ impl ObstacleShape {
 
 /// The box whose outline is `corners` (counter-clockwise), when they are a
 /// rectangle's to within 1e-12 of its size.
+///
+/// (A rectangle's outline is collided as parry's `Cuboid`, whose contacts
+/// with a ball are analytic; a `ConvexPolygon`'s go through GJK, within
+/// about a micrometre: the hexagon of obstacles.toml met a polygon wall
+/// 1.6 µm off the box wall it outlines, and the contacts that followed
+/// made that 5 cm.)
 fn rectangle(corners: &[Vec2]) -> Option<ObstacleShape> {
     let [a, b, c, d] = *corners else {
         return None;

@@ -17,11 +17,8 @@ pub(super) fn resolve_map(c: &Checker<'_>, spanned: &Spanned<schema::MapSection>
     let threshold = c.or(m.threshold.as_ref(), 0.65, |v| {
         c.check(v, "map.threshold", |t| (0.0..1.0).contains(&t), "0 ≤ threshold < 1")
     })?;
-    let image = m.image.get_ref();
-    let path = std::path::Path::new(c.src.file).parent().unwrap_or(std::path::Path::new("")).join(image);
+    let (path, bytes) = c.read_beside(m.image.get_ref(), (m.image.span(), "map.image"), "map image")?;
     let fail = |message: String| c.fail(m.image.span(), "map.image", message);
-    let bytes = crate::world::read_bounded(&path, "map image")
-        .map_err(|e| fail(format!("{}: {}", path.display(), e.message)))?;
     let occupancy = decode(&bytes, threshold).map_err(|e| fail(format!("{}: {e}", path.display())))?;
     boxes(&occupancy, resolution, origin).map_err(fail)
 }

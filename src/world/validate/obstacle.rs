@@ -43,9 +43,8 @@ pub(super) fn resolve_obstacle(
         ("points", o.points.as_ref().map(Spanned::span)),
         ("thickness", o.thickness.as_ref().map(Spanned::span)),
     ];
-    if let Some((k, Some(span))) = given.iter().find(|(k, span)| span.is_some() && !takes.contains(k)) {
-        return Err(c.fail(span.clone(), &key(k), format!("a {shape} takes {}, not `{k}`", takes.join(", "))));
-    }
+    let foreign: Vec<_> = given.into_iter().filter(|(k, _)| !takes.contains(k)).collect();
+    c.refuse_given(&key(""), &foreign, |k| format!("a {shape} takes {}, not `{k}`", takes.join(", ")))?;
     let center = || {
         c.pair(
             c.required(o.center.as_ref(), o.shape.span(), &key("center"), "a box or circle needs it")?,

@@ -69,6 +69,35 @@ impl Checker<'_> {
         self.src.error(Some(span), key, message)
     }
 
+    /// The first of `given` (key, its span when the file sets it) that the
+    /// file sets, refused at `{prefix}{key}` with `why(key)`.
+    pub(super) fn refuse_given(
+        &self,
+        prefix: &str,
+        given: &[(&str, Option<Range<usize>>)],
+        why: impl Fn(&str) -> String,
+    ) -> Result<()> {
+        match given.iter().find_map(|(key, span)| span.clone().map(|s| (key, s))) {
+            Some((key, span)) => Err(self.fail(span, &format!("{prefix}{key}"), why(key))),
+            None => Ok(()),
+        }
+    }
+
+    /// The bytes of the file `name` (relative to the world file) that the
+    /// world's `key` (at `span`) names, read under the world file's bound
+    /// as `what`; and its path. A failure is located at `key`.
+    pub(super) fn read_beside(
+        &self,
+        name: &str,
+        (span, key): (Range<usize>, &str),
+        what: &str,
+    ) -> Result<(std::path::PathBuf, Vec<u8>)> {
+        let path = std::path::Path::new(self.src.file).parent().unwrap_or(std::path::Path::new("")).join(name);
+        let bytes = crate::world::read_bounded(&path, what)
+            .map_err(|e| self.fail(span, key, format!("{}: {}", path.display(), e.message)))?;
+        Ok((path, bytes))
+    }
+
     /// A finite number of at most [`MAX_MAGNITUDE`] (so squares and products stay finite).
     pub(super) fn finite(&self, value: &Number, key: &str) -> Result<f64> {
         self.rule(value, key, Rule::Finite)

@@ -70,14 +70,9 @@ fn evade_keys_refused(c: &Checker<'_>, t: &schema::TargetSection, behaviour: &st
         ("arena", t.arena.as_ref().map(toml::Spanned::span)),
         ("wander_deg", t.wander_deg.as_ref().map(toml::Spanned::span)),
     ];
-    match keys.iter().find(|(_, span)| span.is_some()) {
-        Some((key, Some(span))) => Err(c.fail(
-            span.clone(),
-            &format!("target.{key}"),
-            format!("`{key}` is an evader's (behaviour = \"evade\"), not a {behaviour} target's"),
-        )),
-        _ => Ok(()),
-    }
+    c.refuse_given("target.", &keys, |key| {
+        format!("`{key}` is an evader's (behaviour = \"evade\"), not a {behaviour} target's")
+    })
 }
 
 /// `behaviour = "evade"`: a unicycle at `speed` from its start, turning
@@ -89,9 +84,7 @@ fn evader(c: &Checker<'_>, t: &schema::TargetSection) -> Result<TargetSpec> {
         ("maneuvers", t.maneuvers.first().map(toml::Spanned::span)),
         ("track", t.track.as_ref().map(toml::Spanned::span)),
     ];
-    if let Some((key, Some(span))) = script.iter().find(|(_, span)| span.is_some()) {
-        return Err(c.fail(span.clone(), &format!("target.{key}"), "an evader steers itself; drop this key"));
-    }
+    c.refuse_given("target.", &script, |_| "an evader steers itself; drop this key".to_owned())?;
     let span = t.behaviour.as_ref().map_or(0..0, toml::Spanned::span);
     let x = c.or(t.x.as_ref(), 0.0, |v| c.finite(v, "target.x"))?;
     let y = c.or(t.y.as_ref(), 0.0, |v| c.finite(v, "target.y"))?;
@@ -154,19 +147,13 @@ fn recorded(c: &Checker<'_>, t: &schema::TargetSection) -> Result<TargetSpec> {
         ("turn_rate_deg_s", t.turn_rate_deg_s.as_ref().map(toml::Spanned::span)),
         ("maneuvers", t.maneuvers.first().map(toml::Spanned::span)),
     ];
-    if let Some((key, Some(span))) = script.iter().find(|(_, span)| span.is_some()) {
-        return Err(c.fail(
-            span.clone(),
-            &format!("target.{key}"),
-            "a recorded track gives the target's motion; drop this key or use behaviour = \"script\"",
-        ));
-    }
+    c.refuse_given("target.", &script, |_| {
+        "a recorded track gives the target's motion; drop this key or use behaviour = \"script\"".to_owned()
+    })?;
     evade_keys_refused(c, t, "recorded")?;
     let span = t.behaviour.as_ref().map_or(0..0, toml::Spanned::span);
     let name = c.required(t.track.as_ref(), span, "target.track", "the CSV of t, x, y[, heading_deg, speed]")?;
-    let path = std::path::Path::new(c.src.file).parent().unwrap_or(std::path::Path::new("")).join(name.get_ref());
-    let bytes = crate::world::read_bounded(&path, "target track")
-        .map_err(|e| c.fail(name.span(), "target.track", format!("{}: {}", path.display(), e.message)))?;
+    let (path, bytes) = c.read_beside(name.get_ref(), (name.span(), "target.track"), "target track")?;
     let text = std::str::from_utf8(&bytes)
         .map_err(|_| c.fail(name.span(), "target.track", format!("{}: expected UTF-8 text (a CSV)", path.display())))?;
     let samples = crate::world::track_file::samples(text, &path.display().to_string())?;
